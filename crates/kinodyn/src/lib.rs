@@ -1,0 +1,7 @@
+//! # kinodyn: models of robotic mechanical systems
+//!
+//! Constraints, kinematic models q̇ = G(q)v, Euler-Lagrange dynamics
+//! M(q)q̈ + b(q, q̇) = B(q)u, the control form ẋ = f(x) + g(x)u, analysis,
+//! simulation and steering, built on the [`kinodyn_sym`] expression engine.
+
+pub use kinodyn_sym as sym;
