@@ -18,6 +18,7 @@
 
 pub mod diff;
 pub mod eval;
+pub mod normal;
 pub mod expr;
 
 pub mod parse;
@@ -29,6 +30,7 @@ pub mod symbol;
 pub use diff::{diff, jacobian};
 pub use eval::{Bindings, UnboundSymbol, eval};
 pub use expr::{Expr, Func, Node};
+pub use normal::{equivalent, normal};
 
 pub use parse::{ParseError, parse};
 pub use rational::Rational;
