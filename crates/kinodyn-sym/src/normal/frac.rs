@@ -1,0 +1,194 @@
+//! Quotients N/D of Fourier polynomials, the normal form of a rational expression.
+//!
+//! Canonical up to what cancellation finds: the common monomial content of N and D is
+//! removed, D is divided out of N when it divides exactly (tested by Laurent division,
+//! see [`super::laurent`]), and D is scaled so that its first term has coefficient 1.
+//! Identity of two quotients is decided exactly by cross-multiplication,
+//! N₁D₂ − N₂D₁ = 0, whatever cancellation found.
+
+use super::generator;
+use super::laurent;
+use super::poly::{Mono, Poly, Term, mono_gcd};
+use super::trig::Trig;
+use crate::rational::Rational;
+
+/// N/D, D ≠ 0.
+#[derive(Clone, PartialEq, Eq, Hash, Debug)]
+pub struct Frac {
+    /// The numerator N.
+    pub num: Poly,
+    /// The denominator D (1 for a polynomial).
+    pub den: Poly,
+}
+
+impl Frac {
+    /// A polynomial.
+    pub fn poly(p: Poly) -> Frac {
+        Frac {
+            num: p,
+            den: Poly::constant(Rational::ONE),
+        }
+    }
+
+    /// The constant c.
+    pub fn constant(c: Rational) -> Frac {
+        Frac::poly(Poly::constant(c))
+    }
+
+    /// Is this 0?
+    pub fn is_zero(&self) -> bool {
+        self.num.is_zero()
+    }
+
+    /// The value if this is a constant.
+    pub fn as_constant(&self) -> Option<Rational> {
+        let d = self.den.as_constant()?;
+        Some(&self.num.as_constant()? / &d)
+    }
+
+    /// Is the denominator 1?
+    pub fn is_poly(&self) -> bool {
+        self.den.as_constant().is_some_and(|c| c.is_one())
+    }
+
+    /// N/D reduced as far as cancellation goes (see the module docs). D ≠ 0.
+    pub fn new(num: Poly, den: Poly) -> Frac {
+        debug_assert!(!den.is_zero(), "Frac with zero denominator");
+        if num.is_zero() {
+            return Frac::constant(Rational::ZERO);
+        }
+        if let Some(c) = den.as_constant() {
+            let inv = c.recip().expect("nonzero constant");
+            return Frac::poly(num.scale(&inv));
+        }
+        let g = mono_gcd(&num.monomial_content(), &den.monomial_content());
+        let (mut num, mut den) = (num.div_monomial(&g), den.div_monomial(&g));
+        // Divide out the denominator's non-monomial part when it divides exactly.
+        let content = den.monomial_content();
+        let primitive = den.div_monomial(&content);
+        if primitive.as_constant().is_none() {
+            if let Some(q) = laurent::exact_div(&num, &primitive) {
+                num = q;
+                den = monomial_poly(&content, primitive.terms[0].coef.clone());
+            }
+        }
+        if let Some(c) = den.as_constant() {
+            let inv = c.recip().expect("nonzero constant");
+            return Frac::poly(num.scale(&inv));
+        }
+        let lead = den.terms[0].coef.recip().expect("nonzero coefficient");
+        Frac {
+            num: num.scale(&lead),
+            den: den.scale(&lead),
+        }
+    }
+
+    /// self + other.
+    pub fn add(&self, other: &Frac) -> Frac {
+        if self.den == other.den {
+            let num = self.num.add_scaled(&other.num, 1);
+            return if self.is_poly() { Frac::poly(num) } else { Frac::new(num, self.den.clone()) };
+        }
+        let num = self.num.mul(&other.den).add_scaled(&other.num.mul(&self.den), 1);
+        Frac::new(num, self.den.mul(&other.den))
+    }
+
+    /// −self.
+    pub fn neg(&self) -> Frac {
+        Frac {
+            num: self.num.scale(&Rational::int(-1)),
+            den: self.den.clone(),
+        }
+    }
+
+    /// self · other.
+    pub fn mul(&self, other: &Frac) -> Frac {
+        let f = if self.is_poly() && other.is_poly() {
+            Frac::poly(self.num.mul(&other.num))
+        } else if self.den == other.num && !other.is_poly() {
+            Frac::new(self.num.clone(), other.den.clone())
+        } else if self.num == other.den && !self.is_poly() {
+            Frac::new(other.num.clone(), self.den.clone())
+        } else {
+            Frac::new(self.num.mul(&other.num), self.den.mul(&other.den))
+        };
+        f.reduce_roots()
+    }
+
+    /// 1/self, or `None` for 0.
+    pub fn recip(&self) -> Option<Frac> {
+        if self.num.is_zero() {
+            return None;
+        }
+        Some(Frac::new(self.den.clone(), self.num.clone()))
+    }
+
+    /// self^n for an integer n, or `None` for 0^(negative).
+    pub fn powi(&self, n: i64) -> Option<Frac> {
+        let base = if n < 0 { self.recip()? } else { self.clone() };
+        let e = u32::try_from(n.unsigned_abs()).ok()?;
+        let f = if base.is_poly() {
+            Frac::poly(base.num.powu(e))
+        } else {
+            Frac::new(base.num.powu(e), base.den.powu(e))
+        };
+        Some(f.reduce_roots())
+    }
+
+    /// Applies (a^(1/q))^q = a wherever a root atom carries an exponent ≥ q.
+    pub fn reduce_roots(self) -> Frac {
+        if !generator::roots_exist() {
+            return self;
+        }
+        let needs = |p: &Poly| {
+            p.terms.iter().any(|t| {
+                t.mono
+                    .iter()
+                    .any(|&(g, e)| generator::root(g).is_some_and(|(q, _)| e >= q))
+            })
+        };
+        if !needs(&self.num) && !needs(&self.den) {
+            return self;
+        }
+        let num = reduce_poly(&self.num);
+        let den = reduce_poly(&self.den);
+        num.mul(&den.recip().expect("a nonzero denominator stays nonzero"))
+    }
+}
+
+/// c · x^m as a polynomial.
+fn monomial_poly(m: &Mono, c: Rational) -> Poly {
+    Poly::from_terms(vec![Term {
+        coef: c,
+        mono: m.clone(),
+        trig: Trig::one(),
+    }])
+}
+
+fn reduce_poly(p: &Poly) -> Frac {
+    let mut acc = Frac::constant(Rational::ZERO);
+    for t in &p.terms {
+        let mut mono = Mono::new();
+        let mut factor = Frac::constant(Rational::ONE);
+        for &(g, e) in &t.mono {
+            match generator::root(g) {
+                Some((q, radicand)) if e >= q => {
+                    let a = super::convert::from_expr(&radicand);
+                    let k = i64::from(e / q);
+                    factor = factor.mul(&a.powi(k).expect("a positive power"));
+                    if e % q > 0 {
+                        mono.push((g, e % q));
+                    }
+                }
+                _ => mono.push((g, e)),
+            }
+        }
+        let term = Frac::poly(Poly::from_terms(vec![Term {
+            coef: t.coef.clone(),
+            mono,
+            trig: t.trig.clone(),
+        }]));
+        acc = acc.add(&term.mul(&factor));
+    }
+    acc
+}

@@ -1,0 +1,48 @@
+//! The Fourier normal form: exact identity for the expressions of mechanics.
+//!
+//! An expression is brought to N/D, where N and D are polynomials over exact rationals
+//! in the generators (symbols, π, and atoms such as √a or exp a), each term carrying a
+//! trigonometric monomial cos(k·θ) or sin(k·θ) with a rational frequency vector k
+//! ([`trig`]). Products of trigonometric monomials are expanded by the product-to-sum
+//! rules, so sin²x + cos²x = 1, sin(a + b) = sin a cos b + cos a sin b and
+//! 2 sin x cos x = sin 2x hold by construction, and the n-link chain's mass matrix stays
+//! small. See `NORMAL_FORM.md` in the repository docs for the design.
+//!
+//! ```
+//! use kinodyn_sym::{normal, equivalent, parse};
+//! let p = |s| parse(s).unwrap();
+//! assert_eq!(normal(&p("sin(a + b)")), normal(&p("sin(a)*cos(b) + cos(a)*sin(b)")));
+//! assert_eq!(normal(&p("tan(phi)*cos(phi)")), normal(&p("sin(phi)")));
+//! assert!(equivalent(&p("(x^2 - 1)/(x - 1)"), &p("x + 1")));
+//! ```
+
+pub mod convert;
+pub mod frac;
+pub mod generator;
+pub mod laurent;
+pub mod poly;
+pub mod trig;
+
+use crate::expr::Expr;
+pub use frac::Frac;
+
+/// The normal form of `e`, as an expression (deterministic: the same value in normal
+/// form always gives the same expression).
+pub fn normal(e: &Expr) -> Expr {
+    convert::to_expr(&convert::from_expr(e))
+}
+
+/// Whether `a` and `b` are the same function, decided exactly in normal form by
+/// cross-multiplication: N_a D_b − N_b D_a = 0.
+pub fn equivalent(a: &Expr, b: &Expr) -> bool {
+    let (fa, fb) = (convert::from_expr(a), convert::from_expr(b));
+    if fa == fb {
+        return true;
+    }
+    fa.num.mul(&fb.den).add_scaled(&fb.num.mul(&fa.den), -1).is_zero()
+}
+
+/// Whether `e` is identically zero.
+pub fn is_zero(e: &Expr) -> bool {
+    convert::from_expr(e).is_zero()
+}
