@@ -23,12 +23,37 @@ pub enum Rational {
 }
 
 fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    if let (Ok(x), Ok(y)) = (u64::try_from(a), u64::try_from(b)) {
+        return u128::from(binary_gcd(x, y));
+    }
     while b != 0 {
         let t = a % b;
         a = b;
         b = t;
     }
     a
+}
+
+/// Stein's binary gcd on machine words.
+fn binary_gcd(mut a: u64, mut b: u64) -> u64 {
+    if a == 0 {
+        return b;
+    }
+    if b == 0 {
+        return a;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
 }
 
 impl Rational {
@@ -241,6 +266,12 @@ macro_rules! small_or_big {
 }
 
 fn add_small(an: i128, ad: i128, bn: i128, bd: i128) -> Rational {
+    if ad == 1 && bd == 1 {
+        let n = an + bn;
+        if let Ok(n) = i64::try_from(n) {
+            return Rational::Small(n, 1);
+        }
+    }
     if ad == bd {
         return Rational::from_i128(an + bn, ad);
     }
@@ -248,6 +279,11 @@ fn add_small(an: i128, ad: i128, bn: i128, bd: i128) -> Rational {
     Rational::from_i128(an * bd + bn * ad, ad * bd)
 }
 fn mul_small(an: i128, ad: i128, bn: i128, bd: i128) -> Rational {
+    if ad == 1 && bd == 1 {
+        if let Ok(n) = i64::try_from(an * bn) {
+            return Rational::Small(n, 1);
+        }
+    }
     Rational::from_i128(an * bn, ad * bd)
 }
 

@@ -20,6 +20,9 @@ use super::trig::{Freq, Trig};
 use crate::expr::{Expr, Func, Node};
 use crate::rational::Rational;
 use rustc_hash::FxHashMap;
+use std::sync::Arc;
+
+type Memo = FxHashMap<usize, Arc<Frac>>;
 
 /// The normal form of `e`.
 pub fn from_expr(e: &Expr) -> Frac {
@@ -34,7 +37,11 @@ fn atom(e: Expr) -> Frac {
     }
 }
 
-fn convert(e: &Expr, memo: &mut FxHashMap<usize, Frac>) -> Frac {
+fn convert(e: &Expr, memo: &mut Memo) -> Frac {
+    (*convert_shared(e, memo)).clone()
+}
+
+fn convert_shared(e: &Expr, memo: &mut Memo) -> Arc<Frac> {
     if let Some(f) = memo.get(&e.addr()) {
         return f.clone();
     }
@@ -43,27 +50,35 @@ fn convert(e: &Expr, memo: &mut FxHashMap<usize, Frac>) -> Frac {
         Node::Pi => Frac::poly(Poly::generator(generator::id_of(Gen::Pi))),
         Node::Sym(s) => Frac::poly(Poly::generator(generator::sym_id(*s))),
         Node::Add(xs) => {
-            let mut acc = Frac::constant(Rational::ZERO);
-            for x in xs.iter() {
-                acc = acc.add(&convert(x, memo));
+            let parts: Vec<Arc<Frac>> = xs.iter().map(|x| convert_shared(x, memo)).collect();
+            if parts.iter().all(|p| p.is_poly()) {
+                // One merge of all the terms, rather than a chain of pairwise sums.
+                let terms = parts.iter().flat_map(|p| p.num.terms.iter().cloned()).collect();
+                Frac::poly(Poly::from_terms(terms))
+            } else {
+                let mut acc = Frac::constant(Rational::ZERO);
+                for p in &parts {
+                    acc = acc.add(p);
+                }
+                acc
             }
-            acc
         }
         Node::Mul(xs) => {
             let mut acc = Frac::constant(Rational::ONE);
             for x in xs.iter() {
-                acc = acc.mul(&convert(x, memo));
+                acc = acc.mul(&convert_shared(x, memo));
             }
             acc
         }
         Node::Pow(b, x) => power(b, x, memo),
         Node::Call(f, args) => call(*f, args, memo),
     };
+    let f = Arc::new(f);
     memo.insert(e.addr(), f.clone());
     f
 }
 
-fn power(b: &Expr, x: &Expr, memo: &mut FxHashMap<usize, Frac>) -> Frac {
+fn power(b: &Expr, x: &Expr, memo: &mut Memo) -> Frac {
     let base = convert(b, memo);
     match x.as_num() {
         Some(r) if r.is_integer() => match r.to_i64().and_then(|n| base.powi(n)) {
@@ -89,7 +104,7 @@ fn power(b: &Expr, x: &Expr, memo: &mut FxHashMap<usize, Frac>) -> Frac {
     }
 }
 
-fn call(f: Func, args: &[Expr], memo: &mut FxHashMap<usize, Frac>) -> Frac {
+fn call(f: Func, args: &[Expr], memo: &mut Memo) -> Frac {
     let a = convert(&args[0], memo);
     match f {
         Func::Sin | Func::Cos => trig_of(&a, f == Func::Sin),
