@@ -1,0 +1,3 @@
+//! One module per subcommand of `kinodyn`.
+
+pub mod expr;
