@@ -44,8 +44,7 @@ enum Tok {
     End,
 }
 
-struct Lexer<'a> {
-    src: &'a str,
+struct Lexer {
     toks: Vec<(Tok, usize)>,
 }
 
@@ -67,12 +66,9 @@ fn err_at(src: &str, offset: usize, message: String) -> ParseError {
     }
 }
 
-impl<'a> Lexer<'a> {
-    fn run(src: &'a str) -> Result<Vec<(Tok, usize)>, ParseError> {
-        let mut lx = Lexer {
-            src,
-            toks: Vec::new(),
-        };
+impl Lexer {
+    fn run(src: &str) -> Result<Vec<(Tok, usize)>, ParseError> {
+        let mut lx = Lexer { toks: Vec::new() };
         let bytes = src.as_bytes();
         let mut i = 0;
         while i < bytes.len() {
