@@ -16,7 +16,7 @@ use std::process::ExitCode;
 
 /// Derive, analyse, simulate and steer models of robotic mechanical systems.
 #[derive(Debug, Parser)]
-#[command(name = "kinodyn", version, about, propagate_version = true)]
+#[command(name = "kinodyn", version, propagate_version = true)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
