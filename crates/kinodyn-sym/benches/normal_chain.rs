@@ -1,5 +1,6 @@
 //! Benchmark: the Fourier normal form of the n-link planar chain's mass matrix M(q),
 //! built from link positions, n = 2..12.
+#![allow(missing_docs)]
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use kinodyn_sym::normal::convert;
@@ -10,13 +11,23 @@ mod chain_common;
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("normal_form_chain_M");
-    group.sample_size(10).measurement_time(Duration::from_secs(2)).warm_up_time(Duration::from_millis(300));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(2))
+        .warm_up_time(Duration::from_millis(300));
     for n in [2, 3, 4, 5, 6, 7, 8, 10, 12] {
         let m = chain_common::chain_mass_matrix(n);
-        let terms: usize = m.iter().map(|e| convert::from_expr(e).num.terms.len()).sum();
+        let terms: usize = m
+            .iter()
+            .map(|e| convert::from_expr(e).num.terms.len())
+            .sum();
         eprintln!("n = {n}: {terms} terms in the upper triangle of M");
         group.bench_with_input(BenchmarkId::from_parameter(n), &m, |b, m| {
-            b.iter(|| m.iter().map(|e| black_box(convert::from_expr(e))).count())
+            b.iter(|| {
+                for e in m {
+                    black_box(convert::from_expr(e));
+                }
+            })
         });
     }
     group.finish();

@@ -48,7 +48,11 @@ fn diff_memo(e: &Expr, x: Symbol, memo: &mut FxHashMap<usize, Expr>) -> Expr {
             let mut terms = Vec::new();
             if !db.is_zero() {
                 // d(b^p) = p b^(p-1) db
-                terms.push(Expr::mul_all([p.clone(), Expr::pow(b.clone(), p - Expr::one()), db]));
+                terms.push(Expr::mul_all([
+                    p.clone(),
+                    Expr::pow(b.clone(), p - Expr::one()),
+                    db,
+                ]));
             }
             if !dp.is_zero() {
                 // + b^p ln(b) dp
@@ -73,8 +77,14 @@ fn diff_memo(e: &Expr, x: Symbol, memo: &mut FxHashMap<usize, Expr>) -> Expr {
                     Func::Abs => Expr::call(Func::Sign, vec![a.clone()]),
                     Func::Sign => Expr::zero(),
                     Func::Tanh => Expr::one() - e.powi(2),
-                    Func::Asin => Expr::pow(Expr::one() - a.powi(2), Expr::num(crate::Rational::new(-1, 2))),
-                    Func::Acos => -Expr::pow(Expr::one() - a.powi(2), Expr::num(crate::Rational::new(-1, 2))),
+                    Func::Asin => Expr::pow(
+                        Expr::one() - a.powi(2),
+                        Expr::num(crate::Rational::new(-1, 2)),
+                    ),
+                    Func::Acos => -Expr::pow(
+                        Expr::one() - a.powi(2),
+                        Expr::num(crate::Rational::new(-1, 2)),
+                    ),
                     Func::Atan2 => unreachable!("atan2 handled below"),
                 };
                 g * da
@@ -103,6 +113,11 @@ pub fn jacobian(exprs: &[Expr], vars: &[Symbol]) -> Vec<Vec<Expr>> {
     let mut memo: Vec<FxHashMap<usize, Expr>> = vars.iter().map(|_| FxHashMap::default()).collect();
     exprs
         .iter()
-        .map(|e| vars.iter().zip(memo.iter_mut()).map(|(v, m)| diff_memo(e, *v, m)).collect())
+        .map(|e| {
+            vars.iter()
+                .zip(memo.iter_mut())
+                .map(|(v, m)| diff_memo(e, *v, m))
+                .collect()
+        })
         .collect()
 }

@@ -68,7 +68,9 @@ fn eval_memo<B: Bindings + ?Sized>(
     let v = match e.node() {
         Node::Num(r) => r.to_f64(),
         Node::Pi => PI,
-        Node::Sym(s) => b.value(*s).ok_or_else(|| UnboundSymbol(s.name().to_string()))?,
+        Node::Sym(s) => b
+            .value(*s)
+            .ok_or_else(|| UnboundSymbol(s.name().to_string()))?,
         Node::Add(xs) => {
             let mut acc = 0.0;
             for x in xs.iter() {

@@ -187,7 +187,9 @@ struct Interner {
 fn interner() -> &'static Interner {
     static I: OnceLock<Interner> = OnceLock::new();
     I.get_or_init(|| Interner {
-        shards: (0..SHARDS).map(|_| Mutex::new(Default::default())).collect(),
+        shards: (0..SHARDS)
+            .map(|_| Mutex::new(Default::default()))
+            .collect(),
     })
 }
 
@@ -499,7 +501,9 @@ impl Expr {
                     }
                 }
                 Node::Mul(xs) => {
-                    return Expr::mul_all(xs.iter().map(|x| Expr::pow(x.clone(), exponent.clone())));
+                    return Expr::mul_all(
+                        xs.iter().map(|x| Expr::pow(x.clone(), exponent.clone())),
+                    );
                 }
                 _ => {}
             }
@@ -509,7 +513,13 @@ impl Expr {
 
     /// f(args). Panics if the number of arguments is wrong (programmer misuse).
     pub fn call(f: Func, args: Vec<Expr>) -> Expr {
-        assert_eq!(args.len(), f.arity(), "{} takes {} argument(s)", f.name(), f.arity());
+        assert_eq!(
+            args.len(),
+            f.arity(),
+            "{} takes {} argument(s)",
+            f.name(),
+            f.arity()
+        );
         if let Some(v) = fold_call(f, &args) {
             return v;
         }
@@ -575,11 +585,14 @@ impl Expr {
     pub fn symbols(&self) -> Vec<Symbol> {
         let mut out = Vec::new();
         let mut seen = rustc_hash::FxHashSet::default();
-        self.visit(&mut |e| {
-            if let Node::Sym(s) = e.node() {
-                out.push(*s);
-            }
-        }, &mut seen);
+        self.visit(
+            &mut |e| {
+                if let Node::Sym(s) = e.node() {
+                    out.push(*s);
+                }
+            },
+            &mut seen,
+        );
         out.sort();
         out.dedup();
         out
@@ -608,7 +621,9 @@ impl Expr {
 fn fold_call(f: Func, args: &[Expr]) -> Option<Expr> {
     let x = &args[0];
     match (f, x.as_num()) {
-        (Func::Sin | Func::Tan | Func::Asin | Func::Tanh, Some(r)) if r.is_zero() => Some(Expr::zero()),
+        (Func::Sin | Func::Tan | Func::Asin | Func::Tanh, Some(r)) if r.is_zero() => {
+            Some(Expr::zero())
+        }
         (Func::Cos | Func::Exp, Some(r)) if r.is_zero() => Some(Expr::one()),
         (Func::Ln, Some(r)) if r.is_one() => Some(Expr::zero()),
         (Func::Acos, Some(r)) if r.is_one() => Some(Expr::zero()),

@@ -18,8 +18,8 @@
 
 pub mod diff;
 pub mod eval;
-pub mod normal;
 pub mod expr;
+pub mod normal;
 
 pub mod parse;
 pub mod print;

@@ -75,7 +75,9 @@ impl Lexer {
             let c = bytes[i];
             if c.is_ascii_whitespace() {
                 i += 1;
-            } else if c.is_ascii_digit() || (c == b'.' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit)) {
+            } else if c.is_ascii_digit()
+                || (c == b'.' && bytes.get(i + 1).is_some_and(u8::is_ascii_digit))
+            {
                 let start = i;
                 while i < bytes.len() && bytes[i].is_ascii_digit() {
                     i += 1;
@@ -97,12 +99,17 @@ impl Lexer {
                         }
                         i = j;
                     } else {
-                        return Err(err_at(src, j, "expected digits of an exponent after `e`".into()));
+                        return Err(err_at(
+                            src,
+                            j,
+                            "expected digits of an exponent after `e`".into(),
+                        ));
                     }
                 }
                 let text = &src[start..i];
-                let r = Rational::parse_decimal(text)
-                    .ok_or_else(|| err_at(src, start, format!("number `{text}` is out of range")))?;
+                let r = Rational::parse_decimal(text).ok_or_else(|| {
+                    err_at(src, start, format!("number `{text}` is out of range"))
+                })?;
                 lx.toks.push((Tok::Num(r), start));
             } else if c.is_ascii_alphabetic() {
                 let start = i;
@@ -120,7 +127,11 @@ impl Lexer {
                 } else {
                     format!("unexpected character `{ch}`")
                 };
-                return Err(err_at(src, i, format!("{what}; expected a number, a name, an operator or a parenthesis")));
+                return Err(err_at(
+                    src,
+                    i,
+                    format!("{what}; expected a number, a name, an operator or a parenthesis"),
+                ));
             }
         }
         lx.toks.push((Tok::End, src.len()));
@@ -162,7 +173,11 @@ impl Parser<'_> {
     fn enter(&mut self) -> Result<(), ParseError> {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
-            return Err(err_at(self.src, self.offset(), format!("expression nested deeper than {MAX_DEPTH} levels")));
+            return Err(err_at(
+                self.src,
+                self.offset(),
+                format!("expression nested deeper than {MAX_DEPTH} levels"),
+            ));
         }
         Ok(())
     }
@@ -234,11 +249,23 @@ impl Parser<'_> {
             let at = self.offset();
             let exp = self.unary()?;
             if base.is_zero() && exp.as_num().is_some_and(|r| r.is_negative()) {
-                return Err(err_at(self.src, at, "zero raised to a negative power".into()));
+                return Err(err_at(
+                    self.src,
+                    at,
+                    "zero raised to a negative power".into(),
+                ));
             }
             if let (Some(b), Some(e)) = (base.as_num(), exp.as_num()) {
-                if e.is_integer() && e.to_i64().is_none_or(|n| b.powi(n).is_none()) && !b.is_one() && !b.is_zero() {
-                    return Err(err_at(self.src, at, "power too large to compute exactly".into()));
+                if e.is_integer()
+                    && e.to_i64().is_none_or(|n| b.powi(n).is_none())
+                    && !b.is_one()
+                    && !b.is_zero()
+                {
+                    return Err(err_at(
+                        self.src,
+                        at,
+                        "power too large to compute exactly".into(),
+                    ));
                 }
             }
             return Ok(Expr::pow(base, exp));
@@ -257,8 +284,13 @@ impl Parser<'_> {
             }
             Tok::Ident(name) => {
                 if let Tok::Op('(') = self.peek() {
-                    let f = Func::from_name(&name)
-                        .ok_or_else(|| err_at(self.src, at, format!("unknown function `{name}`; expected one of {}", func_list())))?;
+                    let f = Func::from_name(&name).ok_or_else(|| {
+                        err_at(
+                            self.src,
+                            at,
+                            format!("unknown function `{name}`; expected one of {}", func_list()),
+                        )
+                    })?;
                     self.bump();
                     let mut args = vec![self.expr()?];
                     while let Tok::Op(',') = self.peek() {
@@ -270,7 +302,11 @@ impl Parser<'_> {
                         return Err(err_at(
                             self.src,
                             close.min(self.src.len()),
-                            format!("`{name}` takes {} argument(s), found {}", f.arity(), args.len()),
+                            format!(
+                                "`{name}` takes {} argument(s), found {}",
+                                f.arity(),
+                                args.len()
+                            ),
                         ));
                     }
                     self.expect(')', &format!("`)` to close the arguments of `{name}`"))?;
@@ -299,7 +335,11 @@ impl Parser<'_> {
 }
 
 fn func_list() -> String {
-    Func::ALL.iter().map(|f| f.name()).collect::<Vec<_>>().join(", ")
+    Func::ALL
+        .iter()
+        .map(|f| f.name())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Parses an expression of the model-file language.
@@ -340,7 +380,10 @@ mod tests {
         assert_eq!(p("1 - 2 - 3"), Expr::int(-4));
         assert_eq!(p("8/2/2"), Expr::int(2));
         assert_eq!(p("q1_dot*I2"), Expr::sym("q1_dot") * Expr::sym("I2"));
-        assert_eq!(p("atan2(y, x)"), Expr::call(Func::Atan2, vec![Expr::sym("y"), Expr::sym("x")]));
+        assert_eq!(
+            p("atan2(y, x)"),
+            Expr::call(Func::Atan2, vec![Expr::sym("y"), Expr::sym("x")])
+        );
     }
 
     #[test]

@@ -196,7 +196,11 @@ impl Rational {
     }
     /// Absolute value.
     pub fn abs(&self) -> Rational {
-        if self.is_negative() { -self } else { self.clone() }
+        if self.is_negative() {
+            -self
+        } else {
+            self.clone()
+        }
     }
     /// `1/self`, or `None` for zero.
     pub fn recip(&self) -> Option<Rational> {
@@ -219,7 +223,10 @@ impl Rational {
         if bits.saturating_mul(e as u64) > 1 << 20 {
             return None;
         }
-        Some(Rational::from_big(num_traits::pow(self.to_big(), e as usize)))
+        Some(Rational::from_big(num_traits::pow(
+            self.to_big(),
+            e as usize,
+        )))
     }
     /// Numerator as a big integer.
     pub fn numer_big(&self) -> BigInt {
@@ -308,6 +315,7 @@ impl std::ops::Mul for &Rational {
 impl std::ops::Div for &Rational {
     type Output = Rational;
     /// Panics on division by zero (programmer misuse); use [`Rational::recip`] to check.
+    #[allow(clippy::suspicious_arithmetic_impl)]
     fn div(self, o: &Rational) -> Rational {
         self * &o.recip().expect("Rational division by zero")
     }
@@ -417,13 +425,16 @@ mod tests {
         assert_eq!(back, Rational::int(i64::MAX));
         assert!(matches!(back, Rational::Small(..)));
         let m = &Rational::int(i64::MIN) * &Rational::int(-1);
-        assert_eq!(m.to_f64(), 9.223372036854775808e18);
+        assert_eq!(m.to_f64(), 9.223_372_036_854_776e18);
     }
 
     #[test]
     fn decimals_are_exact() {
         assert_eq!(Rational::parse_decimal("0.1"), Some(Rational::new(1, 10)));
-        assert_eq!(Rational::parse_decimal("1.5e-3"), Some(Rational::new(3, 2000)));
+        assert_eq!(
+            Rational::parse_decimal("1.5e-3"),
+            Some(Rational::new(3, 2000))
+        );
         assert_eq!(Rational::parse_decimal("2E+2"), Some(Rational::int(200)));
         assert_eq!(Rational::parse_decimal(".5"), Some(Rational::new(1, 2)));
         assert_eq!(Rational::parse_decimal("5."), Some(Rational::int(5)));
@@ -435,7 +446,10 @@ mod tests {
     fn reduced_and_ordered() {
         assert_eq!(Rational::new(6, -4), Rational::new(-3, 2));
         assert!(Rational::new(1, 3) < Rational::new(1, 2));
-        assert_eq!(Rational::new(2, 3).gcd(&Rational::new(4, 9)), Rational::new(2, 9));
+        assert_eq!(
+            Rational::new(2, 3).gcd(&Rational::new(4, 9)),
+            Rational::new(2, 9)
+        );
         assert_eq!(Rational::new(-7, 2).floor(), Rational::int(-4));
         assert_eq!(Rational::new(2, 3).powi(-2), Some(Rational::new(9, 4)));
     }

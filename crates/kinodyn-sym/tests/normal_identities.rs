@@ -95,12 +95,18 @@ fn two_link_mass_matrix_from_link_positions() {
     use kinodyn_sym::{Symbol, diff};
     let q = [Symbol::new("q1"), Symbol::new("q2")];
     let p1 = [p("lc1*sin(q1)"), p("-lc1*cos(q1)")];
-    let p2 = [p("l1*sin(q1) + lc2*sin(q1+q2)"), p("-l1*cos(q1) - lc2*cos(q1+q2)")];
+    let p2 = [
+        p("l1*sin(q1) + lc2*sin(q1+q2)"),
+        p("-l1*cos(q1) - lc2*cos(q1+q2)"),
+    ];
     let angles = [p("q1"), p("q1 + q2")];
     let (m, inertia) = ([p("m1"), p("m2")], [p("I1"), p("I2")]);
     let positions = [p1, p2];
     let printed = [
-        ["m1*lc1^2 + m2*(l1^2 + lc2^2 + 2*l1*lc2*cos(q2)) + I1 + I2", "m2*(lc2^2 + l1*lc2*cos(q2)) + I2"],
+        [
+            "m1*lc1^2 + m2*(l1^2 + lc2^2 + 2*l1*lc2*cos(q2)) + I1 + I2",
+            "m2*(lc2^2 + l1*lc2*cos(q2)) + I2",
+        ],
         ["m2*(lc2^2 + l1*lc2*cos(q2)) + I2", "m2*lc2^2 + I2"],
     ];
     for i in 0..2 {

@@ -74,6 +74,23 @@ fn expression() -> impl Strategy<Value = Expr> {
     })
 }
 
+/// A bound on the polynomial degree of `e`'s expansion (atoms count 1): the normal
+/// form expands powers, so the round-trip test keeps to expressions whose expansion
+/// stays small.
+fn expansion_degree(e: &Expr) -> i64 {
+    use kinodyn_sym::Node;
+    match e.node() {
+        Node::Pow(b, n) => {
+            let k = n.as_num().and_then(|r| r.to_i64()).map_or(1, i64::abs);
+            k.saturating_mul(expansion_degree(b))
+        }
+        Node::Add(xs) => xs.iter().map(expansion_degree).max().unwrap_or(0),
+        Node::Mul(xs) => xs.iter().map(expansion_degree).fold(0, i64::saturating_add),
+        Node::Call(_, xs) => xs.iter().map(expansion_degree).max().unwrap_or(0).max(1),
+        _ => 1,
+    }
+}
+
 /// Equal, both NaN, or within 1e-9 relative.
 fn agree(a: f64, b: f64) -> bool {
     a == b || (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
@@ -113,6 +130,7 @@ proptest! {
 
     #[test]
     fn printed_expressions_parse_back_to_the_same_normal_form(e in expression()) {
+        prop_assume!(expansion_degree(&e) <= 12);
         let text = e.to_string();
         let back = parse(&text).map_err(|err| TestCaseError::fail(format!("{text:?}: {err}")))?;
         prop_assert_eq!(normal(&back), normal(&e), "{} reparsed as {}", text, back);

@@ -53,7 +53,10 @@ fn convert_shared(e: &Expr, memo: &mut Memo) -> Arc<Frac> {
             let parts: Vec<Arc<Frac>> = xs.iter().map(|x| convert_shared(x, memo)).collect();
             if parts.iter().all(|p| p.is_poly()) {
                 // One merge of all the terms, rather than a chain of pairwise sums.
-                let terms = parts.iter().flat_map(|p| p.num.terms.iter().cloned()).collect();
+                let terms = parts
+                    .iter()
+                    .flat_map(|p| p.num.terms.iter().cloned())
+                    .collect();
                 Frac::poly(Poly::from_terms(terms))
             } else {
                 let mut acc = Frac::constant(Rational::ZERO);
@@ -133,13 +136,21 @@ fn call(f: Func, args: &[Expr], memo: &mut Memo) -> Frac {
 
 /// The product of the generators of `mono` as an expression.
 fn mono_expr(mono: &Mono) -> Expr {
-    Expr::mul_all(mono.iter().map(|&(g, e)| generator::to_expr(g).powi(i64::from(e))))
+    Expr::mul_all(
+        mono.iter()
+            .map(|&(g, e)| generator::to_expr(g).powi(i64::from(e))),
+    )
 }
 
 /// cos a or sin a for `a` in normal form: a Fourier monomial when `a` is a linear
 /// combination of generators (and monomials, taken as angle atoms), else an atom.
 fn trig_of(a: &Frac, sin: bool) -> Frac {
-    let whole = || atom(Expr::call(if sin { Func::Sin } else { Func::Cos }, vec![to_expr(a)]));
+    let whole = || {
+        atom(Expr::call(
+            if sin { Func::Sin } else { Func::Cos },
+            vec![to_expr(a)],
+        ))
+    };
     if !a.is_poly() {
         return whole();
     }
@@ -154,7 +165,10 @@ fn trig_of(a: &Frac, sin: bool) -> Frac {
             [] => freq.push((generator::id_of(Gen::Unit), t.coef.clone())),
             [(g, 1)] if *g == pi => pi_part += &t.coef,
             [(g, 1)] => freq.push((*g, t.coef.clone())),
-            _ => freq.push((generator::id_of(Gen::Atom(mono_expr(&t.mono))), t.coef.clone())),
+            _ => freq.push((
+                generator::id_of(Gen::Atom(mono_expr(&t.mono))),
+                t.coef.clone(),
+            )),
         }
     }
     // θ + rπ with r = m/2 + s, 0 ≤ s < 1/2: fold the quarter turns m exactly.
@@ -258,7 +272,10 @@ fn term_to_expr(t: &Term) -> Expr {
 }
 
 fn freq_expr(freq: &Freq) -> Expr {
-    Expr::add_all(freq.iter().map(|(g, k)| Expr::num(k.clone()) * generator::to_expr(*g)))
+    Expr::add_all(
+        freq.iter()
+            .map(|(g, k)| Expr::num(k.clone()) * generator::to_expr(*g)),
+    )
 }
 
 /// Whether the first term of `arg`, in structural order, has a negative coefficient.

@@ -66,7 +66,7 @@ impl Frac {
         // Divide out the denominator's non-monomial part when it divides exactly.
         let content = den.monomial_content();
         let primitive = den.div_monomial(&content);
-        if primitive.as_constant().is_none() {
+        if primitive.as_constant().is_none() && laurent::worth_trying(&num, &primitive) {
             if let Some(q) = laurent::exact_div(&num, &primitive) {
                 num = q;
                 den = monomial_poly(&content, primitive.terms[0].coef.clone());
@@ -87,9 +87,16 @@ impl Frac {
     pub fn add(&self, other: &Frac) -> Frac {
         if self.den == other.den {
             let num = self.num.add_scaled(&other.num, 1);
-            return if self.is_poly() { Frac::poly(num) } else { Frac::new(num, self.den.clone()) };
+            return if self.is_poly() {
+                Frac::poly(num)
+            } else {
+                Frac::new(num, self.den.clone())
+            };
         }
-        let num = self.num.mul(&other.den).add_scaled(&other.num.mul(&self.den), 1);
+        let num = self
+            .num
+            .mul(&other.den)
+            .add_scaled(&other.num.mul(&self.den), 1);
         Frac::new(num, self.den.mul(&other.den))
     }
 

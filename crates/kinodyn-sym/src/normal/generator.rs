@@ -80,7 +80,10 @@ pub fn id_of(g: Gen) -> u32 {
     if root.is_some() {
         ROOTS_EXIST.store(true, std::sync::atomic::Ordering::Relaxed);
     }
-    t.infos.push(GenInfo { generator: g.clone(), root });
+    t.infos.push(GenInfo {
+        generator: g.clone(),
+        root,
+    });
     t.ids.insert(g, id);
     id
 }
@@ -99,7 +102,9 @@ pub fn roots_exist() -> bool {
 
 /// For a root atom a^(1/q): (q, a).
 pub fn root(id: u32) -> Option<(u32, Expr)> {
-    table().read().expect("generator table").infos[id as usize].root.clone()
+    table().read().expect("generator table").infos[id as usize]
+        .root
+        .clone()
 }
 
 /// The id of symbol `s` as a generator.

@@ -24,7 +24,10 @@ impl Gauss {
         self.0.is_zero() && self.1.is_zero()
     }
     fn mul(&self, o: &Gauss) -> Gauss {
-        Gauss(&(&self.0 * &o.0) - &(&self.1 * &o.1), &(&self.0 * &o.1) + &(&self.1 * &o.0))
+        Gauss(
+            &(&self.0 * &o.0) - &(&self.1 * &o.1),
+            &(&self.0 * &o.1) + &(&self.1 * &o.0),
+        )
     }
     fn sub(&self, o: &Gauss) -> Gauss {
         Gauss(&self.0 - &o.0, &self.1 - &o.1)
@@ -97,7 +100,10 @@ impl Layout {
             let (cp, cm) = if t.trig.sin {
                 (Gauss(Rational::ZERO, -&half), Gauss(Rational::ZERO, half))
             } else {
-                (Gauss(half.clone(), Rational::ZERO), Gauss(half, Rational::ZERO))
+                (
+                    Gauss(half.clone(), Rational::ZERO),
+                    Gauss(half, Rational::ZERO),
+                )
             };
             add_to(&mut out, key, cp);
             add_to(&mut out, minus, cm);
@@ -127,7 +133,11 @@ impl Layout {
                 if !c.1.is_zero() {
                     return None;
                 }
-                terms.push(Term { coef: c.0.clone(), mono, trig: Trig::one() });
+                terms.push(Term {
+                    coef: c.0.clone(),
+                    mono,
+                    trig: Trig::one(),
+                });
                 continue;
             }
             if freq[0].1.is_negative() {
@@ -144,10 +154,21 @@ impl Layout {
             }
             let two = Rational::int(2);
             if !c.0.is_zero() {
-                terms.push(Term { coef: &two * &c.0, mono: mono.clone(), trig: Trig { sin: false, freq: freq.clone() } });
+                terms.push(Term {
+                    coef: &two * &c.0,
+                    mono: mono.clone(),
+                    trig: Trig {
+                        sin: false,
+                        freq: freq.clone(),
+                    },
+                });
             }
             if !c.1.is_zero() {
-                terms.push(Term { coef: -&(&two * &c.1), mono, trig: Trig { sin: true, freq } });
+                terms.push(Term {
+                    coef: -&(&two * &c.1),
+                    mono,
+                    trig: Trig { sin: true, freq },
+                });
             }
         }
         Some(Poly::from_terms(terms))
@@ -188,7 +209,14 @@ fn extremes(l: &Laurent, n: usize) -> (Vec<Rational>, Vec<Rational>) {
 }
 
 /// Work limit of one division, in remainder updates.
-const MAX_WORK: usize = 200_000;
+const MAX_WORK: usize = 20_000;
+
+/// Whether an exact division of `n` by `d` is small enough to attempt: a quotient has
+/// at most |N| terms per term of D's leading part, so a large N over a large D is
+/// left as a quotient rather than searched.
+pub fn worth_trying(n: &Poly, d: &Poly) -> bool {
+    d.terms.len() <= 32 && n.terms.len() * d.terms.len() <= MAX_WORK
+}
 
 /// N / D if D divides N exactly (as Fourier polynomials), else `None`.
 pub fn exact_div(n: &Poly, d: &Poly) -> Option<Poly> {
@@ -208,13 +236,20 @@ pub fn exact_div(n: &Poly, d: &Poly) -> Option<Poly> {
     let mut work = 0;
     while let Some((rkey, rcoef)) = r.iter().next_back() {
         let t: Key = rkey.iter().zip(dkey).map(|(a, b)| a - b).collect();
-        if t.iter().enumerate().any(|(i, e)| e < &qlo[i] || e > &qhi[i]) {
+        if t.iter()
+            .enumerate()
+            .any(|(i, e)| e < &qlo[i] || e > &qhi[i])
+        {
             return None;
         }
         let c = rcoef.div(dcoef)?;
         for (k, v) in &dl {
             let key: Key = k.iter().zip(&t).map(|(a, b)| a + b).collect();
-            add_to(&mut r, key, Gauss(Rational::ZERO, Rational::ZERO).sub(&c.mul(v)));
+            add_to(
+                &mut r,
+                key,
+                Gauss(Rational::ZERO, Rational::ZERO).sub(&c.mul(v)),
+            );
         }
         work += dl.len();
         if work > MAX_WORK {

@@ -39,7 +39,10 @@ pub fn equivalent(a: &Expr, b: &Expr) -> bool {
     if fa == fb {
         return true;
     }
-    fa.num.mul(&fb.den).add_scaled(&fb.num.mul(&fa.den), -1).is_zero()
+    fa.num
+        .mul(&fb.den)
+        .add_scaled(&fb.num.mul(&fa.den), -1)
+        .is_zero()
 }
 
 /// Whether `e` is identically zero.

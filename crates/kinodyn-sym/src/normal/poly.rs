@@ -161,9 +161,16 @@ impl Poly {
                     j += 1;
                 }
                 std::cmp::Ordering::Equal => {
-                    let c = if s > 0 { &a[i].coef + &b[j].coef } else { &a[i].coef - &b[j].coef };
+                    let c = if s > 0 {
+                        &a[i].coef + &b[j].coef
+                    } else {
+                        &a[i].coef - &b[j].coef
+                    };
                     if !c.is_zero() {
-                        out.push(Term { coef: c, ..a[i].clone() });
+                        out.push(Term {
+                            coef: c,
+                            ..a[i].clone()
+                        });
                     }
                     i += 1;
                     j += 1;
@@ -255,7 +262,9 @@ impl Poly {
 
     /// Generators that occur in the polynomial part of any term.
     pub fn has_generator(&self, g: u32) -> bool {
-        self.terms.iter().any(|t| t.mono.iter().any(|&(id, _)| id == g))
+        self.terms
+            .iter()
+            .any(|t| t.mono.iter().any(|&(id, _)| id == g))
     }
 }
 
