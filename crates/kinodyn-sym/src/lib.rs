@@ -33,6 +33,7 @@ pub use expr::{Expr, Func, Node};
 pub use normal::{equivalent, normal};
 
 pub use parse::{ParseError, parse};
+pub use print::{c_function, latex, latex_matrix, rust_function};
 pub use rational::Rational;
 pub use subs::subs;
 pub use symbol::Symbol;

@@ -1,5 +1,11 @@
 //! Printers: plain text (the expression language), LaTeX, and Rust and C code.
 
+pub mod code;
+pub mod cse;
+pub mod latex;
 pub mod text;
 
+pub use code::{CodeError, c_function, rust_function};
+pub use cse::common_subexpressions;
+pub use latex::{latex, latex_matrix, latex_symbol, write_latex, write_latex_symbol};
 pub use text::write_text;
