@@ -483,7 +483,7 @@ pub fn rust_function(
     for line in &b.header {
         put(w, format!("/// {line}").trim_end());
     }
-    put(w, "#[allow(non_snake_case, clippy::excessive_precision)]");
+    put(w, "#[allow(non_snake_case)]");
     put(
         w,
         &format!(
