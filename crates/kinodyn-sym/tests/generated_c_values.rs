@@ -1,6 +1,7 @@
 //! The C code printer checked by a C compiler: the generated functions for the 2-link
 //! mass matrix and for every function of the language are compiled with `cc` (or `$CC`)
-//! and run at random points, and their values compared with `eval`.
+//! and run at random points, and their values compared with `eval`; so are 80 random
+//! expressions of every kind of node, which exercise the printer's parentheses.
 //!
 //! Without a C compiler the test says so on stderr and passes: it cannot check anything
 //! there, and must not fail a build on a machine without one.
@@ -8,7 +9,7 @@
 mod common;
 
 use common::{
-    EVERY_FUNCTION_INPUTS, MASS_MATRIX_INPUTS, Uniform, every_function_entries,
+    EVERY_FUNCTION_INPUTS, MASS_MATRIX_INPUTS, Uniform, every_function_entries, expr,
     mass_matrix_entries, p, symbols,
 };
 use kinodyn_sym::{Expr, c_function, eval};
@@ -21,6 +22,31 @@ struct Case {
     inputs: Vec<&'static str>,
     exprs: Vec<Expr>,
     points: Vec<Vec<f64>>,
+}
+
+/// Random expressions (a fixed seed, so a fixed set) over the symbols of
+/// [`common::expr`], one of them `x`, which the printer must read from the array.
+fn random_case(rng: &mut Uniform) -> Case {
+    use proptest::strategy::{Strategy, ValueTree};
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    let seed = [7u8; 32];
+    let mut runner = TestRunner::new_with_rng(
+        Config::default(),
+        TestRng::from_seed(RngAlgorithm::ChaCha, &seed),
+    );
+    let strategy = expr();
+    let exprs = (0..80)
+        .map(|_| strategy.new_tree(&mut runner).expect("a tree").current())
+        .collect();
+    let points = (0..5)
+        .map(|_| (0..4).map(|_| rng.next(-2.0, 2.0)).collect())
+        .collect();
+    Case {
+        name: "random_expressions",
+        inputs: vec!["x", "q1", "theta_dot", "lc2"],
+        exprs,
+        points,
+    }
 }
 
 fn cases() -> Vec<Case> {
@@ -57,6 +83,7 @@ fn cases() -> Vec<Case> {
             exprs: vec![p("sin*double + cos(t0)"), p("double^2*t0")],
             points: reserved,
         },
+        random_case(&mut rng),
     ]
 }
 
@@ -135,6 +162,7 @@ fn c_code_computes_what_eval_computes() {
     let stdout = String::from_utf8(run.stdout).expect("ASCII output");
     let mut values = stdout.lines().map(parse_c_double);
     let mut checked = 0;
+    let mut finite = 0;
     for c in &cases {
         for x in &c.points {
             let bindings: Vec<(&str, f64)> =
@@ -151,9 +179,15 @@ fn c_code_computes_what_eval_computes() {
                     c.name
                 );
                 checked += 1;
+                finite += usize::from(want.is_finite());
             }
         }
     }
     assert_eq!(values.next(), None, "no extra output");
-    assert_eq!(checked, 50 * 4 + 53 * 14 + 2 * 2);
+    eprintln!("{finite} of {checked} values finite");
+    assert!(
+        finite * 10 > checked * 8,
+        "mostly finite values, so the comparison means something"
+    );
+    assert_eq!(checked, 50 * 4 + 53 * 14 + 2 * 2 + 5 * 80);
 }

@@ -8,7 +8,7 @@
 //! Numbers print as the nearest `f64` (`0.5`, `0.3333333333333333`). Integer powers up
 //! to 4 become products (`x * x`), with a compound base bound to a temporary first;
 //! higher integer powers use `f64::powi` or `pow`; `x^(1/2)` is a square root.
-//! `sign(x)` is 1, −1, or x itself at ±0 and NaN, as [`crate::eval`] has it
+//! `sign(x)` is 1, −1, or x itself at ±0 and NaN, as [`eval()`](crate::eval()) has it
 //! (`f64::signum` would give ±1 at ±0).
 
 use super::cse::bound_subexpressions;

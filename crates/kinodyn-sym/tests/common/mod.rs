@@ -4,7 +4,8 @@
 // Each test crate that includes this module uses only part of it.
 #![allow(dead_code)]
 
-use kinodyn_sym::{Expr, Symbol, parse};
+use kinodyn_sym::{Expr, Func, Rational, Symbol, parse};
+use proptest::prelude::*;
 
 /// The lecture's Example 2 (planar 2-link arm), mass matrix M(q), 2×2.
 pub const MASS_MATRIX: [[&str; 2]; 2] = [
@@ -76,4 +77,36 @@ impl Uniform {
         let r = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
         lo + (hi - lo) * (r as f64 / (1u64 << 53) as f64)
     }
+}
+
+/// Leaves of random expressions: symbols, small rationals, π.
+fn leaf() -> impl Strategy<Value = Expr> {
+    prop_oneof![
+        prop::sample::select(vec!["x", "q1", "theta_dot", "lc2"]).prop_map(Expr::sym),
+        (-5i64..6).prop_map(Expr::int),
+        (-5i64..6, 1i64..5).prop_map(|(n, d)| Expr::num(Rational::new(n, d))),
+        Just(Expr::pi()),
+    ]
+}
+
+/// Random expressions of every kind of node, up to depth 4.
+pub fn expr() -> impl Strategy<Value = Expr> {
+    leaf().prop_recursive(4, 24, 3, |inner| {
+        prop_oneof![
+            prop::collection::vec(inner.clone(), 2..4).prop_map(Expr::add_all),
+            prop::collection::vec(inner.clone(), 2..4).prop_map(Expr::mul_all),
+            (inner.clone(), -7i64..8, 1i64..3)
+                .prop_map(|(b, n, d)| Expr::pow(b, Expr::num(Rational::new(n, d)))),
+            (inner.clone(), inner.clone()).prop_map(|(b, e)| Expr::pow(b, e)),
+            (
+                prop::sample::select(Func::ALL.to_vec()),
+                inner.clone(),
+                inner
+            )
+                .prop_map(|(f, a, b)| {
+                    let args = if f.arity() == 2 { vec![a, b] } else { vec![a] };
+                    Expr::call(f, args)
+                }),
+        ]
+    })
 }
