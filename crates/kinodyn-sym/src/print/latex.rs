@@ -66,9 +66,10 @@ fn greek_prefix(s: &str) -> Option<&'static str> {
         .max_by_key(|g| g.len())
 }
 
-/// A name without accent or underscores: Greek, one letter, a letter with a subscript
-/// that contains a digit, or an upright word.
-fn write_base(out: &mut dyn Write, name: &str, accent: Option<&str>) -> fmt::Result {
+/// A name without accent or underscores, split into its head (Greek, one letter, or an
+/// upright word) and the subscript that follows the head (letters and digits, with a
+/// digit), if any.
+fn split_base(name: &str) -> (String, String) {
     let (head, rest) = match greek_prefix(name) {
         Some(g) => (format!("\\{g}"), &name[g.len()..]),
         None => {
@@ -78,19 +79,11 @@ fn write_base(out: &mut dyn Write, name: &str, accent: Option<&str>) -> fmt::Res
     };
     let subscript =
         rest.chars().all(|c| c.is_ascii_alphanumeric()) && rest.chars().any(|c| c.is_ascii_digit());
-    let (head, sub) = if rest.is_empty() || subscript {
-        (head, rest)
+    if rest.is_empty() || subscript {
+        (head, rest.to_string())
     } else {
-        (format!("\\mathrm{{{name}}}"), "")
-    };
-    match accent {
-        Some(a) => write!(out, "\\{a}{{{head}}}")?,
-        None => out.write_str(&head)?,
+        (format!("\\mathrm{{{name}}}"), String::new())
     }
-    if !sub.is_empty() {
-        write!(out, "_{{{sub}}}")?;
-    }
-    Ok(())
 }
 
 /// One piece of a subscript: Greek, a word set upright, or as it is.
@@ -116,21 +109,26 @@ pub fn write_latex_symbol(out: &mut dyn Write, name: &str) -> fmt::Result {
     if stem.is_empty() {
         return write!(out, "\\mathrm{{{}}}", name.replace('_', "\\_"));
     }
-    match stem.split_once('_') {
-        Some((base, sub)) if !base.is_empty() => {
-            write_base(out, base, accent)?;
-            let pieces: Vec<String> = sub
-                .split('_')
+    let (base, sub) = stem.split_once('_').unwrap_or((stem, ""));
+    let (head, own) = split_base(base);
+    // The base's own subscript and the underscore pieces make one subscript: q1_ref is
+    // q_{1,ref}, never a double subscript.
+    let pieces: Vec<String> = std::iter::once(own)
+        .filter(|p| !p.is_empty())
+        .chain(
+            sub.split('_')
                 .filter(|p| !p.is_empty())
-                .map(subscript_piece)
-                .collect();
-            if !pieces.is_empty() {
-                write!(out, "_{{{}}}", pieces.join(","))?;
-            }
-            Ok(())
-        }
-        _ => write_base(out, stem, accent),
+                .map(subscript_piece),
+        )
+        .collect();
+    match accent {
+        Some(a) => write!(out, "\\{a}{{{head}}}")?,
+        None => out.write_str(&head)?,
     }
+    if !pieces.is_empty() {
+        write!(out, "_{{{}}}", pieces.join(","))?;
+    }
+    Ok(())
 }
 
 /// A symbol name typeset in LaTeX.
@@ -138,7 +136,8 @@ pub fn write_latex_symbol(out: &mut dyn Write, name: &str) -> fmt::Result {
 /// The rule, applied in order:
 /// 1. a suffix `_dot` or `_ddot` becomes the accent `\dot{}` or `\ddot{}` over the base;
 /// 2. an underscore starts a subscript: `m_1` is `m_{1}`, and further underscores
-///    separate subscript pieces with commas (`a_i_j` is `a_{i,j}`);
+///    separate subscript pieces with commas (`a_i_j` is `a_{i,j}`, `q1_ref` is
+///    `q_{1,\mathrm{ref}}`); a piece that is a word is set upright;
 /// 3. the base is a Greek name spelled out (`theta` is `\theta`, `Omega` is `\Omega`) or
 ///    one letter; what follows it is a subscript when it is letters and digits with at
 ///    least one digit (`q1` is `q_{1}`, `lc2` is `l_{c2}`, `theta1` is `\theta_{1}`);
@@ -450,6 +449,9 @@ mod tests {
             ("mass", "\\mathrm{mass}"),
             ("thetax", "\\mathrm{thetax}"),
             ("v_dot", "\\dot{v}"),
+            ("q1_ref", "q_{1,\\mathrm{ref}}"),
+            ("lc2_dot", "\\dot{l}_{c2}"),
+            ("q1_dot_dot", "\\dot{q}_{1,\\mathrm{dot}}"),
         ];
         for (name, want) in cases {
             assert_eq!(latex_symbol(name), want, "{name}");
