@@ -16,6 +16,7 @@
 //! assert!((eval(&e, &[("q1", 0.3), ("l", 2.0)]).unwrap() - 1.6).abs() < 1e-12);
 //! ```
 
+pub mod compile;
 pub mod diff;
 pub mod eval;
 pub mod normal;
@@ -27,6 +28,7 @@ pub mod rational;
 pub mod subs;
 pub mod symbol;
 
+pub use compile::{Tape, compile};
 pub use diff::{diff, jacobian};
 pub use eval::{Bindings, UnboundSymbol, eval};
 pub use expr::{Expr, Func, Node};

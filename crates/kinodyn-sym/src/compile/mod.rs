@@ -1,0 +1,111 @@
+//! Compilation of expressions to flat evaluation tapes.
+//!
+//! [`compile`] turns a list of expressions and an ordered list of input symbols into a
+//! [`Tape`]: straight-line code over a register file, evaluated into the caller's
+//! buffer with no allocation per call. The tape computes the expressions *as given*
+//! (the compiler does not take a normal form first: hand it the cheapest equivalent
+//! form you have, e.g. a factored one), with these passes:
+//!
+//! 1. **Lowering** (`lower.rs`): each distinct node of the hash-consed DAG is computed
+//!    once across all expressions, plus value numbering of the emitted operations;
+//!    constant folding of symbol-free subtrees (π and functions of constants
+//!    included); `a + (−1)·b → a − b`, `(−1)·a → −a`, `a·b⁻¹ → a / b`; integer powers
+//!    by squaring; one `sin_cos` where sin and cos (or tan) of the same argument occur.
+//! 2. **Register allocation** (`regalloc.rs`): linear scan by liveness, so that
+//!    registers are reused and the working set stays in cache.
+//!
+//! No algebraic rewriting beyond this is done: the operation count is that of the
+//! given form with shared subtrees computed once. The value equals the tree's
+//! ([`crate::eval`]) up to rounding (sums and products are associated differently).
+//!
+//! [`compile_jacobian`] differentiates with [`crate::jacobian`] and compiles the
+//! result; since derivatives share subtrees with the expressions (sin q and cos q,
+//! products of parameters), [`compile_with_jacobian`] computes values and Jacobian
+//! together with the common parts once.
+//!
+//! Evaluation is generic over the number type ([`Scalar`]: `f64`, `f32`).
+//!
+//! ```
+//! use kinodyn_sym::{compile, parse, Symbol};
+//! let e = [parse("sin(q)*l + cos(q)^2").unwrap(), parse("l*cos(q)").unwrap()];
+//! let tape = compile(&e, &[Symbol::new("q"), Symbol::new("l")]).unwrap();
+//! let mut ws = tape.workspace();
+//! let mut out = [0.0; 2];
+//! tape.eval(&[0.5, 2.0], &mut out, &mut ws);
+//! assert!((out[0] - (0.5f64.sin() * 2.0 + 0.5f64.cos().powi(2))).abs() < 1e-15);
+//! assert!((out[1] - 2.0 * 0.5f64.cos()).abs() < 1e-15);
+//! ```
+
+mod instr;
+mod lower;
+mod regalloc;
+mod scalar;
+mod tape;
+
+pub use instr::{Instr, Reg};
+pub use scalar::Scalar;
+pub use tape::{Tape, Workspace};
+
+use crate::expr::Expr;
+use crate::symbol::Symbol;
+
+/// Why a list of expressions could not be compiled.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum CompileError {
+    /// A symbol of an expression is not among the inputs.
+    #[error("symbol `{symbol}` in expression {index} is not among the inputs")]
+    UnboundSymbol {
+        /// The symbol's name.
+        symbol: String,
+        /// Index (0-based) of the first expression containing it.
+        index: usize,
+    },
+    /// A symbol is listed twice among the inputs.
+    #[error("input `{0}` is listed more than once")]
+    DuplicateInput(String),
+}
+
+/// The tape computing `exprs` (outputs, in order) from `inputs` (in order).
+///
+/// Fails if an expression contains a symbol not in `inputs`, or if `inputs` lists a
+/// symbol twice. Bind parameters either as inputs or by substituting numbers for
+/// them first ([`crate::subs`]), which lets the compiler fold them.
+pub fn compile(exprs: &[Expr], inputs: &[Symbol]) -> Result<Tape, CompileError> {
+    let ssa = lower::lower(exprs, inputs)?;
+    let alloc = regalloc::allocate(&ssa);
+    Ok(Tape {
+        n_inputs: ssa.n_inputs,
+        consts: ssa.consts,
+        code: alloc.code,
+        outputs: alloc.outputs,
+        n_registers: alloc.n_registers,
+    })
+}
+
+/// The tape computing the Jacobian J = ∂exprs/∂wrt, `len(exprs) × len(wrt)`,
+/// row-major: output `i·len(wrt) + j` is ∂exprsᵢ/∂wrtⱼ.
+///
+/// Fails as [`compile`] does.
+pub fn compile_jacobian(
+    exprs: &[Expr],
+    inputs: &[Symbol],
+    wrt: &[Symbol],
+) -> Result<Tape, CompileError> {
+    let jac: Vec<Expr> = crate::jacobian(exprs, wrt).into_iter().flatten().collect();
+    compile(&jac, inputs)
+}
+
+/// The tape computing the values and the Jacobian together: outputs
+/// `0..len(exprs)` are the expressions, then `len(exprs) + i·len(wrt) + j` is
+/// ∂exprsᵢ/∂wrtⱼ. Subexpressions common to values and derivatives are computed once.
+///
+/// Fails as [`compile`] does.
+pub fn compile_with_jacobian(
+    exprs: &[Expr],
+    inputs: &[Symbol],
+    wrt: &[Symbol],
+) -> Result<Tape, CompileError> {
+    let mut all = exprs.to_vec();
+    all.extend(crate::jacobian(exprs, wrt).into_iter().flatten());
+    compile(&all, inputs)
+}

@@ -1,0 +1,77 @@
+//! Register allocation by liveness: linear scan over straight-line code.
+//!
+//! Inputs occupy registers `0..n_inputs` and constants the next `n_consts`; they are
+//! never overwritten. Every instruction result gets a register from a free list
+//! (last freed first, which keeps the working set small and hot in cache); a
+//! register returns to the list after the last instruction that reads its value.
+//! Expression outputs stay live to the end. Operands are freed before the result is
+//! allocated, so an instruction may write over its own operand (the evaluator reads
+//! operands first).
+
+use super::instr::{Instr, Reg};
+use super::lower::{Kind, Ssa};
+
+/// Code over physical registers.
+pub(super) struct Allocation {
+    /// The instructions, with registers.
+    pub code: Vec<Instr>,
+    /// The register of each output.
+    pub outputs: Vec<Reg>,
+    /// Size of the register file.
+    pub n_registers: usize,
+}
+
+/// Assigns registers to the values of `ssa`.
+pub(super) fn allocate(ssa: &Ssa) -> Allocation {
+    let n_values = ssa.kinds.len();
+    let to_reg = |i: usize| Reg::try_from(i).expect("more than 2^32 registers");
+    let mut reg = vec![Reg::MAX; n_values];
+    for (v, k) in ssa.kinds.iter().enumerate() {
+        match k {
+            Kind::Input => reg[v] = to_reg(v),
+            Kind::Const(k) => reg[v] = to_reg(ssa.n_inputs + *k as usize),
+            Kind::Temp => {}
+        }
+    }
+    // Index of the last instruction reading each value; outputs are read at the end.
+    let mut last: Vec<Option<usize>> = vec![None; n_values];
+    for (i, ins) in ssa.code.iter().enumerate() {
+        let (ops, n) = ins.operands();
+        for &v in &ops[..n] {
+            last[v as usize] = Some(i);
+        }
+    }
+    for &o in &ssa.outputs {
+        last[o as usize] = Some(usize::MAX);
+    }
+    let mut next = to_reg(ssa.n_inputs + ssa.consts.len());
+    let mut free: Vec<Reg> = Vec::new();
+    let mut code = Vec::with_capacity(ssa.code.len());
+    for (i, ins) in ssa.code.iter().enumerate() {
+        let (ops, n) = ins.operands();
+        for (j, &v) in ops[..n].iter().enumerate() {
+            let repeated = j == 1 && ops[0] == v;
+            if ssa.kinds[v as usize] == Kind::Temp && last[v as usize] == Some(i) && !repeated {
+                free.push(reg[v as usize]);
+            }
+        }
+        let (dsts, nd) = ins.destinations();
+        for &d in &dsts[..nd] {
+            reg[d as usize] = free.pop().unwrap_or_else(|| {
+                next += 1;
+                next - 1
+            });
+        }
+        for &d in &dsts[..nd] {
+            if last[d as usize].is_none() {
+                free.push(reg[d as usize]);
+            }
+        }
+        code.push(ins.renamed(|v| reg[v as usize]));
+    }
+    Allocation {
+        code,
+        outputs: ssa.outputs.iter().map(|&o| reg[o as usize]).collect(),
+        n_registers: next as usize,
+    }
+}

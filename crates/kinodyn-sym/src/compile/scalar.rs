@@ -1,0 +1,136 @@
+//! The number type a tape evaluates in.
+//!
+//! A [`Tape`](super::Tape) is evaluated in any type that implements [`Scalar`]: the
+//! field operations and the functions of the expression language. `f64` is the
+//! reference; `f32` is provided for speed where the precision suffices. Constants of
+//! the tape are stored as `f64` and converted with [`Scalar::from_f64`].
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// A number type with the operations of the expression language.
+///
+/// Every function has the meaning of the `f64` method of the same name; `sign` is
+/// −1, 0 or 1 (NaN for NaN), as [`Func::Sign`](crate::Func::Sign).
+pub trait Scalar:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// The nearest value to the constant `c`.
+    fn from_f64(c: f64) -> Self;
+    /// sin x
+    fn sin(self) -> Self;
+    /// cos x
+    fn cos(self) -> Self;
+    /// (sin x, cos x) in one evaluation.
+    fn sin_cos(self) -> (Self, Self);
+    /// tan x
+    fn tan(self) -> Self;
+    /// eˣ
+    fn exp(self) -> Self;
+    /// ln x
+    fn ln(self) -> Self;
+    /// √x
+    fn sqrt(self) -> Self;
+    /// |x|
+    fn abs(self) -> Self;
+    /// sign x ∈ {−1, 0, 1}
+    fn sign(self) -> Self;
+    /// atan2(self, x): the angle of the point (x, self).
+    fn atan2(self, x: Self) -> Self;
+    /// tanh x
+    fn tanh(self) -> Self;
+    /// asin x
+    fn asin(self) -> Self;
+    /// acos x
+    fn acos(self) -> Self;
+    /// xⁿ for an integer n.
+    fn powi(self, n: i32) -> Self;
+    /// xᵉ for a real e.
+    fn powf(self, e: Self) -> Self;
+}
+
+macro_rules! float_scalar {
+    ($t:ty) => {
+        impl Scalar for $t {
+            #[inline]
+            fn from_f64(c: f64) -> Self {
+                c as $t
+            }
+            #[inline]
+            fn sin(self) -> Self {
+                <$t>::sin(self)
+            }
+            #[inline]
+            fn cos(self) -> Self {
+                <$t>::cos(self)
+            }
+            #[inline]
+            fn sin_cos(self) -> (Self, Self) {
+                <$t>::sin_cos(self)
+            }
+            #[inline]
+            fn tan(self) -> Self {
+                <$t>::tan(self)
+            }
+            #[inline]
+            fn exp(self) -> Self {
+                <$t>::exp(self)
+            }
+            #[inline]
+            fn ln(self) -> Self {
+                <$t>::ln(self)
+            }
+            #[inline]
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+            #[inline]
+            fn abs(self) -> Self {
+                <$t>::abs(self)
+            }
+            #[inline]
+            fn sign(self) -> Self {
+                if self > 0.0 {
+                    1.0
+                } else if self < 0.0 {
+                    -1.0
+                } else if self == 0.0 {
+                    0.0
+                } else {
+                    <$t>::NAN
+                }
+            }
+            #[inline]
+            fn atan2(self, x: Self) -> Self {
+                <$t>::atan2(self, x)
+            }
+            #[inline]
+            fn tanh(self) -> Self {
+                <$t>::tanh(self)
+            }
+            #[inline]
+            fn asin(self) -> Self {
+                <$t>::asin(self)
+            }
+            #[inline]
+            fn acos(self) -> Self {
+                <$t>::acos(self)
+            }
+            #[inline]
+            fn powi(self, n: i32) -> Self {
+                <$t>::powi(self, n)
+            }
+            #[inline]
+            fn powf(self, e: Self) -> Self {
+                <$t>::powf(self, e)
+            }
+        }
+    };
+}
+
+float_scalar!(f64);
+float_scalar!(f32);
