@@ -106,9 +106,13 @@ fn subtraction_negation_and_division_are_recognised() {
 
 #[test]
 fn constants_are_folded_at_compile_time() {
-    // sin(π/6)·x + cos(0)·π: one multiplication, one addition, constants ½ and π.
+    // sin(π/6)·x + exp(0)·π: one multiply-add of constants ½ and π.
     let tape = compile(&[p("sin(pi/6)*x + pi*exp(0)")], &syms(&["x"])).unwrap();
-    assert_eq!(tape.instructions().len(), 2, "{tape}");
+    assert_eq!(
+        tape.instructions(),
+        &[Instr::MulAdd(3, 0, 1, 2)][..],
+        "{tape}"
+    );
     assert!(
         tape.constants().iter().any(|&c| close(c, 0.5, 1e-15)),
         "{tape}"
@@ -118,6 +122,45 @@ fn constants_are_folded_at_compile_time() {
     let tape = compile(&[p("sqrt(2)*ln(3)")], &[]).unwrap();
     assert!(tape.instructions().is_empty(), "{tape}");
     assert!(close(tape.eval_vec(&[])[0], 2f64.sqrt() * 3f64.ln(), 1e-15));
+}
+
+#[test]
+fn products_fuse_into_their_sums() {
+    let v = [1.5, -2.5, 0.75];
+    let (a, b, c) = (v[0], v[1], v[2]);
+    let cases = [
+        ("a*b + c", a * b + c),
+        ("c - a*b", c - a * b),
+        ("a*b - c", a * b - c),
+    ];
+    for (src, want) in cases {
+        let tape = compile(&[p(src)], &syms(&["a", "b", "c"])).unwrap();
+        assert_eq!(tape.instructions().len(), 1, "{src}:\n{tape}");
+        assert_eq!(tape.eval_vec(&v), vec![want], "{src}");
+    }
+    // A product read twice stays a product.
+    let tape = compile(&[p("a*b + c"), p("a*b")], &syms(&["a", "b", "c"])).unwrap();
+    assert_eq!(tape.instructions().len(), 2, "{tape}");
+    assert_eq!(tape.eval_vec(&v), vec![a * b + c, a * b]);
+}
+
+#[test]
+fn numeric_coefficients_distribute_into_sums_that_absorb_them() {
+    // 2·(3x + 4y + 1) + 1 = 6x + 8y + 3: two multiply-adds, no multiplication by 2.
+    let tape = compile(&[p("2*(3*x + 4*y + 1) + 1")], &syms(&["x", "y"])).unwrap();
+    assert_eq!(tape.instructions().len(), 2, "{tape}");
+    assert!(
+        tape.constants().contains(&6.0) && tape.constants().contains(&3.0),
+        "{tape}"
+    );
+    assert_eq!(
+        tape.eval_vec(&[0.5, 0.25]),
+        vec![2.0 * (1.5 + 1.0 + 1.0) + 1.0]
+    );
+    // x + 1 has a term without coefficient: 2·(x + 1) is kept, one add and one multiply.
+    let tape = compile(&[p("2*(x + 1)*y")], &syms(&["x", "y"])).unwrap();
+    assert_eq!(tape.instructions().len(), 3, "{tape}");
+    assert_eq!(tape.eval_vec(&[0.5, 3.0]), vec![9.0]);
 }
 
 #[test]
@@ -147,9 +190,11 @@ fn shared_subtrees_are_computed_once() {
 fn powers_by_squaring_share_intermediates() {
     let tape = compile(&[p("x^2 + x^3 + x^4 + x^8")], &syms(&["x"])).unwrap();
     let code = tape.instructions();
-    // x², x⁴, x⁸ by squaring, x³ = x²·x, three additions.
+    // x², x⁴, x⁸ by squaring, x³ = x²·x fused with one of the three additions.
     assert_eq!(count(code, |i| matches!(i, Instr::Square(..))), 3, "{tape}");
-    assert_eq!(count(code, |i| matches!(i, Instr::Mul(..))), 1, "{tape}");
+    assert_eq!(count(code, |i| matches!(i, Instr::MulAdd(..))), 1, "{tape}");
+    assert_eq!(count(code, |i| matches!(i, Instr::Add(..))), 2, "{tape}");
+    assert_eq!(code.len(), 6, "{tape}");
     let x = 1.3f64;
     assert!(close(
         tape.eval_vec(&[x])[0],

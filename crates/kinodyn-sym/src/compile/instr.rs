@@ -3,7 +3,7 @@
 //! Every instruction reads registers and writes registers of one register file
 //! `r` (a slice of scalars indexed by `u32`). The first field is always the
 //! destination. Operands are read before the destination is written, so a
-//! destination may coincide with an operand. An instruction is 16 bytes.
+//! destination may coincide with an operand. An instruction is 20 bytes.
 
 use std::fmt;
 
@@ -21,6 +21,12 @@ pub enum Instr {
     Mul(Reg, Reg, Reg),
     /// `Div(d, a, b)`: r[d] = r[a] / r[b]
     Div(Reg, Reg, Reg),
+    /// `MulAdd(d, a, b, c)`: r[d] = r[a] · r[b] + r[c] (two roundings, not a fused FMA)
+    MulAdd(Reg, Reg, Reg, Reg),
+    /// `MulSub(d, a, b, c)`: r[d] = r[a] · r[b] − r[c]
+    MulSub(Reg, Reg, Reg, Reg),
+    /// `NegMulAdd(d, a, b, c)`: r[d] = r[c] − r[a] · r[b]
+    NegMulAdd(Reg, Reg, Reg, Reg),
     /// `Neg(d, a)`: r[d] = −r[a]
     Neg(Reg, Reg),
     /// `Square(d, a)`: r[d] = r[a]²
@@ -68,6 +74,9 @@ impl fmt::Display for Instr {
             Instr::Sub(d, a, b) => write!(f, "r{d} = r{a} - r{b}"),
             Instr::Mul(d, a, b) => write!(f, "r{d} = r{a} * r{b}"),
             Instr::Div(d, a, b) => write!(f, "r{d} = r{a} / r{b}"),
+            Instr::MulAdd(d, a, b, c) => write!(f, "r{d} = r{a} * r{b} + r{c}"),
+            Instr::MulSub(d, a, b, c) => write!(f, "r{d} = r{a} * r{b} - r{c}"),
+            Instr::NegMulAdd(d, a, b, c) => write!(f, "r{d} = r{c} - r{a} * r{b}"),
             Instr::Neg(d, a) => write!(f, "r{d} = -r{a}"),
             Instr::Square(d, a) => write!(f, "r{d} = r{a}^2"),
             Instr::Powi(d, a, n) => write!(f, "r{d} = r{a}^{n}"),
@@ -91,15 +100,18 @@ impl fmt::Display for Instr {
 
 impl Instr {
     /// The registers read, in order, and how many there are.
-    pub(super) fn operands(&self) -> ([Reg; 2], usize) {
+    pub(super) fn operands(&self) -> ([Reg; 3], usize) {
         match *self {
+            Instr::MulAdd(_, a, b, c)
+            | Instr::MulSub(_, a, b, c)
+            | Instr::NegMulAdd(_, a, b, c) => ([a, b, c], 3),
             Instr::Add(_, a, b)
             | Instr::Sub(_, a, b)
             | Instr::Mul(_, a, b)
             | Instr::Div(_, a, b)
             | Instr::Pow(_, a, b)
-            | Instr::Atan2(_, a, b) => ([a, b], 2),
-            Instr::SinCos(_, _, a) => ([a, a], 1),
+            | Instr::Atan2(_, a, b) => ([a, b, b], 2),
+            Instr::SinCos(_, _, a) => ([a, a, a], 1),
             Instr::Neg(_, a)
             | Instr::Square(_, a)
             | Instr::Powi(_, a, _)
@@ -113,7 +125,7 @@ impl Instr {
             | Instr::Sign(_, a)
             | Instr::Tanh(_, a)
             | Instr::Asin(_, a)
-            | Instr::Acos(_, a) => ([a, a], 1),
+            | Instr::Acos(_, a) => ([a, a, a], 1),
         }
     }
 
@@ -121,6 +133,7 @@ impl Instr {
     pub(super) fn destinations(&self) -> ([Reg; 2], usize) {
         match *self {
             Instr::SinCos(s, c, _) => ([s, c], 2),
+            Instr::MulAdd(d, ..) | Instr::MulSub(d, ..) | Instr::NegMulAdd(d, ..) => ([d, d], 1),
             Instr::Add(d, ..)
             | Instr::Sub(d, ..)
             | Instr::Mul(d, ..)
@@ -149,6 +162,9 @@ impl Instr {
         use Instr::*;
         match self {
             Add(_, a, b) => Add(d, a, b),
+            MulAdd(_, a, b, c) => MulAdd(d, a, b, c),
+            MulSub(_, a, b, c) => MulSub(d, a, b, c),
+            NegMulAdd(_, a, b, c) => NegMulAdd(d, a, b, c),
             Sub(_, a, b) => Sub(d, a, b),
             Mul(_, a, b) => Mul(d, a, b),
             Div(_, a, b) => Div(d, a, b),
@@ -177,6 +193,9 @@ impl Instr {
         use Instr::*;
         match self {
             Add(d, a, b) => Add(f(d), f(a), f(b)),
+            MulAdd(d, a, b, c) => MulAdd(f(d), f(a), f(b), f(c)),
+            MulSub(d, a, b, c) => MulSub(f(d), f(a), f(b), f(c)),
+            NegMulAdd(d, a, b, c) => NegMulAdd(f(d), f(a), f(b), f(c)),
             Sub(d, a, b) => Sub(f(d), f(a), f(b)),
             Mul(d, a, b) => Mul(f(d), f(a), f(b)),
             Div(d, a, b) => Div(f(d), f(a), f(b)),
@@ -206,7 +225,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn an_instruction_is_sixteen_bytes() {
-        assert_eq!(std::mem::size_of::<Instr>(), 16);
+    fn an_instruction_is_twenty_bytes() {
+        assert_eq!(std::mem::size_of::<Instr>(), 20);
     }
 }

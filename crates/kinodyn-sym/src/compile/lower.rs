@@ -9,7 +9,7 @@
 //! - **Constant folding**: a node without symbols (numbers, π, functions of them) is
 //!   evaluated once, at compile time, exactly as [`crate::eval`] would; the symbol-free
 //!   terms of a sum and factors of a product are folded into one constant.
-//! - **Sums**: `a + (−c)·b` becomes `a − c·b`; a sum of only negative terms is one
+//! - **Sums**: the constant term first, then `a + (−c)·b` becomes `a − c·b`; a sum of only negative terms is one
 //!   negation of the sum of their magnitudes. n-ary sums become chains of binary ops.
 //! - **Products**: the numeric coefficient multiplies once; `−1` is a negation (or a
 //!   subtraction in the enclosing sum); factors with negative integer or half-integer
@@ -281,8 +281,9 @@ impl Lowerer {
             if negative { neg.push(v) } else { pos.push(v) }
         }
         if c != 0.0 {
-            let k = self.constant(c.abs());
-            if c < 0.0 { neg.push(k) } else { pos.push(k) }
+            // The constant starts the chain, so that every product term can fuse.
+            let k = self.constant(c);
+            pos.insert(0, k);
         }
         let Some((&first, rest)) = pos.split_first() else {
             let Some(total) = self.chain(&neg, |a, b| Instr::Add(0, a, b)) else {

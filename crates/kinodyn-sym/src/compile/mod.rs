@@ -6,16 +6,21 @@
 //! (the compiler does not take a normal form first: hand it the cheapest equivalent
 //! form you have, e.g. a factored one), with these passes:
 //!
-//! 1. **Lowering** (`lower.rs`): each distinct node of the hash-consed DAG is computed
+//! 1. **Rewriting** (`rewrite.rs`): a numeric coefficient of a product is moved into
+//!    a sum factor whose terms all carry coefficients, where it folds
+//!    (`2·(3x + 4y + 1) → 6x + 8y + 2`). This is the only algebraic rewrite.
+//! 2. **Lowering** (`lower.rs`): each distinct node of the hash-consed DAG is computed
 //!    once across all expressions, plus value numbering of the emitted operations;
 //!    constant folding of symbol-free subtrees (π and functions of constants
 //!    included); `a + (−1)·b → a − b`, `(−1)·a → −a`, `a·b⁻¹ → a / b`; integer powers
 //!    by squaring; one `sin_cos` where sin and cos (or tan) of the same argument occur.
-//! 2. **Register allocation** (`regalloc.rs`): linear scan by liveness, so that
+//! 3. **Fusion** (`fuse.rs`): a product read only by a sum or difference joins it
+//!    (`a·b + c` is one instruction).
+//! 4. **Register allocation** (`regalloc.rs`): linear scan by liveness, so that
 //!    registers are reused and the working set stays in cache.
 //!
-//! No algebraic rewriting beyond this is done: the operation count is that of the
-//! given form with shared subtrees computed once. The value equals the tree's
+//! Otherwise the operation count is that of the given form with shared subtrees
+//! computed once. The value equals the tree's
 //! ([`crate::eval`]) up to rounding (sums and products are associated differently).
 //!
 //! [`compile_jacobian`] differentiates with [`crate::jacobian`] and compiles the
@@ -36,9 +41,11 @@
 //! assert!((out[1] - 2.0 * 0.5f64.cos()).abs() < 1e-15);
 //! ```
 
+mod fuse;
 mod instr;
 mod lower;
 mod regalloc;
+mod rewrite;
 mod scalar;
 mod tape;
 
@@ -71,7 +78,13 @@ pub enum CompileError {
 /// symbol twice. Bind parameters either as inputs or by substituting numbers for
 /// them first ([`crate::subs`]), which lets the compiler fold them.
 pub fn compile(exprs: &[Expr], inputs: &[Symbol]) -> Result<Tape, CompileError> {
-    let ssa = lower::lower(exprs, inputs)?;
+    let mut memo = rustc_hash::FxHashMap::default();
+    let rewritten: Vec<Expr> = exprs
+        .iter()
+        .map(|e| rewrite::distribute_coefficients(e, &mut memo))
+        .collect();
+    let mut ssa = lower::lower(&rewritten, inputs)?;
+    fuse::fuse_products(&mut ssa);
     let alloc = regalloc::allocate(&ssa);
     Ok(Tape {
         n_inputs: ssa.n_inputs,

@@ -50,7 +50,7 @@ pub(super) fn allocate(ssa: &Ssa) -> Allocation {
     for (i, ins) in ssa.code.iter().enumerate() {
         let (ops, n) = ins.operands();
         for (j, &v) in ops[..n].iter().enumerate() {
-            let repeated = j == 1 && ops[0] == v;
+            let repeated = ops[..j].contains(&v);
             if ssa.kinds[v as usize] == Kind::Temp && last[v as usize] == Some(i) && !repeated {
                 free.push(reg[v as usize]);
             }

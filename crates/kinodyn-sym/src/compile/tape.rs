@@ -136,7 +136,11 @@ impl Tape {
     /// If the lengths do not describe the same number of points (programmer misuse).
     pub fn eval_batch<S: Scalar>(&self, xs: &[S], outs: &mut [S], ws: &mut Workspace<S>) {
         let (ni, no) = (self.n_inputs, self.n_outputs());
-        let n_points = xs.len().checked_div(ni).or(outs.len().checked_div(no)).unwrap_or(0);
+        let n_points = xs
+            .len()
+            .checked_div(ni)
+            .or(outs.len().checked_div(no))
+            .unwrap_or(0);
         assert!(
             xs.len() == n_points * ni && outs.len() == n_points * no,
             "tape batch: {} inputs and {} output slots are not n × {ni} and n × {no}",
@@ -154,7 +158,11 @@ impl Tape {
 }
 
 /// Runs `code` on the register file `r`.
-#[inline]
+///
+/// Indexing is bounds-checked; the checks are predicted branches, and removing them
+/// (a fixed-size register array indexed modulo its power-of-two length) measured no
+/// faster: the cost is the dispatch and the store-to-load latency between
+/// dependent instructions.
 fn run<S: Scalar>(code: &[Instr], r: &mut [S]) {
     for ins in code {
         match *ins {
@@ -162,6 +170,15 @@ fn run<S: Scalar>(code: &[Instr], r: &mut [S]) {
             Instr::Sub(d, a, b) => r[d as usize] = r[a as usize] - r[b as usize],
             Instr::Mul(d, a, b) => r[d as usize] = r[a as usize] * r[b as usize],
             Instr::Div(d, a, b) => r[d as usize] = r[a as usize] / r[b as usize],
+            Instr::MulAdd(d, a, b, c) => {
+                r[d as usize] = r[a as usize] * r[b as usize] + r[c as usize]
+            }
+            Instr::MulSub(d, a, b, c) => {
+                r[d as usize] = r[a as usize] * r[b as usize] - r[c as usize]
+            }
+            Instr::NegMulAdd(d, a, b, c) => {
+                r[d as usize] = r[c as usize] - r[a as usize] * r[b as usize]
+            }
             Instr::Neg(d, a) => r[d as usize] = -r[a as usize],
             Instr::Square(d, a) => {
                 let v = r[a as usize];
