@@ -86,6 +86,44 @@ fn sin_and_cos_of_one_angle_share_one_sincos() {
 }
 
 #[test]
+fn angle_sums_come_from_the_sines_and_cosines_of_their_parts() {
+    let e = [
+        p("sin(q1)"),
+        p("sin(q2)*cos(q2)"),
+        p("sin(q1 + q2)"),
+        p("cos(q1 + q2)"),
+    ];
+    let tape = compile(&e, &syms(&["q1", "q2"])).unwrap();
+    let code = tape.instructions();
+    assert_eq!(count(code, |i| matches!(i, Instr::SinCos(..))), 2, "{tape}");
+    assert_eq!(
+        count(code, |i| matches!(i, Instr::Sin(..) | Instr::Cos(..))),
+        0,
+        "{tape}"
+    );
+    let (q1, q2) = (0.7f64, -1.9f64);
+    let out = tape.eval_vec(&[q1, q2]);
+    let want = [
+        q1.sin(),
+        q2.sin() * q2.cos(),
+        (q1 + q2).sin(),
+        (q1 + q2).cos(),
+    ];
+    for (o, w) in out.iter().zip(want) {
+        assert!((o - w).abs() < 4.0 * f64::EPSILON, "{o} vs {w}");
+    }
+    // The sum q1 + q2 itself is not computed.
+    assert_eq!(count(code, |i| matches!(i, Instr::Add(..))), 0, "{tape}");
+    // Without sines or cosines of the parts, the sum's sine is one call.
+    let tape = compile(&[p("sin(q1 + q2)")], &syms(&["q1", "q2"])).unwrap();
+    assert_eq!(
+        count(tape.instructions(), |i| matches!(i, Instr::Sin(..))),
+        1,
+        "{tape}"
+    );
+}
+
+#[test]
 fn subtraction_negation_and_division_are_recognised() {
     let tape = compile(&[p("a - b")], &syms(&["a", "b"])).unwrap();
     assert_eq!(tape.instructions(), &[Instr::Sub(2, 0, 1)][..], "{tape}");
@@ -289,4 +327,15 @@ fn arm_jacobian_matches_closed_form() {
         2,
         "{tape}"
     );
+}
+
+#[test]
+fn a_tape_is_shared_between_threads() {
+    fn shared<T: Send + Sync>(_: &T) {}
+    let tape = compile(&[p("x^2 + sin(x)")], &syms(&["x"])).unwrap();
+    shared(&tape);
+    let want = tape.eval_vec(&[0.5]);
+    let got = std::thread::scope(|s| s.spawn(|| tape.eval_vec(&[0.5])).join().unwrap());
+    assert_eq!(got, want);
+    assert!(close(want[0], 0.25 + 0.5f64.sin(), 1e-15));
 }

@@ -36,6 +36,12 @@ fn expr() -> impl Strategy<Value = Expr> {
             inner.clone().prop_map(|a| a.sin()),
             inner.clone().prop_map(|a| a.cos()),
             inner.clone().prop_map(|a| a.sin() * a.cos()),
+            (inner.clone(), inner.clone(), 0..4usize).prop_map(|(a, b, k)| {
+                // Angle sums beside sines and cosines of their parts.
+                let parts = [a.sin(), a.cos(), b.sin(), b.cos()];
+                let sum = &a + &b;
+                parts[k].clone() * (&parts[(k + 2) % 4] + sum.sin()) + sum.cos()
+            }),
             inner
                 .clone()
                 .prop_map(|a| Expr::call(Func::Tanh, vec![a]).tan()),

@@ -17,15 +17,16 @@
 //! - **Powers**: integer powers up to 64 by squaring and multiplication (shared
 //!   between `x²`, `x³`, `x⁴`, …), larger ones by `powi`; half-integer powers by
 //!   `sqrt` (x^(3/2) = x·√x); other real exponents by `pow`.
-//! - **sin/cos pairing**: when two of sin(x), cos(x), tan(x) occur for the same x,
-//!   one `sin_cos` computes both, and tan(x) = sin(x)/cos(x).
+//! - **sin/cos pairing and angle addition**, as planned by `trig.rs`: one `sin_cos`
+//!   where two of sin(x), cos(x), tan(x) occur; sin(a + b), cos(a + b) from the
+//!   sines and cosines of a and b where those are computed anyway.
 
 use super::CompileError;
 use super::instr::{Instr, Reg};
 use crate::expr::{Expr, Func, Node};
 use crate::rational::Rational;
 use crate::symbol::Symbol;
-use rustc_hash::{FxHashMap, FxHashSet};
+use rustc_hash::FxHashMap;
 use std::f64::consts::PI;
 
 /// Integer powers above this are computed by `powi` instead of products.
@@ -77,7 +78,7 @@ pub(super) fn lower(exprs: &[Expr], inputs: &[Symbol]) -> Result<Ssa, CompileErr
         products: FxHashMap::default(),
         powers: FxHashMap::default(),
         folded: FxHashMap::default(),
-        paired: trig_pairs(exprs),
+        trig: super::trig::plan(exprs),
         sin_cos: FxHashMap::default(),
     };
     let mut outputs = Vec::with_capacity(exprs.len());
@@ -92,32 +93,6 @@ pub(super) fn lower(exprs: &[Expr], inputs: &[Symbol]) -> Result<Ssa, CompileErr
         code: l.code,
         outputs,
     })
-}
-
-/// Addresses of the arguments x for which at least two of sin x, cos x, tan x occur.
-fn trig_pairs(exprs: &[Expr]) -> FxHashSet<usize> {
-    let mut seen = FxHashSet::default();
-    let mut mask: FxHashMap<usize, u8> = FxHashMap::default();
-    for e in exprs {
-        e.visit(
-            &mut |n| {
-                if let Node::Call(f, args) = n.node() {
-                    let bit = match f {
-                        Func::Sin => 1,
-                        Func::Cos => 2,
-                        Func::Tan => 4,
-                        _ => return,
-                    };
-                    *mask.entry(args[0].addr()).or_default() |= bit;
-                }
-            },
-            &mut seen,
-        );
-    }
-    mask.into_iter()
-        .filter(|(_, m)| m.count_ones() >= 2)
-        .map(|(a, _)| a)
-        .collect()
 }
 
 struct Lowerer {
@@ -138,7 +113,7 @@ struct Lowerer {
     powers: FxHashMap<(Reg, i64), Reg>,
     /// Node address → its value if it has no symbols.
     folded: FxHashMap<usize, Option<f64>>,
-    paired: FxHashSet<usize>,
+    trig: super::trig::TrigPlan,
     /// Argument value → (sin, cos) values.
     sin_cos: FxHashMap<Reg, (Reg, Reg)>,
 }
@@ -430,24 +405,64 @@ impl Lowerer {
         p
     }
 
-    fn call(&mut self, f: Func, args: &[Expr]) -> Result<Reg, CompileError> {
-        let a = self.value(&args[0])?;
-        if matches!(f, Func::Sin | Func::Cos | Func::Tan) && self.paired.contains(&args[0].addr()) {
-            let (s, c) = match self.sin_cos.get(&a) {
-                Some(&sc) => sc,
-                None => {
-                    let (s, c) = (self.new_temp(), self.new_temp());
-                    self.code.push(Instr::SinCos(s, c, a));
-                    self.sin_cos.insert(a, (s, c));
-                    (s, c)
-                }
-            };
-            return Ok(match f {
-                Func::Sin => s,
-                Func::Cos => c,
-                _ => self.emit(Instr::Div(0, s, c)),
-            });
+    /// The (sin, cos) values of `a` from one `sin_cos`.
+    fn sin_cos_of(&mut self, a: Reg) -> (Reg, Reg) {
+        if let Some(&sc) = self.sin_cos.get(&a) {
+            return sc;
         }
+        let (s, c) = (self.new_temp(), self.new_temp());
+        self.code.push(Instr::SinCos(s, c, a));
+        self.sin_cos.insert(a, (s, c));
+        (s, c)
+    }
+
+    /// (sin, cos) of p + q by angle addition; only the parts `f` needs are emitted
+    /// (the other is returned as the same register, unused).
+    fn angle_sum(&mut self, f: Func, p: &Expr, q: &Expr) -> Result<(Reg, Reg), CompileError> {
+        let (pv, qv) = (self.value(p)?, self.value(q)?);
+        let (sp, cp) = self.sin_cos_of(pv);
+        let (sq, cq) = self.sin_cos_of(qv);
+        let sin = |l: &mut Self| {
+            let (u, v) = (l.emit(Instr::Mul(0, sp, cq)), l.emit(Instr::Mul(0, cp, sq)));
+            l.emit(Instr::Add(0, u, v))
+        };
+        let cos = |l: &mut Self| {
+            let (u, v) = (l.emit(Instr::Mul(0, cp, cq)), l.emit(Instr::Mul(0, sp, sq)));
+            l.emit(Instr::Sub(0, u, v))
+        };
+        Ok(match f {
+            Func::Sin => {
+                let s = sin(self);
+                (s, s)
+            }
+            Func::Cos => {
+                let c = cos(self);
+                (c, c)
+            }
+            _ => (sin(self), cos(self)),
+        })
+    }
+
+    fn call(&mut self, f: Func, args: &[Expr]) -> Result<Reg, CompileError> {
+        let x = args[0].addr();
+        if matches!(f, Func::Sin | Func::Cos | Func::Tan) {
+            let sc = if let Some((p, q)) = self.trig.angle_sums.get(&x).cloned() {
+                Some(self.angle_sum(f, &p, &q)?)
+            } else if self.trig.paired.contains(&x) {
+                let a = self.value(&args[0])?;
+                Some(self.sin_cos_of(a))
+            } else {
+                None
+            };
+            if let Some((s, c)) = sc {
+                return Ok(match f {
+                    Func::Sin => s,
+                    Func::Cos => c,
+                    _ => self.emit(Instr::Div(0, s, c)),
+                });
+            }
+        }
+        let a = self.value(&args[0])?;
         let ins = match f {
             Func::Sin => Instr::Sin(0, a),
             Func::Cos => Instr::Cos(0, a),

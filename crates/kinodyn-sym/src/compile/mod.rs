@@ -13,7 +13,9 @@
 //!    once across all expressions, plus value numbering of the emitted operations;
 //!    constant folding of symbol-free subtrees (π and functions of constants
 //!    included); `a + (−1)·b → a − b`, `(−1)·a → −a`, `a·b⁻¹ → a / b`; integer powers
-//!    by squaring; one `sin_cos` where sin and cos (or tan) of the same argument occur.
+//!    by squaring; one `sin_cos` where sin and cos (or tan) of the same argument occur,
+//!    and sin(a + b) by angle addition where the sines and cosines of a and b are
+//!    computed anyway (`trig.rs`).
 //! 3. **Fusion** (`fuse.rs`): a product read only by a sum or difference joins it
 //!    (`a·b + c` is one instruction).
 //! 4. **Register allocation** (`regalloc.rs`): linear scan by liveness, so that
@@ -48,6 +50,7 @@ mod regalloc;
 mod rewrite;
 mod scalar;
 mod tape;
+mod trig;
 
 pub use instr::{Instr, Reg};
 pub use scalar::Scalar;

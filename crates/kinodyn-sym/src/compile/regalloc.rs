@@ -1,5 +1,6 @@
 //! Register allocation by liveness: linear scan over straight-line code.
 //!
+//! Instructions whose results are never read are dropped first (dead code).
 //! Inputs occupy registers `0..n_inputs` and constants the next `n_consts`; they are
 //! never overwritten. Every instruction result gets a register from a free list
 //! (last freed first, which keeps the working set small and hot in cache); a
@@ -33,9 +34,27 @@ pub(super) fn allocate(ssa: &Ssa) -> Allocation {
             Kind::Temp => {}
         }
     }
+    // Dead code: an instruction none of whose results is read (by a live
+    // instruction or as an output) is dropped, scanning backwards.
+    let mut read = vec![false; n_values];
+    for &o in &ssa.outputs {
+        read[o as usize] = true;
+    }
+    let mut live_code = Vec::with_capacity(ssa.code.len());
+    for ins in ssa.code.iter().rev() {
+        let (dsts, nd) = ins.destinations();
+        if dsts[..nd].iter().any(|&d| read[d as usize]) {
+            let (ops, n) = ins.operands();
+            for &v in &ops[..n] {
+                read[v as usize] = true;
+            }
+            live_code.push(*ins);
+        }
+    }
+    live_code.reverse();
     // Index of the last instruction reading each value; outputs are read at the end.
     let mut last: Vec<Option<usize>> = vec![None; n_values];
-    for (i, ins) in ssa.code.iter().enumerate() {
+    for (i, ins) in live_code.iter().enumerate() {
         let (ops, n) = ins.operands();
         for &v in &ops[..n] {
             last[v as usize] = Some(i);
@@ -46,8 +65,8 @@ pub(super) fn allocate(ssa: &Ssa) -> Allocation {
     }
     let mut next = to_reg(ssa.n_inputs + ssa.consts.len());
     let mut free: Vec<Reg> = Vec::new();
-    let mut code = Vec::with_capacity(ssa.code.len());
-    for (i, ins) in ssa.code.iter().enumerate() {
+    let mut code = Vec::with_capacity(live_code.len());
+    for (i, ins) in live_code.iter().enumerate() {
         let (ops, n) = ins.operands();
         for (j, &v) in ops[..n].iter().enumerate() {
             let repeated = ops[..j].contains(&v);
