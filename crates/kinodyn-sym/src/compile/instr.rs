@@ -13,53 +13,53 @@ pub type Reg = u32;
 /// One tape instruction; `r` is the register file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Instr {
-    /// `Add(d, a, b)`: r[d] = r[a] + r[b]
+    /// `Add(d, a, b)`: `r[d] = r[a] + r[b]`
     Add(Reg, Reg, Reg),
-    /// `Sub(d, a, b)`: r[d] = r[a] − r[b]
+    /// `Sub(d, a, b)`: `r[d] = r[a] − r[b]`
     Sub(Reg, Reg, Reg),
-    /// `Mul(d, a, b)`: r[d] = r[a] · r[b]
+    /// `Mul(d, a, b)`: `r[d] = r[a] · r[b]`
     Mul(Reg, Reg, Reg),
-    /// `Div(d, a, b)`: r[d] = r[a] / r[b]
+    /// `Div(d, a, b)`: `r[d] = r[a] / r[b]`
     Div(Reg, Reg, Reg),
-    /// `MulAdd(d, a, b, c)`: r[d] = r[a] · r[b] + r[c] (two roundings, not a fused FMA)
+    /// `MulAdd(d, a, b, c)`: `r[d] = r[a] · r[b] + r[c]` (two roundings, not a fused FMA)
     MulAdd(Reg, Reg, Reg, Reg),
-    /// `MulSub(d, a, b, c)`: r[d] = r[a] · r[b] − r[c]
+    /// `MulSub(d, a, b, c)`: `r[d] = r[a] · r[b] − r[c]`
     MulSub(Reg, Reg, Reg, Reg),
-    /// `NegMulAdd(d, a, b, c)`: r[d] = r[c] − r[a] · r[b]
+    /// `NegMulAdd(d, a, b, c)`: `r[d] = r[c] − r[a] · r[b]`
     NegMulAdd(Reg, Reg, Reg, Reg),
-    /// `Neg(d, a)`: r[d] = −r[a]
+    /// `Neg(d, a)`: `r[d] = −r[a]`
     Neg(Reg, Reg),
-    /// `Square(d, a)`: r[d] = r[a]²
+    /// `Square(d, a)`: `r[d] = r[a]²`
     Square(Reg, Reg),
-    /// `Powi(d, a, n)`: r[d] = r[a]ⁿ, for exponents too large to unroll into products.
+    /// `Powi(d, a, n)`: `r[d] = r[a]ⁿ`, for exponents too large to unroll into products.
     Powi(Reg, Reg, i32),
-    /// `Pow(d, a, b)`: r[d] = r[a]^r[b], real exponent.
+    /// `Pow(d, a, b)`: `r[d] = r[a]^r[b]`, real exponent.
     Pow(Reg, Reg, Reg),
-    /// `Sin(d, a)`: r[d] = sin r[a]
+    /// `Sin(d, a)`: `r[d] = sin r[a]`
     Sin(Reg, Reg),
-    /// `Cos(d, a)`: r[d] = cos r[a]
+    /// `Cos(d, a)`: `r[d] = cos r[a]`
     Cos(Reg, Reg),
-    /// `SinCos(s, c, a)`: (r[s], r[c]) = (sin r[a], cos r[a]) in one evaluation.
+    /// `SinCos(s, c, a)`: `(r[s], r[c]) = (sin r[a], cos r[a])` in one evaluation.
     SinCos(Reg, Reg, Reg),
-    /// `Tan(d, a)`: r[d] = tan r[a]
+    /// `Tan(d, a)`: `r[d] = tan r[a]`
     Tan(Reg, Reg),
-    /// `Sqrt(d, a)`: r[d] = √r[a]
+    /// `Sqrt(d, a)`: `r[d] = √r[a]`
     Sqrt(Reg, Reg),
-    /// `Exp(d, a)`: r[d] = exp r[a]
+    /// `Exp(d, a)`: `r[d] = exp r[a]`
     Exp(Reg, Reg),
-    /// `Ln(d, a)`: r[d] = ln r[a]
+    /// `Ln(d, a)`: `r[d] = ln r[a]`
     Ln(Reg, Reg),
-    /// `Abs(d, a)`: r[d] = |r[a]|
+    /// `Abs(d, a)`: `r[d] = |r[a]|`
     Abs(Reg, Reg),
-    /// `Sign(d, a)`: r[d] = sign r[a] ∈ {−1, 0, 1}
+    /// `Sign(d, a)`: `r[d] = sign r[a]` ∈ {−1, 0, 1}
     Sign(Reg, Reg),
-    /// `Atan2(d, y, x)`: r[d] = atan2(r[y], r[x])
+    /// `Atan2(d, y, x)`: `r[d] = atan2(r[y], r[x])`
     Atan2(Reg, Reg, Reg),
-    /// `Tanh(d, a)`: r[d] = tanh r[a]
+    /// `Tanh(d, a)`: `r[d] = tanh r[a]`
     Tanh(Reg, Reg),
-    /// `Asin(d, a)`: r[d] = asin r[a]
+    /// `Asin(d, a)`: `r[d] = asin r[a]`
     Asin(Reg, Reg),
-    /// `Acos(d, a)`: r[d] = acos r[a]
+    /// `Acos(d, a)`: `r[d] = acos r[a]`
     Acos(Reg, Reg),
 }
 

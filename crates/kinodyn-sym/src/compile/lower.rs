@@ -7,7 +7,7 @@
 //! `a·b·c` and `a·b·d`). Along the way:
 //!
 //! - **Constant folding**: a node without symbols (numbers, π, functions of them) is
-//!   evaluated once, at compile time, exactly as [`crate::eval`] would; the symbol-free
+//!   evaluated once, at compile time, exactly as [`crate::eval()`] would; the symbol-free
 //!   terms of a sum and factors of a product are folded into one constant.
 //! - **Sums**: the constant term first, then `a + (−c)·b` becomes `a − c·b`; a sum of only negative terms is one
 //!   negation of the sum of their magnitudes. n-ary sums become chains of binary ops.
@@ -153,7 +153,7 @@ impl Lowerer {
         v
     }
 
-    /// The value of `e` if it contains no symbol, computed as [`crate::eval`] does.
+    /// The value of `e` if it contains no symbol, computed as [`crate::eval()`] does.
     fn fold(&mut self, e: &Expr) -> Option<f64> {
         if let Some(v) = self.folded.get(&e.addr()) {
             return *v;

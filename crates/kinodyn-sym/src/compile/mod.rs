@@ -8,7 +8,8 @@
 //!
 //! 1. **Rewriting** (`rewrite.rs`): a numeric coefficient of a product is moved into
 //!    a sum factor whose terms all carry coefficients, where it folds
-//!    (`2·(3x + 4y + 1) → 6x + 8y + 2`). This is the only algebraic rewrite.
+//!    (`2·(3x + 4y + 1) → 6x + 8y + 2`). With angle addition (below) this is the
+//!    only algebraic rewrite.
 //! 2. **Lowering** (`lower.rs`): each distinct node of the hash-consed DAG is computed
 //!    once across all expressions, plus value numbering of the emitted operations;
 //!    constant folding of symbol-free subtrees (π and functions of constants
@@ -18,12 +19,20 @@
 //!    computed anyway (`trig.rs`).
 //! 3. **Fusion** (`fuse.rs`): a product read only by a sum or difference joins it
 //!    (`a·b + c` is one instruction).
-//! 4. **Register allocation** (`regalloc.rs`): linear scan by liveness, so that
-//!    registers are reused and the working set stays in cache.
+//! 4. **Register allocation** (`regalloc.rs`): unread results dropped, then linear
+//!    scan by liveness, so that registers are reused and the working set stays in
+//!    cache.
 //!
 //! Otherwise the operation count is that of the given form with shared subtrees
-//! computed once. The value equals the tree's
-//! ([`crate::eval`]) up to rounding (sums and products are associated differently).
+//! computed once. The value equals the tree's ([`crate::eval()`]) up to rounding: sums
+//! and products are associated differently, and angle addition is accurate to a few
+//! ulps of 1 in absolute terms, not relative to a sine near its zero.
+//!
+//! Cost: the interpreter spends a few nanoseconds per instruction on dispatch, so a
+//! tape is within about 2× of hand-written code when transcendental calls dominate
+//! (the 2-link arm's M and b with parameters folded: see `benches/tape.rs`). Bind
+//! parameters by substitution before compiling where they are known: as inputs,
+//! products of parameters are recomputed at every call.
 //!
 //! [`compile_jacobian`] differentiates with [`crate::jacobian`] and compiles the
 //! result; since derivatives share subtrees with the expressions (sin q and cos q,
@@ -79,7 +88,7 @@ pub enum CompileError {
 ///
 /// Fails if an expression contains a symbol not in `inputs`, or if `inputs` lists a
 /// symbol twice. Bind parameters either as inputs or by substituting numbers for
-/// them first ([`crate::subs`]), which lets the compiler fold them.
+/// them first ([`crate::subs()`]), which lets the compiler fold them.
 pub fn compile(exprs: &[Expr], inputs: &[Symbol]) -> Result<Tape, CompileError> {
     let mut memo = rustc_hash::FxHashMap::default();
     let rewritten: Vec<Expr> = exprs
