@@ -5,3 +5,4 @@
 //! simulation and steering, built on the [`kinodyn_sym`] expression engine.
 
 pub use kinodyn_sym as sym;
+pub mod model;

@@ -1,0 +1,292 @@
+//! Validation: a raw model file (with its variant merged) → [`Model`].
+//!
+//! Order of checks: TOML syntax and keys; `format`; the variant; names (declared once,
+//! not reserved); then each section's expressions, symbols and shapes; last, that the
+//! model is of one of the three kinds. The first mistake found is reported.
+
+use super::dynamics::dynamics;
+use super::error::{ErrorKind, ModelError};
+use super::expression::{Ctx, Dim, matrix, vector};
+use super::file::{RawKind, RawModel};
+use super::scope::{Allowed, Role, Scope};
+use super::types::{Coordinate, CoordinateKind, Parameter};
+use super::{Model, variant};
+use kinodyn_sym::Symbol;
+use std::ops::Range;
+use std::sync::Arc;
+
+/// Parses `text` (named `origin`), merges `variant` if given, and validates.
+pub(crate) fn build(
+    text: Arc<str>,
+    origin: &str,
+    variant: Option<&str>,
+) -> Result<Model, ModelError> {
+    let ctx = Ctx {
+        origin,
+        text: &text,
+    };
+    let mut raw: RawModel = toml::from_str(&text).map_err(|e| {
+        let message = e.message().trim().replace('\n', "; ");
+        let kind = if message.starts_with("unknown field") {
+            ErrorKind::UnknownKey
+        } else {
+            ErrorKind::Toml
+        };
+        ctx.err(kind, e.span(), message)
+    })?;
+    if let Some(f) = &raw.format {
+        if *f.get_ref() != 1 {
+            return Err(ctx.err(
+                ErrorKind::Format,
+                Some(f.span()),
+                format!(
+                    "format = {} is not supported; this kinodyn reads format 1",
+                    f.get_ref()
+                ),
+            ));
+        }
+    }
+    let mut offered = raw.variants.take().unwrap_or_default().0;
+    let variants = offered
+        .iter()
+        .map(|(k, v)| (k.get_ref().clone(), v.doc.clone()))
+        .collect::<Vec<_>>();
+    if let Some(name) = variant {
+        let Some(i) = offered.iter().position(|(k, _)| k.get_ref() == name) else {
+            let names: Vec<&str> = variants.iter().map(|(n, _)| n.as_str()).collect();
+            let have = if names.is_empty() {
+                "it has none".to_string()
+            } else {
+                format!("it has: {}", names.join(", "))
+            };
+            return Err(ctx.err(
+                ErrorKind::UnknownVariant,
+                None,
+                format!("unknown variant `{name}`; {have}"),
+            ));
+        };
+        variant::apply(&mut raw, offered.swap_remove(i).1);
+    }
+
+    let mut scope = Scope::default();
+    let coordinates = coordinates(&ctx, &mut scope, &raw)?;
+    let n = coordinates.len();
+    let parameters = parameters(&ctx, &mut scope, &raw)?;
+    let inputs = declare_names(
+        &ctx,
+        &mut scope,
+        raw.inputs.as_ref().map(|i| &i.names),
+        Role::Input,
+    )?;
+    let kin = raw.kinematics.clone().unwrap_or_default();
+    let mut kinematics_inputs = kin
+        .inputs
+        .as_ref()
+        .map(|_| declare_names(&ctx, &mut scope, kin.inputs.as_ref(), Role::PseudoVelocity))
+        .transpose()?;
+    for b in raw.bodies.iter().flatten() {
+        scope.declare(&ctx, b.name.get_ref(), b.name.span(), Role::Body)?;
+    }
+
+    let has_dynamics = raw.dynamics.is_some() || raw.bodies.is_some();
+    let dynamics = if has_dynamics {
+        Some(dynamics(&ctx, &scope, &raw, n, inputs.len())?)
+    } else {
+        if let Some(i) = &raw.inputs {
+            return Err(ctx.err(ErrorKind::Structure, Some(i.names.span()), "[inputs] names the inputs of a dynamic model, and this model has no [dynamics]; a kinematic model's inputs are [kinematics] inputs"));
+        }
+        None
+    };
+
+    let cons = raw.constraints.clone().unwrap_or_default();
+    let per_coordinate = Dim {
+        n,
+        sym: "n",
+        what: "coordinate",
+    };
+    let pfaffian = match &cons.pfaffian {
+        Some(m) => matrix(
+            &ctx,
+            &scope,
+            m,
+            None,
+            Some(per_coordinate),
+            Allowed::Configuration,
+            "constraints.pfaffian",
+        )?,
+        None => Vec::new(),
+    };
+    let holonomic = match &cons.holonomic {
+        Some(h) => vector(
+            &ctx,
+            &scope,
+            h,
+            None,
+            Allowed::Configuration,
+            "constraints.holonomic",
+        )?,
+        None => Vec::new(),
+    };
+
+    let kinematics_g = match &kin.g {
+        Some(g) => {
+            let cols = kinematics_inputs.as_ref().map(|v| Dim {
+                n: v.len(),
+                sym: "m",
+                what: "kinematics input",
+            });
+            let g = matrix(
+                &ctx,
+                &scope,
+                g,
+                Some(per_coordinate),
+                cols,
+                Allowed::Configuration,
+                "kinematics.G",
+            )?;
+            if kinematics_inputs.is_none() {
+                let names: Vec<String> = (1..=g[0].len()).map(|j| format!("v{j}")).collect();
+                for v in &names {
+                    scope.declare(
+                        &ctx,
+                        v,
+                        kin.g.as_ref().map_or(0..0, |g| g.span()),
+                        Role::PseudoVelocity,
+                    )?;
+                }
+                kinematics_inputs = Some(names);
+            }
+            Some(g)
+        }
+        None => None,
+    };
+
+    let constrained = !pfaffian.is_empty() || !holonomic.is_empty();
+    if kinematics_inputs.is_some() && kinematics_g.is_none() && !constrained {
+        return Err(ctx.err(ErrorKind::Structure, section_span(&text, "kinematics"), "kinematics.inputs names the columns of G, but there is neither kinematics.G nor a constraint to derive it from"));
+    }
+    if dynamics.is_none() && kinematics_g.is_none() && !constrained {
+        return Err(ctx.err(ErrorKind::Structure, None, "the model has no dynamics (dynamics.mass_matrix or [[bodies]]), no kinematics.G and no constraint: it says nothing to derive"));
+    }
+
+    let name = raw.name.map_or_else(|| stem(origin), |s| s.into_inner());
+    Ok(Model {
+        title: raw.title.map_or_else(|| name.clone(), |s| s.into_inner()),
+        name,
+        source: raw.source.map(|s| s.into_inner()),
+        origin: origin.to_string(),
+        text: text.clone(),
+        variant: variant.map(str::to_string),
+        variants,
+        overrides: Vec::new(),
+        coordinates,
+        parameters,
+        inputs,
+        dynamics,
+        pfaffian,
+        holonomic,
+        kinematics_inputs,
+        kinematics_g,
+    })
+}
+
+fn coordinates(
+    ctx: &Ctx,
+    scope: &mut Scope,
+    raw: &RawModel,
+) -> Result<Vec<Coordinate>, ModelError> {
+    let given = raw.coordinates.as_ref().map_or(&[][..], |c| &c.0);
+    if given.is_empty() {
+        return Err(ctx.err(ErrorKind::Structure, section_span(ctx.text, "coordinates"), "the model has no coordinates: list them in [coordinates], e.g. `x = {}` or `theta = { kind = \"angle\" }`"));
+    }
+    given
+        .iter()
+        .map(|(k, c)| {
+            let name = k.get_ref();
+            scope.declare(ctx, name, k.span(), Role::Coordinate)?;
+            let velocity = format!("{name}_dot");
+            scope.declare(ctx, &velocity, k.span(), Role::Velocity)?;
+            Ok(Coordinate {
+                name: name.clone(),
+                symbol: Symbol::new(name),
+                velocity: Symbol::new(&velocity),
+                kind: match c.kind {
+                    RawKind::Angle => CoordinateKind::Angle,
+                    RawKind::Length => CoordinateKind::Length,
+                },
+                unit: c.unit.clone(),
+                doc: c.doc.clone(),
+            })
+        })
+        .collect()
+}
+
+fn parameters(ctx: &Ctx, scope: &mut Scope, raw: &RawModel) -> Result<Vec<Parameter>, ModelError> {
+    let given = raw.parameters.as_ref().map_or(&[][..], |c| &c.0);
+    given
+        .iter()
+        .map(|(k, p)| {
+            let name = k.get_ref();
+            scope.declare(ctx, name, k.span(), Role::Parameter)?;
+            if !p.value.is_finite() {
+                return Err(ctx.err(
+                    ErrorKind::Value,
+                    Some(k.span()),
+                    format!("parameter `{name}` = {} is not a finite number", p.value),
+                ));
+            }
+            Ok(Parameter {
+                name: name.clone(),
+                symbol: Symbol::new(name),
+                default: p.value,
+                value: p.value,
+                unit: p.unit.clone(),
+                doc: p.doc.clone(),
+            })
+        })
+        .collect()
+}
+
+fn declare_names(
+    ctx: &Ctx,
+    scope: &mut Scope,
+    names: Option<&super::file::Names>,
+    role: Role,
+) -> Result<Vec<String>, ModelError> {
+    let Some(names) = names else {
+        return Ok(Vec::new());
+    };
+    names
+        .get_ref()
+        .iter()
+        .map(|s| {
+            scope.declare(ctx, s.get_ref(), s.span(), role)?;
+            Ok(s.get_ref().clone())
+        })
+        .collect()
+}
+
+/// The file name without directories and extension.
+fn stem(origin: &str) -> String {
+    let base = origin.rsplit(['/', '\\']).next().unwrap_or(origin);
+    base.strip_suffix(".toml").unwrap_or(base).to_string()
+}
+
+/// The span of the header `[name]` / `[[name]]`, or of the first line `name.…`, if any.
+pub(crate) fn section_span(text: &str, name: &str) -> Option<Range<usize>> {
+    let heads = [
+        format!("[{name}]"),
+        format!("[[{name}]]"),
+        format!("{name}."),
+    ];
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let t = line.trim_start();
+        let start = offset + line.len() - t.len();
+        if heads.iter().any(|h| t.starts_with(h.as_str())) {
+            return Some(start..start + t.trim_end().len());
+        }
+        offset += line.len();
+    }
+    None
+}

@@ -1,0 +1,291 @@
+//! Model files: the TOML description of a system → an immutable [`Model`].
+//!
+//! A model names its n coordinates q (in file order), their velocities `q_dot`, its
+//! parameters with default values, its inputs, and the symbolic pieces: the mass
+//! matrix M(q) (or bodies from which kinodyn derives it), the potential V(q), external
+//! forces f_ext(q, q̇), a Rayleigh dissipation R(q, q̇), the input matrix B(q) (n × m),
+//! Pfaffian constraints A(q)ᵀq̇ = 0 (k rows of length n), holonomic constraints
+//! h(q) = 0, and a kinematic model q̇ = G(q)v (G is n × m).
+//!
+//! The file format is the contract of DESIGN.md; `models/README.md` documents it with
+//! the decisions taken here (parameter tables, where velocities may appear, variants).
+//! Nothing is derived here: Euler-Lagrange and the constraint analyses work on top.
+//!
+//! ```
+//! use kinodyn::model::{Model, ModelKind};
+//! let m = Model::load("unicycle").unwrap();
+//! assert_eq!(m.kind(), ModelKind::Kinematic);
+//! assert_eq!(m.coordinate_names(), ["x", "y", "theta"]);
+//! let g = m.kinematics_g().unwrap();
+//! let at = [("theta", 0.3)];
+//! assert!((kinodyn_sym::eval(&g[1][0], &at).unwrap() - 0.3f64.sin()).abs() < 1e-15);
+//! let err = Model::from_str("[coordinates]\nx = {}\n[kinematics]\nG = [[\"cos(\"]]\n", "bad.toml")
+//!     .unwrap_err();
+//! assert_eq!(err.line_col(), Some((4, 12)));
+//! ```
+
+pub mod builtin;
+mod dynamics;
+mod error;
+mod expression;
+mod file;
+mod load;
+mod scope;
+mod types;
+mod variant;
+
+pub use error::{ErrorKind, ModelError};
+pub use types::{Body, Coordinate, CoordinateKind, ModelKind, Parameter};
+
+use kinodyn_sym::{Expr, Symbol};
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// The symbolic dynamics of a model: T = ½ q̇ᵀM(q)q̇ (given or from bodies), V(q),
+/// f_ext(q, q̇), R(q, q̇) and B(q).
+#[derive(Debug, Clone)]
+pub(crate) struct Dynamics {
+    pub mass_matrix: Option<Vec<Vec<Expr>>>,
+    pub bodies: Vec<Body>,
+    pub gravity: Option<Vec<Expr>>,
+    pub potential: Option<Expr>,
+    pub forces: Option<Vec<Expr>>,
+    pub dissipation: Option<Expr>,
+    pub input_matrix: Vec<Vec<Expr>>,
+}
+
+/// An immutable model of a mechanical system, loaded from a model file.
+///
+/// Sizes: n = number of coordinates; m = number of inputs (`[inputs] names` for a
+/// dynamic model, the pseudo-velocities for a kinematic one); k = number of Pfaffian
+/// constraint rows.
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub(crate) name: String,
+    pub(crate) title: String,
+    pub(crate) source: Option<String>,
+    pub(crate) origin: String,
+    pub(crate) text: Arc<str>,
+    pub(crate) variant: Option<String>,
+    pub(crate) variants: Vec<(String, Option<String>)>,
+    pub(crate) overrides: Vec<(String, f64)>,
+    pub(crate) coordinates: Vec<Coordinate>,
+    pub(crate) parameters: Vec<Parameter>,
+    pub(crate) inputs: Vec<String>,
+    pub(crate) dynamics: Option<Dynamics>,
+    pub(crate) pfaffian: Vec<Vec<Expr>>,
+    pub(crate) holonomic: Vec<Expr>,
+    pub(crate) kinematics_inputs: Option<Vec<String>>,
+    pub(crate) kinematics_g: Option<Vec<Vec<Expr>>>,
+}
+
+impl Model {
+    /// Parses and validates model-file text; `origin` names it in error messages.
+    ///
+    /// Fails with a [`ModelError`] naming line and column on any mistake; never panics.
+    #[allow(clippy::should_implement_trait)]
+    pub fn from_str(text: &str, origin: &str) -> Result<Model, ModelError> {
+        load::build(Arc::from(text), origin, None)
+    }
+
+    /// Loads a built-in model by name (see [`builtin::list`]), or else the file at
+    /// `path_or_name`. A built-in name wins over a file of the same name; write
+    /// `./unicycle` for the file.
+    pub fn load(path_or_name: &str) -> Result<Model, ModelError> {
+        if let Some(b) = builtin::get(path_or_name) {
+            return Model::from_str(b.text, &format!("{}.toml", b.name));
+        }
+        match std::fs::read_to_string(path_or_name) {
+            Ok(text) => Model::from_str(&text, path_or_name),
+            Err(e) => Err(ModelError::at(
+                ErrorKind::Io,
+                path_or_name,
+                &Arc::from(""),
+                None,
+                format!(
+                    "cannot read the model file ({e}), and it is not a built-in model ({})",
+                    builtin::list()
+                        .iter()
+                        .map(|(n, _)| *n)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )),
+        }
+    }
+
+    /// The model with the variant `[variants.NAME]` merged in, key by key; parameter
+    /// overrides already applied are kept.
+    pub fn with_variant(&self, name: &str) -> Result<Model, ModelError> {
+        let m = load::build(self.text.clone(), &self.origin, Some(name))?;
+        let overrides: Vec<(&str, f64)> = self
+            .overrides
+            .iter()
+            .map(|(n, v)| (n.as_str(), *v))
+            .collect();
+        m.with_params(&overrides)
+    }
+
+    /// The model with parameter values overridden. Fails on a name that is not a
+    /// parameter, or a value that is not finite.
+    pub fn with_params(&self, values: &[(&str, f64)]) -> Result<Model, ModelError> {
+        let mut m = self.clone();
+        for &(name, value) in values {
+            let Some(p) = m.parameters.iter_mut().find(|p| p.name == name) else {
+                let known: Vec<&str> = self.parameters.iter().map(|p| p.name.as_str()).collect();
+                return Err(self.flag_error(
+                    ErrorKind::UnknownParameter,
+                    format!(
+                        "unknown parameter `{name}`; the parameters are: {}",
+                        list_or_none(&known)
+                    ),
+                ));
+            };
+            if !value.is_finite() {
+                return Err(self.flag_error(
+                    ErrorKind::Value,
+                    format!("parameter `{name}` = {value} is not finite"),
+                ));
+            }
+            p.value = value;
+            m.overrides.retain(|(n, _)| n != name);
+            m.overrides.push((name.to_string(), value));
+        }
+        Ok(m)
+    }
+
+    fn flag_error(&self, kind: ErrorKind, message: String) -> ModelError {
+        ModelError::at(kind, &self.origin, &self.text, None, message)
+    }
+
+    /// The model's name (`name = "…"`, else the file's stem).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// A one-line description.
+    pub fn title(&self) -> &str {
+        &self.title
+    }
+    /// Where the model comes from (`source = "Lecture 2, Example 2"`), if given.
+    pub fn source(&self) -> Option<&str> {
+        self.source.as_deref()
+    }
+    /// The file name or built-in name it was loaded from.
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+    /// The model file's text, as written.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+    /// The variant merged in, if any.
+    pub fn variant(&self) -> Option<&str> {
+        self.variant.as_deref()
+    }
+    /// The variants the file offers: (name, description).
+    pub fn variants(&self) -> &[(String, Option<String>)] {
+        &self.variants
+    }
+
+    /// Kinematic, dynamic, or nonholonomic dynamic (see [`ModelKind`]).
+    pub fn kind(&self) -> ModelKind {
+        match (
+            &self.dynamics,
+            !self.pfaffian.is_empty() || !self.holonomic.is_empty() || self.kinematics_g.is_some(),
+        ) {
+            (None, _) => ModelKind::Kinematic,
+            (Some(_), false) => ModelKind::Dynamic,
+            (Some(_), true) => ModelKind::NonholonomicDynamic,
+        }
+    }
+
+    /// The n coordinates, in file order.
+    pub fn coordinates(&self) -> &[Coordinate] {
+        &self.coordinates
+    }
+    /// The names of the n coordinates.
+    pub fn coordinate_names(&self) -> Vec<&str> {
+        self.coordinates.iter().map(|c| c.name.as_str()).collect()
+    }
+    /// The symbols q of the n coordinates.
+    pub fn coordinate_symbols(&self) -> Vec<Symbol> {
+        self.coordinates.iter().map(|c| c.symbol).collect()
+    }
+    /// The symbols q̇ (`q_dot`) of the n velocities.
+    pub fn velocity_symbols(&self) -> Vec<Symbol> {
+        self.coordinates.iter().map(|c| c.velocity).collect()
+    }
+
+    /// The parameters, in file order, with their current values.
+    pub fn parameters(&self) -> &[Parameter] {
+        &self.parameters
+    }
+    /// The current parameter values by symbol, for evaluation.
+    pub fn parameter_values(&self) -> HashMap<Symbol, f64> {
+        self.parameters
+            .iter()
+            .map(|p| (p.symbol, p.value))
+            .collect()
+    }
+
+    /// The m input names u of a dynamic model (`[inputs] names`); empty for a kinematic one.
+    pub fn inputs(&self) -> &[String] {
+        &self.inputs
+    }
+
+    /// M(q) (n × n, symmetric), when given as `mass_matrix`; for a nonholonomic
+    /// dynamic model this is K(q). `None` when the model lists bodies instead.
+    pub fn mass_matrix(&self) -> Option<&[Vec<Expr>]> {
+        self.dynamics.as_ref()?.mass_matrix.as_deref()
+    }
+    /// The bodies from which M(q) and the gravity potential are derived (may be empty).
+    pub fn bodies(&self) -> &[Body] {
+        self.dynamics.as_ref().map_or(&[], |d| &d.bodies)
+    }
+    /// Gravity's acceleration vector (2 or 3 entries, as the body positions), if given.
+    pub fn gravity(&self) -> Option<&[Expr]> {
+        self.dynamics.as_ref()?.gravity.as_deref()
+    }
+    /// V(q), the potential given in the file (not including the bodies' gravity).
+    pub fn potential(&self) -> Option<&Expr> {
+        self.dynamics.as_ref()?.potential.as_ref()
+    }
+    /// f_ext(q, q̇), n generalised external forces, if given.
+    pub fn forces(&self) -> Option<&[Expr]> {
+        self.dynamics.as_ref()?.forces.as_deref()
+    }
+    /// The Rayleigh function R(q, q̇); it adds f_ext = −∂R/∂q̇.
+    pub fn dissipation(&self) -> Option<&Expr> {
+        self.dynamics.as_ref()?.dissipation.as_ref()
+    }
+    /// B(q), n × m (S(q) for a nonholonomic dynamic model); `None` for a kinematic model.
+    pub fn input_matrix(&self) -> Option<&[Vec<Expr>]> {
+        self.dynamics.as_ref().map(|d| d.input_matrix.as_slice())
+    }
+
+    /// The k Pfaffian rows a_i(q)ᵀ, each of length n: A(q)ᵀq̇ = 0.
+    pub fn pfaffian(&self) -> &[Vec<Expr>] {
+        &self.pfaffian
+    }
+    /// The holonomic constraints h_i(q) = 0.
+    pub fn holonomic(&self) -> &[Expr] {
+        &self.holonomic
+    }
+    /// G(q), n × m, of q̇ = G(q)v, when the file gives it.
+    pub fn kinematics_g(&self) -> Option<&[Vec<Expr>]> {
+        self.kinematics_g.as_deref()
+    }
+    /// The names of the m pseudo-velocities v, when the file gives them (or gives G,
+    /// whose columns then are `v1, …, vm`).
+    pub fn kinematics_inputs(&self) -> Option<&[String]> {
+        self.kinematics_inputs.as_deref()
+    }
+}
+
+fn list_or_none(names: &[&str]) -> String {
+    if names.is_empty() {
+        "(none)".to_string()
+    } else {
+        names.join(", ")
+    }
+}

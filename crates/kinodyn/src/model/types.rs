@@ -1,0 +1,93 @@
+//! The plain pieces a [`super::Model`] is made of.
+
+use kinodyn_sym::{Expr, Symbol};
+
+/// Whether a coordinate lives on a circle (wrapped in reports and plots) or on a line.
+/// It changes no algebra.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CoordinateKind {
+    /// An angle, in radians.
+    Angle,
+    /// A length (the default), in metres, or any other unbounded coordinate.
+    Length,
+}
+
+/// A generalised coordinate q_i and its velocity q̇_i (`q_dot`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coordinate {
+    /// The name, as in the file.
+    pub name: String,
+    /// The coordinate's symbol q_i.
+    pub symbol: Symbol,
+    /// The velocity's symbol q̇_i, named `<name>_dot`.
+    pub velocity: Symbol,
+    /// Angle or length.
+    pub kind: CoordinateKind,
+    /// Unit, if the file gives one.
+    pub unit: Option<String>,
+    /// Description, if the file gives one.
+    pub doc: Option<String>,
+}
+
+/// A parameter with its default and current value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameter {
+    /// The name, as in the file.
+    pub name: String,
+    /// Its symbol.
+    pub symbol: Symbol,
+    /// The default value given in the file (after the variant, if any).
+    pub default: f64,
+    /// The current value: the default, or an override from `with_params`.
+    pub value: f64,
+    /// Unit, if the file gives one.
+    pub unit: Option<String>,
+    /// Description, if the file gives one.
+    pub doc: Option<String>,
+}
+
+/// A rigid body of a bodies model, from which T = Σ ½ m|ṗ|² + ½ I θ̇² and
+/// V = −Σ m g·p are derived.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// The body's name (a label, not a symbol).
+    pub name: String,
+    /// Mass m (kg).
+    pub mass: Expr,
+    /// Moment of inertia I about the centre of mass (kg m²), planar bodies only.
+    pub inertia: Option<Expr>,
+    /// Position p(q) of the centre of mass: 2 entries (planar) or 3 (point mass in 3-D).
+    pub position: Vec<Expr>,
+    /// Orientation θ(q) in the plane (planar bodies only).
+    pub angle: Option<Expr>,
+}
+
+impl Body {
+    /// 2 for a planar body, 3 for a point mass in 3-D.
+    pub fn dimension(&self) -> usize {
+        self.position.len()
+    }
+}
+
+/// The three kinds of model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelKind {
+    /// No dynamics: q̇ = G(q)v, state q, inputs the pseudo-velocities v.
+    Kinematic,
+    /// Dynamics and no constraints: M(q)q̈ + b(q, q̇) = B(q)u, state (q, q̇).
+    Dynamic,
+    /// Dynamics and constraints (or a given G): K(q)q̈ + n = Aλ + S(q)u with
+    /// Aᵀq̇ = 0, reduced to state (q, v).
+    NonholonomicDynamic,
+}
+
+impl ModelKind {
+    /// The name used in JSON output: "kinematic", "dynamic", "nonholonomic_dynamic".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ModelKind::Kinematic => "kinematic",
+            ModelKind::Dynamic => "dynamic",
+            ModelKind::NonholonomicDynamic => "nonholonomic_dynamic",
+        }
+    }
+}
