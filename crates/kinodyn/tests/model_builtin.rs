@@ -506,3 +506,12 @@ fn load_reads_a_file_by_path() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_model_is_shared_across_threads() {
+    fn send_sync<T: Send + Sync>() {}
+    send_sync::<Model>();
+    let m = Model::load("unicycle").unwrap();
+    let names = std::thread::scope(|s| s.spawn(|| m.coordinate_names().join(",")).join().unwrap());
+    assert_eq!(names, "x,y,theta");
+}

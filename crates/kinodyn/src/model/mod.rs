@@ -7,8 +7,41 @@
 //! Pfaffian constraints A(q)ᵀq̇ = 0 (k rows of length n), holonomic constraints
 //! h(q) = 0, and a kinematic model q̇ = G(q)v (G is n × m).
 //!
-//! The file format is the contract of DESIGN.md; `models/README.md` documents it with
-//! the decisions taken here (parameter tables, where velocities may appear, variants).
+//! The file format is the contract of DESIGN.md ("Model file (TOML)"). Where that
+//! contract is silent, this module decides:
+//!
+//! - **Order.** Coordinates and parameters keep the order of the file; q is the
+//!   coordinates in that order.
+//! - **Parameters** are `l1 = 1.0`, or `l1 = { value = 1.0, unit = "m", doc = "length
+//!   of link 1" }` (unit and doc optional). Values are finite numbers.
+//! - **Coordinates** are `q1 = { kind = "angle", unit = "rad", doc = "…" }`, every key
+//!   optional (`x = {}`); kind is "angle" or "length" (the default).
+//! - **Where symbols may appear.** Coordinates and parameters: everywhere.
+//!   Velocities `<coord>_dot`: only in `dynamics.forces` and `dynamics.dissipation`.
+//!   Inputs (they enter through `input_matrix` only), pseudo-velocities, body names and
+//!   time `t`: nowhere. `pi` is π.
+//! - **Names** are identifiers, each declared once across coordinates, velocities,
+//!   parameters, inputs, pseudo-velocities and bodies; `pi`, `t` and the function
+//!   names are reserved.
+//! - **Dynamics** exist when `[dynamics]` or `[[bodies]]` is present. They need
+//!   `mass_matrix` or `[[bodies]]`, not both; `gravity` goes with bodies only (with a
+//!   mass matrix, write gravity into `potential`); with bodies, `potential` adds to
+//!   the gravity potential. `input_matrix` is required when `[inputs] names` is not
+//!   empty; with no inputs, B is n × 0. `[inputs]` without dynamics is an error.
+//! - **Bodies**: a planar body has a 2-entry `position` and optionally `inertia` with
+//!   `angle` (both or neither); a 3-entry `position` is a point mass in 3-D, without
+//!   `inertia` or `angle`. All bodies have one dimension, and `gravity` has it too.
+//! - **Kinematics**: `G` is n × m; `inputs`, when given, has m names; without them
+//!   the columns are `v1, …, vm`. `inputs` alone needs constraints to derive G from.
+//! - **Kind** ([`ModelKind`]): no dynamics → kinematic (needs G or a constraint);
+//!   dynamics and no constraint and no G → dynamic; dynamics with constraints
+//!   (Pfaffian or holonomic) or G → nonholonomic dynamic.
+//! - **Variants** `[variants.NAME]` hold the sections of a model (not `format`, `name`,
+//!   `source`) plus `doc = "…"`; a variant replaces each key it gives and leaves the
+//!   others (see `variant.rs`). Variants do not stack: [`Model::with_variant`] starts
+//!   from the file.
+//! - **Built-in names** win over files in [`Model::load`].
+//!
 //! Nothing is derived here: Euler-Lagrange and the constraint analyses work on top.
 //!
 //! ```
