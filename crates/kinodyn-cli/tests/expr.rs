@@ -120,7 +120,7 @@ fn simplify_keeps_the_value() {
 #[test]
 fn latex_prints_one_line_naming_the_function_and_symbol() {
     let l = last_line(&["expr", "latex", "sin(theta)/2"]);
-    assert!(l.contains("sin") && l.contains("theta"), "{l}");
+    assert!(l.contains("\\sin") && l.contains("\\theta"), "{l}");
     let j = json(&["expr", "latex", "sin(theta)/2"]);
     assert_eq!(j["result"].as_str(), Some(l.as_str()));
 }

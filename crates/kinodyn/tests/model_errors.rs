@@ -287,7 +287,6 @@ fn mass_matrix_not_symmetric() {
 
 /// Symmetric entries written as different but identical functions.
 #[test]
-#[ignore = "needs the Fourier normal form of kinodyn_sym::normal to decide cos(q)^2 = 1 - sin(q)^2"]
 fn mass_matrix_symmetric_up_to_trigonometric_identity() {
     let src = "[coordinates]\nq = {}\np = {}\n[dynamics]\nmass_matrix = [[1, \"cos(q)^2\"], [\"1 - sin(q)^2\", 1]]\n";
     Model::from_str(src, "t").unwrap();

@@ -157,12 +157,9 @@ fn bindings_json(bs: &[Binding]) -> Value {
     )
 }
 
-/// The LaTeX form of `e`.
-///
-/// The engine has no LaTeX printer yet: until it does, this is the plain-text form of
-/// the expression language.
+/// The LaTeX form of an expression.
 fn to_latex(e: &Expr) -> String {
-    e.to_string()
+    kinodyn_sym::latex(e)
 }
 
 /// Prints the result: the plain `text` alone on a line, or one JSON object.
