@@ -1,7 +1,7 @@
 //! Numeric evaluation of an expression tree with named bindings.
 //!
 //! This is the reference evaluator: simple and obviously right. For speed, compile the
-//! expressions to a tape ([`crate::compile`]).
+//! expressions to a tape ([`crate::compile`](mod@crate::compile)).
 
 use crate::expr::{Expr, Node};
 use crate::symbol::Symbol;

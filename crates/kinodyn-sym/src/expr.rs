@@ -4,7 +4,7 @@
 //! so `==` is a pointer comparison and common subexpressions are shared. The
 //! constructors apply only light, always-valid rewrites (flattening, constant folding,
 //! `0·x = 0`, `x^1 = x`, like operands sorted); deciding identity is the job of the
-//! normal form ([`crate::normal`]).
+//! normal form ([`crate::normal`](mod@crate::normal)).
 
 use crate::rational::Rational;
 use crate::symbol::Symbol;
