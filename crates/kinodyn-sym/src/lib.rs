@@ -20,6 +20,7 @@ pub mod compile;
 pub mod diff;
 pub mod eval;
 pub mod expr;
+pub mod func;
 pub mod normal;
 
 pub mod parse;
