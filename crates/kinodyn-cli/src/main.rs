@@ -4,12 +4,19 @@
 //! command line, dispatches, and turns errors into exit codes:
 //!
 //! - 0 on success;
-//! - 2 on bad user input (a malformed expression, an unknown flag, a missing argument),
-//!   as clap does for usage errors;
+//! - 2 on bad user input (a malformed expression, an unknown flag, a missing argument,
+//!   a bad model file), as clap does for usage errors; a model file's mistake is shown
+//!   with miette's graphical report: the file, line and column, and the line with the
+//!   mistake underlined and labelled;
 //! - 1 on any other failure.
 
+mod args;
 mod cmd;
+mod derivation;
+mod dynamic;
 mod input;
+mod kinematic;
+mod report;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -25,12 +32,25 @@ struct Cli {
 /// The subcommands of `kinodyn`.
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The built-in models, one a line: name and title.
+    Models(cmd::models::ModelsArgs),
+    /// Print a model file (a built-in model's name, or a path).
+    Show(cmd::show::ShowArgs),
+    /// Derive a model's objects: G, f, g, xdot for a kinematic model; M, b, B, C,
+    /// gravity, tau for a dynamic one.
+    Derive(cmd::derive::DeriveArgs),
+    /// Evaluate a model's objects at a point.
+    Eval(cmd::eval::EvalArgs),
     /// Work with a single expression: simplify, differentiate, print as LaTeX, evaluate.
     Expr(cmd::expr::ExprArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Command::Models(args) => cmd::models::run(args),
+        Command::Show(args) => cmd::show::run(args),
+        Command::Derive(args) => cmd::derive::run(args),
+        Command::Eval(args) => cmd::eval::run(args),
         Command::Expr(args) => cmd::expr::run(args),
     }
 }
@@ -40,6 +60,10 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
+            if let Some(e) = err.downcast_ref::<kinodyn::model::ModelError>() {
+                eprintln!("{}", model_error_report(e));
+                return ExitCode::from(2);
+            }
             eprintln!("error: {err:#}");
             if err.downcast_ref::<input::BadInput>().is_some() {
                 ExitCode::from(2)
@@ -47,5 +71,26 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         }
+    }
+}
+
+/// A model file's error as miette's graphical report: `origin:line:column: message`,
+/// then the offending line with the span underlined and labelled. Colours only when
+/// stderr is a terminal that supports them; no terminal hyperlinks.
+fn model_error_report(e: &kinodyn::model::ModelError) -> String {
+    let handler = miette::MietteHandlerOpts::new()
+        .terminal_links(false)
+        .force_graphical(true)
+        .context_lines(1)
+        .build();
+    format!("{:?}", Graphical(e, &handler))
+}
+
+/// A diagnostic rendered by a miette handler through `Debug`.
+struct Graphical<'a>(&'a dyn miette::Diagnostic, &'a miette::MietteHandler);
+
+impl std::fmt::Debug for Graphical<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        miette::ReportHandler::debug(self.1, self.0, f)
     }
 }

@@ -1,3 +1,7 @@
 //! One module per subcommand of `kinodyn`.
 
+pub mod derive;
+pub mod eval;
 pub mod expr;
+pub mod models;
+pub mod show;

@@ -1,0 +1,164 @@
+//! `kinodyn eval MODEL --q … [--qdot …] [--v …] [--u …] [--qddot …] [--jacobians]`:
+//! the model's objects evaluated at a point, with the parameters at their defaults or
+//! their `--param` values.
+//!
+//! - A kinematic model's state is q and `--u` gives its pseudo-velocities v: `G`,
+//!   `f` = 0, `g` = G, `A` (where the file has constraints) and, with `--u`,
+//!   `xdot` = G(q)u.
+//! - A dynamic model's state is (q, q̇); `--qdot` absent means q̇ = 0; `--qddot` adds
+//!   `tau` = M q̈ + b.
+//! - Entries that need the inputs (`xdot`, `dfdx`, `dfdu`) appear only with `--u`.
+//!
+//! The text output names the point; `--json` prints the entries alone.
+
+use crate::args::{ModelArgs, numbers};
+use crate::cmd::show::input_names;
+use crate::derivation::derive;
+use crate::input::BadInput;
+use crate::report::{self, Depends, Element};
+use clap::Args;
+use kinodyn::model::ModelKind;
+use kinodyn_sym::Symbol;
+use std::collections::HashMap;
+
+/// Arguments of `kinodyn eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// The configuration q, one value per coordinate: `--q 0,0,pi/2`.
+    #[arg(long, value_name = "Q,...", allow_hyphen_values = true)]
+    q: String,
+    /// The velocities q̇ of a dynamic model (default 0).
+    #[arg(long, value_name = "QDOT,...", allow_hyphen_values = true)]
+    qdot: Option<String>,
+    /// The pseudo-velocities v of a nonholonomic dynamic model's reduced state.
+    #[arg(long, value_name = "V,...", allow_hyphen_values = true)]
+    v: Option<String>,
+    /// The inputs u; for a kinematic model, its pseudo-velocities.
+    #[arg(long, value_name = "U,...", allow_hyphen_values = true)]
+    u: Option<String>,
+    /// The accelerations q̈, for the inverse dynamics tau = M q̈ + b.
+    #[arg(long, value_name = "QDDOT,...", allow_hyphen_values = true)]
+    qddot: Option<String>,
+    /// Also the Jacobians dfdx = ∂ẋ/∂x and dfdu = ∂ẋ/∂u (with `--u`).
+    #[arg(long)]
+    jacobians: bool,
+    /// Print one JSON object instead of plain text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `kinodyn eval`.
+pub fn run(args: EvalArgs) -> anyhow::Result<()> {
+    let loaded = args.model.load()?;
+    let m = &loaded.model;
+    let kind = m.kind();
+    let names = |v: Vec<&str>| v.into_iter().map(str::to_string).collect::<Vec<_>>();
+    let coords = names(m.coordinate_names());
+    let velocities: Vec<String> = m.velocity_symbols().iter().map(|s| s.to_string()).collect();
+    let accelerations: Vec<String> = coords.iter().map(|c| format!("{c}_ddot")).collect();
+    let inputs = input_names(m);
+
+    let not_for = |flag: &str, why: &str| {
+        BadInput(format!(
+            "--{flag}: `{}` is a {} model; {why}",
+            m.name(),
+            kind.as_str()
+        ))
+    };
+    if kind == ModelKind::Kinematic {
+        let why = "its state is q alone (give its pseudo-velocities v with --u)";
+        for (flag, given) in [("qdot", &args.qdot), ("v", &args.v), ("qddot", &args.qddot)] {
+            if given.is_some() {
+                return Err(not_for(flag, why).into());
+            }
+        }
+    }
+    if kind == ModelKind::Dynamic && args.v.is_some() {
+        return Err(not_for(
+            "v",
+            "--v is the reduced state of a nonholonomic dynamic model",
+        )
+        .into());
+    }
+
+    let mut point: HashMap<Symbol, f64> = m.parameter_values();
+    let mut notes = Vec::new();
+    bind(&mut point, &mut notes, "q", &args.q, &coords)?;
+    if kind != ModelKind::Kinematic {
+        match &args.qdot {
+            Some(s) => bind(&mut point, &mut notes, "qdot", s, &velocities)?,
+            None => {
+                for s in m.velocity_symbols() {
+                    point.insert(s, 0.0);
+                }
+            }
+        }
+    }
+    if let Some(s) = &args.v {
+        let v_names = m
+            .kinematics_inputs()
+            .map_or_else(Vec::new, <[String]>::to_vec);
+        bind(&mut point, &mut notes, "v", s, &v_names)?;
+    }
+    if let Some(s) = &args.u {
+        bind(&mut point, &mut notes, "u", s, &inputs)?;
+    }
+    if let Some(s) = &args.qddot {
+        bind(&mut point, &mut notes, "qddot", s, &accelerations)?;
+    }
+    let with_params: Vec<String> = m
+        .parameters()
+        .iter()
+        .map(|p| format!("{} = {}", p.name, p.value.text()))
+        .collect();
+    if !with_params.is_empty() {
+        notes.push(format!("params: {}", with_params.join(", ")));
+    }
+
+    let d = derive(&loaded, args.jacobians)?;
+    let mut values = d.report.try_map(|e| {
+        let needed = match e.key.depends() {
+            Depends::State => true,
+            Depends::Inputs => args.u.is_some(),
+            Depends::Accelerations => args.qddot.is_some(),
+        };
+        if !needed {
+            return Ok(None);
+        }
+        e.value
+            .try_map(|x| kinodyn_sym::eval(x, &point))
+            .map(Some)
+            .map_err(|u| anyhow::anyhow!("`{}` has no value for `{}`", e.key.json(), u.0))
+    })?;
+    values.notes = notes;
+    if args.json {
+        println!("{}", report::json(&values, false));
+    } else {
+        print!("{}", report::text(&values));
+    }
+    Ok(())
+}
+
+/// Parses the vector flag `--flag`, one value per name, into `point`; a note for the
+/// text output records the values.
+fn bind(
+    point: &mut HashMap<Symbol, f64>,
+    notes: &mut Vec<String>,
+    flag: &str,
+    text: &str,
+    names: &[String],
+) -> Result<(), BadInput> {
+    let values = numbers(flag, text, names)?;
+    let shown: Vec<String> = names
+        .iter()
+        .zip(&values)
+        .map(|(n, v)| format!("{n} = {}", v.text()))
+        .collect();
+    notes.push(format!("{:<7} {}", format!("{flag}:"), shown.join(", ")));
+    for (n, v) in names.iter().zip(values) {
+        point.insert(Symbol::new(n), v);
+    }
+    Ok(())
+}

@@ -1,0 +1,114 @@
+//! `kinodyn show MODEL`: the model file's text. With `--variant` or `--param`, comment
+//! lines first say which variant and parameter values apply. With `--json`, one object:
+//! `name`, `title`, `source`, `kind`, `variant` (when applied), `coordinates`
+//! (`name`, `kind`, `unit`, `doc`), `parameters` (`name`, `value`, `unit`, `doc`),
+//! `inputs` (the pseudo-velocities of a kinematic model, else `[inputs] names`) and
+//! `text`. `unit` and `doc` appear where the file gives them.
+
+use crate::args::ModelArgs;
+use clap::Args;
+use kinodyn::model::{CoordinateKind, Model, ModelKind};
+use serde_json::{Map, Value, json};
+
+/// Arguments of `kinodyn show`.
+#[derive(Debug, Args)]
+pub struct ShowArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Print one JSON object instead of the file.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `kinodyn show`.
+pub fn run(args: ShowArgs) -> anyhow::Result<()> {
+    let loaded = args.model.load()?;
+    let m = &loaded.model;
+    if args.json {
+        println!("{}", as_json(m));
+        return Ok(());
+    }
+    if let Some(v) = m.variant() {
+        let doc = m
+            .variants()
+            .iter()
+            .find(|(n, _)| n == v)
+            .and_then(|(_, d)| d.as_deref())
+            .map_or(String::new(), |d| format!(": {d}"));
+        println!("# variant `{v}` applied{doc}; its keys replace those of the file below");
+    }
+    for b in &loaded.overrides {
+        if let Some(p) = m.parameters().iter().find(|p| p.symbol == b.name) {
+            println!(
+                "# parameter {} = {} (--param {}={})",
+                p.name, p.value, p.name, b.value
+            );
+        }
+    }
+    print!("{}", m.text());
+    if !m.text().ends_with('\n') {
+        println!();
+    }
+    Ok(())
+}
+
+/// The inputs a user gives the model: pseudo-velocities of a kinematic model, else
+/// the `[inputs] names`.
+pub fn input_names(m: &Model) -> Vec<String> {
+    match m.kind() {
+        ModelKind::Kinematic => m
+            .kinematics_inputs()
+            .map_or_else(Vec::new, <[String]>::to_vec),
+        _ => m.inputs().to_vec(),
+    }
+}
+
+fn as_json(m: &Model) -> Value {
+    let with_extras = |mut o: Map<String, Value>, unit: &Option<String>, doc: &Option<String>| {
+        if let Some(u) = unit {
+            o.insert("unit".into(), Value::from(u.as_str()));
+        }
+        if let Some(d) = doc {
+            o.insert("doc".into(), Value::from(d.as_str()));
+        }
+        Value::Object(o)
+    };
+    let coordinates: Vec<Value> = m
+        .coordinates()
+        .iter()
+        .map(|c| {
+            let kind = match c.kind {
+                CoordinateKind::Angle => "angle",
+                CoordinateKind::Length => "length",
+            };
+            let mut o = Map::new();
+            o.insert("name".into(), Value::from(c.name.as_str()));
+            o.insert("kind".into(), Value::from(kind));
+            with_extras(o, &c.unit, &c.doc)
+        })
+        .collect();
+    let parameters: Vec<Value> = m
+        .parameters()
+        .iter()
+        .map(|p| {
+            let mut o = Map::new();
+            o.insert("name".into(), Value::from(p.name.as_str()));
+            o.insert("value".into(), Value::from(p.value));
+            with_extras(o, &p.unit, &p.doc)
+        })
+        .collect();
+    let mut obj = json!({
+        "name": m.name(),
+        "title": m.title(),
+        "source": m.source(),
+        "kind": m.kind().as_str(),
+    });
+    if let Some(v) = m.variant() {
+        obj["variant"] = Value::from(v);
+    }
+    obj["coordinates"] = Value::from(coordinates);
+    obj["parameters"] = Value::from(parameters);
+    obj["inputs"] = Value::from(input_names(m));
+    obj["text"] = Value::from(m.text());
+    obj
+}

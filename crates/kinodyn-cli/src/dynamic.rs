@@ -1,0 +1,149 @@
+//! The report of a dynamic model M(q)q̈ + b(q, q̇) = B(q)u: M, b, B, C, the gravity
+//! forces ∇V and the inverse dynamics τ = M q̈ + b, from Euler-Lagrange (the library's
+//! `mechanics` module).
+
+use crate::report::{Entry, Key, Value};
+use kinodyn::model::Model;
+use kinodyn_sym::{Expr, Symbol};
+
+/// The Euler-Lagrange derivation is not part of this build of kinodyn.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error(
+    "dynamics derivation not available in this build: `{0}` is a {1} model, and M, b, B of a dynamic model come from kinodyn::mechanics"
+)]
+pub struct DynamicsUnavailable(pub String, pub &'static str);
+
+/// The symbolic entries of the dynamic (or nonholonomic dynamic) model `model`.
+///
+/// The derivation is `kinodyn::mechanics::equations_of_motion`; this build has no
+/// `mechanics` module, so this fails with [`DynamicsUnavailable`]. With it, the body is
+/// `equations_of_motion(model)` passed through [`equation_entries`].
+pub fn dynamic_entries(model: &Model) -> anyhow::Result<Vec<Entry<Expr>>> {
+    Err(DynamicsUnavailable(model.name().to_string(), model.kind().as_str()).into())
+}
+
+/// The pieces of M(q)q̈ + b(q, q̇) = B(q)u, as `kinodyn::mechanics::EquationsOfMotion`
+/// holds them.
+#[derive(Debug, Clone, Copy)]
+pub struct EquationParts<'a> {
+    /// M(q), n × n.
+    pub mass_matrix: &'a [Vec<Expr>],
+    /// b(q, q̇), n.
+    pub b: &'a [Expr],
+    /// C(q, q̇), n × n.
+    pub coriolis: &'a [Vec<Expr>],
+    /// ∇V(q), n.
+    pub gravity: &'a [Expr],
+    /// B(q), n × m.
+    pub input_matrix: &'a [Vec<Expr>],
+}
+
+/// The names of q̈ of the model: `<coordinate>_ddot`.
+pub fn acceleration_names(model: &Model) -> Vec<String> {
+    model
+        .coordinate_names()
+        .iter()
+        .map(|n| format!("{n}_ddot"))
+        .collect()
+}
+
+/// The entries M, b, B, C, gravity and τ = M q̈ + b (q̈ the symbols `accelerations`).
+#[cfg_attr(
+    not(test),
+    expect(
+        dead_code,
+        reason = "dynamic_entries calls it once kinodyn::mechanics is in the build"
+    )
+)]
+pub fn equation_entries(p: EquationParts<'_>, accelerations: &[String]) -> Vec<Entry<Expr>> {
+    let qddot: Vec<Expr> = accelerations
+        .iter()
+        .map(|n| Expr::symbol(Symbol::new(n)))
+        .collect();
+    let tau: Vec<Expr> = p
+        .mass_matrix
+        .iter()
+        .zip(p.b)
+        .map(|(row, bi)| {
+            Expr::add_all(
+                row.iter()
+                    .zip(&qddot)
+                    .map(|(mij, aj)| Expr::mul_all([mij.clone(), aj.clone()]))
+                    .chain([bi.clone()]),
+            )
+        })
+        .collect();
+    vec![
+        Entry {
+            key: Key::MassMatrix,
+            value: Value::Matrix(p.mass_matrix.to_vec()),
+        },
+        Entry {
+            key: Key::Bias,
+            value: Value::Vector(p.b.to_vec()),
+        },
+        Entry {
+            key: Key::InputMatrix,
+            value: Value::Matrix(p.input_matrix.to_vec()),
+        },
+        Entry {
+            key: Key::Coriolis,
+            value: Value::Matrix(p.coriolis.to_vec()),
+        },
+        Entry {
+            key: Key::Gravity,
+            value: Value::Vector(p.gravity.to_vec()),
+        },
+        Entry {
+            key: Key::InverseDynamics,
+            value: Value::Vector(tau),
+        },
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinodyn_sym::{eval, parse};
+
+    #[test]
+    fn tau_is_m_qddot_plus_b() {
+        // The pendulum: M = m l², b = m g l sin q; τ = m l² q̈ + m g l sin q.
+        let m = vec![vec![parse("m*l^2").unwrap()]];
+        let b = vec![parse("m*g*l*sin(q)").unwrap()];
+        let entries = equation_entries(
+            EquationParts {
+                mass_matrix: &m,
+                b: &b,
+                coriolis: &[vec![Expr::zero()]],
+                gravity: &b,
+                input_matrix: &[vec![Expr::one()]],
+            },
+            &["q_ddot".to_string()],
+        );
+        let keys: Vec<&str> = entries.iter().map(|e| e.key.json()).collect();
+        assert_eq!(keys, ["M", "b", "B", "C", "gravity", "tau"]);
+        let Value::Vector(tau) = &entries[5].value else {
+            panic!("tau is a vector")
+        };
+        let at = [
+            ("m", 2.0),
+            ("l", 0.5),
+            ("g", 9.81),
+            ("q", 0.3),
+            ("q_ddot", -1.5),
+        ];
+        let want = 2.0 * 0.25 * -1.5 + 2.0 * 9.81 * 0.5 * 0.3f64.sin();
+        assert!((eval(&tau[0], &at).unwrap() - want).abs() < 1e-12);
+    }
+
+    #[test]
+    fn without_mechanics_the_error_says_so() {
+        let m = Model::load("planar_2link").unwrap();
+        let e = dynamic_entries(&m).unwrap_err().to_string();
+        assert!(
+            e.contains("dynamics derivation not available in this build"),
+            "{e}"
+        );
+    }
+}

@@ -1,0 +1,366 @@
+//! A report: named results (vectors and matrices) of a model, symbolic
+//! ([`Expr`]) or numeric (`f64`), kept in the order of DESIGN.md's JSON keys and
+//! rendered as text for a person, LaTeX, JSON, or Rust and C functions.
+//!
+//! The keys are those of `kinodyn eval`: `M`, `b`, `B`, `C`, `gravity`, `f`, `g`, `G`,
+//! `xdot`, `tau` (`K` and `lambda` are not derived yet), with `A` (the Pfaffian
+//! constraints A(q), n × k) after `G`, and, with `--jacobians`, `dfdx` and `dfdu` last.
+
+mod code;
+mod json;
+mod latex;
+mod text;
+
+pub use code::{Language, code};
+pub use json::json;
+pub use latex::latex;
+pub use text::text;
+
+use kinodyn_sym::Expr;
+
+/// What a report entry is: one of the objects of the contract, in its order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Key {
+    /// M(q), the mass matrix (n × n).
+    MassMatrix,
+    /// b(q, q̇) = Ṁq̇ − ½∇(q̇ᵀMq̇) + ∇V − f_ext (n).
+    Bias,
+    /// B(q), the input matrix (n × m).
+    InputMatrix,
+    /// C(q, q̇), with C q̇ = Ṁq̇ − ½∇(q̇ᵀMq̇) (n × n).
+    Coriolis,
+    /// ∇V(q), the gravity (potential) forces (n).
+    Gravity,
+    /// f(x), the drift of ẋ = f(x) + g(x)u.
+    Drift,
+    /// g(x), the input vector fields of ẋ = f(x) + g(x)u.
+    InputFields,
+    /// G(q) of q̇ = G(q)v (n × m).
+    Kinematics,
+    /// A(q) of A(q)ᵀq̇ = 0 (n × k: one column per constraint).
+    Pfaffian,
+    /// ẋ = f(x) + g(x)u.
+    StateDerivative,
+    // `K` (the unreduced mass matrix of a nonholonomic dynamic model) and `lambda`
+    // (the constraint multipliers) take their places here when they are derived.
+    /// τ = M q̈ + b, the inverse dynamics.
+    InverseDynamics,
+    /// ∂ẋ/∂x.
+    StateJacobian,
+    /// ∂ẋ/∂u.
+    InputJacobian,
+}
+
+/// What a report entry's value depends on, besides the state x and the parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Depends {
+    /// The state only.
+    State,
+    /// The state and the inputs u.
+    Inputs,
+    /// The state and the accelerations q̈.
+    Accelerations,
+}
+
+impl Key {
+    /// The JSON key of the contract.
+    pub fn json(self) -> &'static str {
+        match self {
+            Key::MassMatrix => "M",
+            Key::Bias => "b",
+            Key::InputMatrix => "B",
+            Key::Coriolis => "C",
+            Key::Gravity => "gravity",
+            Key::Drift => "f",
+            Key::InputFields => "g",
+            Key::Kinematics => "G",
+            Key::StateDerivative => "xdot",
+            Key::InverseDynamics => "tau",
+            Key::Pfaffian => "A",
+            Key::StateJacobian => "dfdx",
+            Key::InputJacobian => "dfdu",
+        }
+    }
+
+    /// The name of the entry in text, with its arguments (`M(q)`, `xdot(x, u)`).
+    pub fn title(self) -> &'static str {
+        match self {
+            Key::MassMatrix => "M(q)",
+            Key::Bias => "b(q, q_dot)",
+            Key::InputMatrix => "B(q)",
+            Key::Coriolis => "C(q, q_dot)",
+            Key::Gravity => "gravity(q)",
+            Key::Drift => "f(x)",
+            Key::InputFields => "g(x)",
+            Key::Kinematics => "G(q)",
+            Key::StateDerivative => "xdot(x, u)",
+            Key::InverseDynamics => "tau(q, q_dot, q_ddot)",
+            Key::Pfaffian => "A(q)",
+            Key::StateJacobian => "dfdx(x, u)",
+            Key::InputJacobian => "dfdu(x, u)",
+        }
+    }
+
+    /// The left-hand side in LaTeX (`M(q)`, `\dot{x}`).
+    pub fn latex(self) -> &'static str {
+        match self {
+            Key::MassMatrix => "M(q)",
+            Key::Bias => r"b(q, \dot{q})",
+            Key::InputMatrix => "B(q)",
+            Key::Coriolis => r"C(q, \dot{q})",
+            Key::Gravity => r"\nabla V(q)",
+            Key::Drift => "f(x)",
+            Key::InputFields => "g(x)",
+            Key::Kinematics => "G(q)",
+            Key::StateDerivative => r"\dot{x}",
+            Key::InverseDynamics => r"\tau",
+            Key::Pfaffian => "A(q)",
+            Key::StateJacobian => r"\frac{\partial \dot{x}}{\partial x}",
+            Key::InputJacobian => r"\frac{\partial \dot{x}}{\partial u}",
+        }
+    }
+
+    /// The name of the generated Rust or C function.
+    pub fn function(self) -> &'static str {
+        match self {
+            Key::MassMatrix => "mass_matrix",
+            Key::Bias => "b",
+            Key::InputMatrix => "input_matrix",
+            Key::Coriolis => "coriolis",
+            Key::Gravity => "gravity",
+            Key::Drift => "f",
+            Key::InputFields => "g",
+            Key::Kinematics => "kinematics_g",
+            Key::StateDerivative => "xdot",
+            Key::InverseDynamics => "tau",
+            Key::Pfaffian => "pfaffian",
+            Key::StateJacobian => "dfdx",
+            Key::InputJacobian => "dfdu",
+        }
+    }
+
+    /// What the value depends on besides the state.
+    pub fn depends(self) -> Depends {
+        match self {
+            Key::StateDerivative | Key::StateJacobian | Key::InputJacobian => Depends::Inputs,
+            Key::InverseDynamics => Depends::Accelerations,
+            _ => Depends::State,
+        }
+    }
+}
+
+/// The shape of a value: a (column) vector, or a matrix as a list of rows.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value<T> {
+    /// A column vector.
+    Vector(Vec<T>),
+    /// A matrix, as its rows.
+    Matrix(Vec<Vec<T>>),
+}
+
+impl<T> Value<T> {
+    /// The value with `f` applied to every element.
+    pub fn try_map<U, E>(&self, mut f: impl FnMut(&T) -> Result<U, E>) -> Result<Value<U>, E> {
+        Ok(match self {
+            Value::Vector(xs) => Value::Vector(xs.iter().map(&mut f).collect::<Result<_, E>>()?),
+            Value::Matrix(rows) => Value::Matrix(
+                rows.iter()
+                    .map(|r| r.iter().map(&mut f).collect::<Result<Vec<U>, E>>())
+                    .collect::<Result<_, E>>()?,
+            ),
+        })
+    }
+
+    /// The elements, row by row.
+    pub fn elements(&self) -> Vec<&T> {
+        match self {
+            Value::Vector(xs) => xs.iter().collect(),
+            Value::Matrix(rows) => rows.iter().flatten().collect(),
+        }
+    }
+
+    /// The value as rows: a vector is a column.
+    pub fn rows(&self) -> Vec<Vec<&T>> {
+        match self {
+            Value::Vector(xs) => xs.iter().map(|x| vec![x]).collect(),
+            Value::Matrix(rows) => rows.iter().map(|r| r.iter().collect()).collect(),
+        }
+    }
+
+    /// "n-vector" or "r x c" (rows x columns).
+    pub fn shape(&self) -> String {
+        match self {
+            Value::Vector(xs) => format!("{}-vector", xs.len()),
+            Value::Matrix(rows) => {
+                format!("{} x {}", rows.len(), rows.first().map_or(0, Vec::len))
+            }
+        }
+    }
+}
+
+/// One named result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Entry<T> {
+    /// Which object it is.
+    pub key: Key,
+    /// Its value.
+    pub value: Value<T>,
+}
+
+/// The element of a report: an expression or a number, each printed its own way.
+pub trait Element {
+    /// Whether text lays it out right-aligned (numbers) or left-aligned (expressions).
+    const RIGHT_ALIGNED: bool;
+    /// Plain text, for a person (numbers rounded to 6 decimals).
+    fn text(&self) -> String;
+    /// LaTeX, for math mode.
+    fn latex(&self) -> String;
+    /// JSON: an expression string in the expression language, or a number (`null` if
+    /// not finite).
+    fn json(&self) -> serde_json::Value;
+}
+
+impl Element for Expr {
+    const RIGHT_ALIGNED: bool = false;
+    fn text(&self) -> String {
+        self.to_string()
+    }
+    fn latex(&self) -> String {
+        kinodyn_sym::latex(self)
+    }
+    fn json(&self) -> serde_json::Value {
+        serde_json::Value::from(self.to_string())
+    }
+}
+
+impl Element for f64 {
+    const RIGHT_ALIGNED: bool = true;
+    fn text(&self) -> String {
+        number_text(*self)
+    }
+    fn latex(&self) -> String {
+        number_text(*self)
+    }
+    fn json(&self) -> serde_json::Value {
+        // serde_json writes a non-finite f64 as null.
+        serde_json::Value::from(*self)
+    }
+}
+
+/// `x` rounded to 6 decimals, trailing zeros dropped (`0.5`, `-1.25`, `0`); `NaN`,
+/// `inf`, `-inf` as Rust prints them.
+fn number_text(x: f64) -> String {
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    let s = format!("{x:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    match s {
+        "-0" | "" => "0".to_string(),
+        s => s.to_string(),
+    }
+}
+
+/// The named results of one command, in key order, with what a reader needs to know
+/// about the model: its name, kind, and the names of the state and inputs.
+#[derive(Debug, Clone)]
+pub struct Report<T> {
+    /// The model's name.
+    pub model: String,
+    /// "kinematic", "dynamic" or "nonholonomic_dynamic".
+    pub kind: &'static str,
+    /// The names of the state components x.
+    pub state: Vec<String>,
+    /// The names of the inputs u.
+    pub inputs: Vec<String>,
+    /// Lines of context that text shows under the header (the point evaluated at).
+    pub notes: Vec<String>,
+    entries: Vec<Entry<T>>,
+}
+
+impl<T> Report<T> {
+    /// An empty report of the model `model`.
+    pub fn new(model: &str, kind: &'static str, state: Vec<String>, inputs: Vec<String>) -> Self {
+        Report {
+            model: model.to_string(),
+            kind,
+            state,
+            inputs,
+            notes: Vec::new(),
+            entries: Vec::new(),
+        }
+    }
+
+    /// Adds `entry` at its place in key order, replacing an entry of the same key.
+    pub fn insert(&mut self, entry: Entry<T>) {
+        match self.entries.binary_search_by(|e| e.key.cmp(&entry.key)) {
+            Ok(i) => self.entries[i] = entry,
+            Err(i) => self.entries.insert(i, entry),
+        }
+    }
+
+    /// The entries, in key order.
+    pub fn entries(&self) -> &[Entry<T>] {
+        &self.entries
+    }
+
+    /// The same report with every entry mapped by `f` (which may drop an entry by
+    /// returning `Ok(None)`).
+    pub fn try_map<U, E>(
+        &self,
+        mut f: impl FnMut(&Entry<T>) -> Result<Option<Value<U>>, E>,
+    ) -> Result<Report<U>, E> {
+        let mut out = Report::new(
+            &self.model,
+            self.kind,
+            self.state.clone(),
+            self.inputs.clone(),
+        );
+        out.notes = self.notes.clone();
+        for e in &self.entries {
+            if let Some(value) = f(e)? {
+                out.entries.push(Entry { key: e.key, value });
+            }
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn entries_keep_the_contract_order() {
+        let mut r: Report<f64> = Report::new("m", "kinematic", vec![], vec![]);
+        for key in [
+            Key::StateDerivative,
+            Key::Kinematics,
+            Key::MassMatrix,
+            Key::Drift,
+        ] {
+            r.insert(Entry {
+                key,
+                value: Value::Vector(vec![1.0]),
+            });
+        }
+        r.insert(Entry {
+            key: Key::Drift,
+            value: Value::Vector(vec![2.0]),
+        });
+        let keys: Vec<&str> = r.entries().iter().map(|e| e.key.json()).collect();
+        assert_eq!(keys, ["M", "f", "G", "xdot"]);
+        assert_eq!(r.entries()[1].value, Value::Vector(vec![2.0]));
+    }
+
+    #[test]
+    fn numbers_for_a_person() {
+        assert_eq!(number_text(0.5), "0.5");
+        assert_eq!(number_text(-1.25), "-1.25");
+        assert_eq!(number_text(6.123e-17), "0");
+        assert_eq!(number_text(-1e-9), "0");
+        assert_eq!(number_text(2.0), "2");
+        assert_eq!(number_text(1.0 / 3.0), "0.333333");
+        assert_eq!(number_text(f64::NAN), "NaN");
+    }
+}

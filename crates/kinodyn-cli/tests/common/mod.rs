@@ -1,0 +1,71 @@
+//! Running the `kinodyn` binary as a user runs it.
+
+#![allow(dead_code)]
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+/// Runs `kinodyn` with `args`.
+pub fn kinodyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_kinodyn"))
+        .args(args)
+        .output()
+        .expect("the kinodyn binary runs")
+}
+
+/// The stdout of a successful run.
+pub fn stdout(args: &[&str]) -> String {
+    let out = kinodyn(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("utf-8 output")
+}
+
+/// The one JSON object printed by a successful run (`--json` is added).
+pub fn json(args: &[&str]) -> Value {
+    let mut all = args.to_vec();
+    all.push("--json");
+    let text = stdout(&all);
+    assert_eq!(text.lines().count(), 1, "one line of JSON: {text}");
+    serde_json::from_str(&text).expect("one JSON object")
+}
+
+/// A failed run: (exit code, stderr), checking that nothing went to stdout and that
+/// nothing panicked.
+pub fn failure(args: &[&str]) -> (i32, String) {
+    let out = kinodyn(args);
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert!(out.stdout.is_empty(), "nothing on stdout on failure");
+    let stderr = String::from_utf8(out.stderr).expect("utf-8 errors");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    (out.status.code().expect("an exit code"), stderr)
+}
+
+/// The numbers of a JSON array.
+pub fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}
+
+/// The rows of a JSON matrix of numbers.
+pub fn matrix(v: &Value) -> Vec<Vec<f64>> {
+    v.as_array()
+        .expect("an array of rows")
+        .iter()
+        .map(numbers)
+        .collect()
+}
+
+/// Asserts |a − b| ≤ tol elementwise.
+pub fn close(a: &[f64], b: &[f64], tol: f64) {
+    assert_eq!(a.len(), b.len(), "{a:?} vs {b:?}");
+    for (x, y) in a.iter().zip(b) {
+        assert!((x - y).abs() <= tol, "{a:?} vs {b:?}");
+    }
+}
