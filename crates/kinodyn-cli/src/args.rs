@@ -148,13 +148,16 @@ pub fn numbers(flag: &str, s: &str, names: &[String]) -> Result<Vec<f64>, BadInp
             exprs.len()
         )));
     }
+    let pieces = split_list(s);
     exprs
         .iter()
         .zip(names)
-        .map(|(e, name)| {
+        .zip(&pieces)
+        .map(|((e, name), (_, piece))| {
+            let piece = piece.trim();
             let v = kinodyn_sym::eval(e, &[]).map_err(|u| {
                 BadInput(format!(
-                    "--{flag}: the value for `{name}` must be a number or an expression of numbers, but `{e}` has the symbol `{}`",
+                    "--{flag}: the value for `{name}` must be a number or an expression of numbers, but `{piece}` has the symbol `{}`",
                     u.0
                 ))
             })?;
@@ -162,7 +165,7 @@ pub fn numbers(flag: &str, s: &str, names: &[String]) -> Result<Vec<f64>, BadInp
                 Ok(v)
             } else {
                 Err(BadInput(format!(
-                    "--{flag}: the value for `{name}`, `{e}`, is {v}, not a finite number"
+                    "--{flag}: the value for `{name}`, `{piece}`, is {v}, not a finite number"
                 )))
             }
         })
@@ -198,5 +201,7 @@ mod tests {
         assert!(e.0.contains("entry 2 is empty"), "{e}");
         let e = numbers("q", "1,ln(0)", &names).unwrap_err();
         assert!(e.0.contains("not a finite number"), "{e}");
+        let e = numbers("q", "1, 1e400", &names).unwrap_err();
+        assert!(e.0.contains("`1e400`, is inf"), "{e}");
     }
 }

@@ -124,3 +124,16 @@ fn code_has_one_function_per_object() {
     // With l given, the functions no longer read it.
     assert!(!c.contains(": l\n"), "{c}");
 }
+
+#[test]
+fn constraints_without_g_say_what_is_missing() {
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("constraints_only.toml");
+    std::fs::write(
+        &path,
+        "[coordinates]\nx = {}\ny = {}\ntheta = { kind = \"angle\" }\n[constraints]\npfaffian = [[\"sin(theta)\", \"-cos(theta)\", 0]]\n",
+    )
+    .expect("a temporary file");
+    let (code, err) = common::failure(&["derive", path.to_str().expect("a UTF-8 path")]);
+    assert_eq!(code, 1);
+    assert!(err.contains("no kinematics.G"), "{err}");
+}

@@ -240,3 +240,25 @@ fn bad_vectors_name_the_flag() {
         }
     }
 }
+
+#[test]
+fn hostile_vectors_never_panic() {
+    let deep = "(".repeat(5000);
+    for q in [
+        "((((,1,2",
+        "),1,2",
+        "1e400,0,0",
+        "2^100000000,0,0",
+        "é,0,0",
+        &deep,
+        ",,",
+        " ",
+    ] {
+        let (code, err) = failure(&["eval", "unicycle", "--q", q]);
+        assert_eq!(code, 2, "{q:?}: {err}");
+        assert!(err.contains("--q"), "{err}");
+    }
+    let (code, err) = failure(&["eval", "unicycle", "--q", "1e400,0,0"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("`1e400`, is inf") && err.len() < 200, "{err}");
+}
