@@ -1,18 +1,18 @@
 //! Steering: open-loop plans that take a vehicle from a start pose to a goal pose.
 //!
 //! A [`Plan`] is a list of [`Segment`]s, each a duration and the inputs held over it
-//! (constants, or expressions in the segment's own time `t`). [`integrate`] runs a plan
+//! (constants, or expressions in the segment's own time `t`). [`integrate()`] runs a plan
 //! through the kinematics of the vehicle it was made for ([`Kinematics`]): in closed
 //! form (circular arcs) where the inputs are constant, by RK4 where they vary.
 //!
 //! The planners, one file each:
-//! - [`rotate_drive_rotate`]: the unicycle's turn–drive–turn strategy (the lecture's
+//! - [`rotate_drive_rotate`](mod@rotate_drive_rotate): the unicycle's turn–drive–turn strategy (the lecture's
 //!   Example 1);
-//! - [`dubins`]: shortest forward paths of bounded curvature, turned into car plans;
-//! - [`reeds_shepp`]: shortest forward-and-reverse paths of bounded curvature;
-//! - [`car_plan`]: the word of a Dubins or Reeds–Shepp path as the car's inputs
+//! - [`dubins`](mod@dubins): shortest forward paths of bounded curvature, turned into car plans;
+//! - [`reeds_shepp`](mod@reeds_shepp): shortest forward-and-reverse paths of bounded curvature;
+//! - [`car_plan`](mod@car_plan): the word of a Dubins or Reeds–Shepp path as the car's inputs
 //!   (drive velocity v, steering rate ω), for rear- and front-wheel drive;
-//! - [`sinusoids`]: Murray–Sastry steering of chained form by sinusoids, with the
+//! - [`sinusoids`](mod@sinusoids): Murray–Sastry steering of chained form by sinusoids, with the
 //!   unicycle and the rear-wheel-drive car brought to chained form ([`chained`]).
 //!
 //! Poses are `[x, y, θ]` (m, m, rad). Angles are compared wrapped to (−π, π]

@@ -1,7 +1,7 @@
 //! Paths of bounded curvature: words of arcs of radius ρ and straight lines.
 //!
-//! The common result of the [`dubins`](super::dubins) and
-//! [`reeds_shepp`](super::reeds_shepp) planners: a sequence of segments, each a left
+//! The common result of the [`dubins`](super::dubins()) and
+//! [`reeds_shepp`](super::reeds_shepp()) planners: a sequence of segments, each a left
 //! arc (L, turning counterclockwise), a straight line (S) or a right arc (R), with a
 //! signed length, negative when driven in reverse.
 
