@@ -491,6 +491,15 @@ pub fn rust_function(
             b.n_in, b.n_out
         ),
     );
+    let reads_x = !b.inputs.is_empty()
+        || b.assignments
+            .iter()
+            .chain(b.temporaries.iter().map(|(_, e)| e))
+            .any(|e| e.contains("x["));
+    if !reads_x {
+        // Constant outputs read no input; say so rather than leave `x` unused.
+        put(w, "    let _ = x;");
+    }
     for (local, i) in &b.inputs {
         put(w, &format!("    let {local} = x[{i}];"));
     }
@@ -631,7 +640,7 @@ mod tests {
             rust(&["a", "b"], &["a/(a + b)"])[2],
             "out[0] = a / (a + b);"
         );
-        assert_eq!(rust(&["a"], &["-3"])[0], "out[0] = -3.0;");
+        assert_eq!(rust(&["a"], &["-3"]), ["let _ = x;", "out[0] = -3.0;"]);
     }
 
     #[test]
