@@ -18,7 +18,8 @@ writing crates/kinodyn/tests/data/golden/<model>[.<variant>].json.
 Every result is checked by a second route (Christoffel symbols, a hand-written
 Euler-Lagrange expansion, the lecture's closed forms); a failed check stops the script.
 
-Run from the repository root: python3 tools/golden_models.py
+Run: python3 tools/golden_models.py            (writes the files)
+     python3 tools/golden_models.py --check    (compares, exit status 1 if stale)
 The output is deterministic: the same SymPy version gives the same bytes.
 """
 
@@ -481,7 +482,6 @@ def lecture_checks_dynamic(md, lag, pts):
                   ("acrobot", None): sp.Matrix([[0], [1]])}[(name, var)]
         assert lag.B == want_B, f"{md.label}: B = {lag.B}"
     elif name == "boat":
-        x_d, y_d, th_d = md.qd
         theta = md.q[2]
         R = rotation(theta)
         m, J, r = P(md, "m"), P(md, "J"), P(md, "r")
@@ -751,20 +751,34 @@ def golden(raw, variant):
 
 
 def main():
+    """Writes the golden files; with --check, only compares them with the files there
+    and exits with status 1 if any differs, is missing, or has no model."""
+    check = sys.argv[1:] == ["--check"]
+    if sys.argv[1:] and not check:
+        sys.exit("usage: python3 tools/golden_models.py [--check]")
     OUT.mkdir(parents=True, exist_ok=True)
-    written = []
+    written, differ = [], []
     for path in sorted(MODELS.glob("*.toml")):
         with open(path, "rb") as fh:
             raw = tomllib.load(fh)
         for variant in [None] + sorted(raw.get("variants", {})):
             label, text = golden(raw, variant)
             target = OUT / f"{label}.json"
-            target.write_text(text, encoding="utf-8")
-            written.append(target.relative_to(ROOT).as_posix())
-            print(f"wrote {written[-1]}", flush=True)
+            rel = target.relative_to(ROOT).as_posix()
+            written.append(rel)
+            if check:
+                same_bytes = target.exists() and target.read_text(encoding="utf-8") == text
+                print(f"{'up to date' if same_bytes else 'DIFFERS'}: {rel}", flush=True)
+                if not same_bytes:
+                    differ.append(rel)
+            else:
+                target.write_text(text, encoding="utf-8")
+                print(f"wrote {rel}", flush=True)
     stale = sorted(set(p.relative_to(ROOT).as_posix() for p in OUT.glob("*.json")) - set(written))
     for s in stale:
         print(f"warning: {s} was not written by this run (no such model)", file=sys.stderr)
+    if check and (differ or stale):
+        sys.exit(1)
 
 
 if __name__ == "__main__":
