@@ -6,3 +6,4 @@
 
 pub use kinodyn_sym as sym;
 pub mod model;
+pub mod sim;

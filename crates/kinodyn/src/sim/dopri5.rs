@@ -1,0 +1,389 @@
+//! Dormand–Prince 5(4): an explicit Runge–Kutta pair with adaptive step.
+//!
+//! Seven stages (the last is the first of the next step, FSAL), the fifth-order
+//! solution propagated and the embedded fourth-order one used for the error
+//! estimate, as in Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4–5, and their
+//! code DOPRI5:
+//!
+//! - error norm ‖e‖ = √(1/n Σ (eᵢ / scᵢ)²), scᵢ = atol + rtol·max(|xᵢ|, |x̂ᵢ|);
+//! - a step is accepted where ‖e‖ ≤ 1; the next step is h·min(5, max(0.1,
+//!   0.9 / (‖e‖^0.17 · ‖e_prev‖^−0.04))) (PI control, β = 0.04), not larger than
+//!   the rejected step after a rejection;
+//! - the initial step from Hairer's HINIT estimate unless given;
+//! - dense output: the fourth-order continuous extension (Shampine's, as in
+//!   DOPRI5's CONTD5), used for output on a grid and for event location.
+//!
+//! The run ends with `step_underflow` where h < 10⁻¹⁴·max(|t|, |t_f − t₀|).
+//! A stage that is NaN or infinite rejects the step (h /= 4); if the step then
+//! underflows the status is `non_finite`. The run stops at each input
+//! breakpoint and restarts there (a new first stage).
+
+use super::Options;
+use super::event::Watch;
+use super::record::Recorder;
+use super::rhs::Rhs;
+use super::rk4::check_finite;
+use super::system::System;
+use super::trajectory::{Status, Trajectory};
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+/// Fifth minus fourth order weights.
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+/// Dense output.
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Tolerances and step limits of DOPRI5.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dopri5Options {
+    /// Relative tolerance (> 0).
+    pub rtol: f64,
+    /// Absolute tolerance (> 0), in the units of each state.
+    pub atol: f64,
+    /// Initial step [s]; estimated (HINIT) when `None`.
+    pub h0: Option<f64>,
+    /// Largest step [s]; t_f − t₀ when `None`.
+    pub h_max: Option<f64>,
+}
+
+impl Default for Dopri5Options {
+    /// rtol = 1e-6, atol = 1e-9.
+    fn default() -> Self {
+        Dopri5Options {
+            rtol: 1e-6,
+            atol: 1e-9,
+            h0: None,
+            h_max: None,
+        }
+    }
+}
+
+/// The stages of one DOPRI5 step for n states, with the step's solution, error
+/// estimate and dense output (allocated once per run).
+#[derive(Clone, Debug)]
+pub struct Dopri5 {
+    k: [Vec<f64>; 7],
+    tmp: Vec<f64>,
+    y: Vec<f64>,
+    cont: [Vec<f64>; 5],
+}
+
+impl Dopri5 {
+    /// Work space for n states.
+    pub fn new(n: usize) -> Self {
+        Dopri5 {
+            k: std::array::from_fn(|_| vec![0.0; n]),
+            tmp: vec![0.0; n],
+            y: vec![0.0; n],
+            cont: std::array::from_fn(|_| vec![0.0; n]),
+        }
+    }
+
+    /// k₁ = f(t, x), the first stage (needed before the first [`step`](Dopri5::step)
+    /// and after a restart).
+    pub fn first_stage<E>(
+        &mut self,
+        mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), E> {
+        f(t, x, &mut self.k[0])
+    }
+
+    /// The stages k₂ … k₇ of the step h from (t, x), given k₁ = f(t, x); the
+    /// fifth-order solution is then [`solution`](Dopri5::solution) and
+    /// k₇ = f(t + h, solution). Fails with f's first error.
+    ///
+    /// ```
+    /// use kinodyn::sim::Dopri5;
+    /// // ẋ = x from x(0) = 1: the step's error against e^h is O(h⁶)
+    /// let f = |_t: f64, x: &[f64], dx: &mut [f64]| { dx[0] = x[0]; Ok::<(), ()>(()) };
+    /// let mut dp = Dopri5::new(1);
+    /// dp.first_stage(f, 0.0, &[1.0]).unwrap();
+    /// dp.step(f, 0.0, &[1.0], 0.1).unwrap();
+    /// assert!((dp.solution()[0] - 0.1f64.exp()).abs() < 1e-8);
+    /// ```
+    pub fn step<E>(
+        &mut self,
+        mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<(), E> {
+        let n = x.len();
+        let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
+        let tmp = &mut self.tmp;
+        for i in 0..n {
+            tmp[i] = x[i] + h * A21 * k1[i];
+        }
+        f(t + C2 * h, tmp, k2)?;
+        for i in 0..n {
+            tmp[i] = x[i] + h * (A31 * k1[i] + A32 * k2[i]);
+        }
+        f(t + C3 * h, tmp, k3)?;
+        for i in 0..n {
+            tmp[i] = x[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        }
+        f(t + C4 * h, tmp, k4)?;
+        for i in 0..n {
+            tmp[i] = x[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        }
+        f(t + C5 * h, tmp, k5)?;
+        for i in 0..n {
+            tmp[i] =
+                x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        }
+        f(t + h, tmp, k6)?;
+        let y = &mut self.y;
+        for i in 0..n {
+            y[i] = x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+        }
+        f(t + h, y, k7)
+    }
+
+    /// The fifth-order solution x̂ of the last step.
+    pub fn solution(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// ‖e‖ = √(1/n Σ (eᵢ/scᵢ)²) of the last step h from x, with
+    /// eᵢ = h Σⱼ Eⱼ kⱼ,ᵢ (fifth- minus fourth-order solution) and
+    /// scᵢ = atol + rtol·max(|xᵢ|, |x̂ᵢ|). Non-finite if a value overflowed.
+    pub fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
+        let k = &self.k;
+        let mut sum = 0.0;
+        for i in 0..x.len() {
+            let e = h
+                * (E1 * k[0][i]
+                    + E3 * k[2][i]
+                    + E4 * k[3][i]
+                    + E5 * k[4][i]
+                    + E6 * k[5][i]
+                    + E7 * k[6][i]);
+            let sc = atol + rtol * x[i].abs().max(self.y[i].abs());
+            sum += (e / sc) * (e / sc);
+        }
+        (sum / x.len().max(1) as f64).sqrt()
+    }
+
+    /// Prepares the dense output of the last step h from x (call before
+    /// [`dense`](Dopri5::dense), and before [`accept`](Dopri5::accept)).
+    pub fn prepare_dense(&mut self, x: &[f64], h: f64) {
+        let k = &self.k;
+        let [c0, c1, c2, c3, c4] = &mut self.cont;
+        for i in 0..x.len() {
+            let dy = self.y[i] - x[i];
+            let bspl = h * k[0][i] - dy;
+            c0[i] = x[i];
+            c1[i] = dy;
+            c2[i] = bspl;
+            c3[i] = dy - h * k[6][i] - bspl;
+            c4[i] = h
+                * (D1 * k[0][i]
+                    + D3 * k[2][i]
+                    + D4 * k[3][i]
+                    + D5 * k[4][i]
+                    + D6 * k[5][i]
+                    + D7 * k[6][i]);
+        }
+    }
+
+    /// out = x̃(t + θh), the fourth-order continuous extension of the step at
+    /// θ = (s − t)/h ∈ [0, 1]: x̃ = c₀ + θ(c₁ + (1−θ)(c₂ + θ(c₃ + (1−θ)c₄))).
+    pub fn dense(&self, t: f64, h: f64, s: f64, out: &mut [f64]) {
+        let th = (s - t) / h;
+        let th1 = 1.0 - th;
+        let [c0, c1, c2, c3, c4] = &self.cont;
+        for i in 0..out.len() {
+            out[i] = c0[i] + th * (c1[i] + th1 * (c2[i] + th * (c3[i] + th1 * c4[i])));
+        }
+    }
+
+    /// Makes k₇ the next step's k₁ (first same as last).
+    pub fn accept(&mut self) {
+        self.k.swap(0, 6);
+    }
+}
+
+/// Hairer's initial step estimate for order 5 (HINIT), given f0 = f(t, x).
+fn initial_step<S: System + ?Sized>(
+    rhs: &mut Rhs<'_, S>,
+    t: f64,
+    x: &[f64],
+    f0: &[f64],
+    o: &Dopri5Options,
+    h_max: f64,
+) -> f64 {
+    let n = x.len();
+    let sc = |i: usize| o.atol + o.rtol * x[i].abs();
+    let dnf: f64 = (0..n).map(|i| (f0[i] / sc(i)).powi(2)).sum();
+    let dny: f64 = (0..n).map(|i| (x[i] / sc(i)).powi(2)).sum();
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(h_max);
+    let y1: Vec<f64> = (0..n).map(|i| x[i] + h * f0[i]).collect();
+    let mut f1 = vec![0.0; n];
+    if rhs.eval(t + h, &y1, &mut f1).is_err() {
+        return h * 1e-3;
+    }
+    let der2 = (0..n)
+        .map(|i| ((f1[i] - f0[i]) / sc(i)).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        / h;
+    let der12 = der2.max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(0.2)
+    };
+    (100.0 * h).min(h1).min(h_max)
+}
+
+/// Runs DOPRI5 from (t₀, x₀) to t_f.
+pub(crate) fn run<S: System + ?Sized>(
+    rhs: &mut Rhs<'_, S>,
+    x0: &[f64],
+    opts: &Options,
+    o: &Dopri5Options,
+    breakpoints: &[f64],
+) -> Trajectory {
+    const SAFE: f64 = 0.9;
+    const BETA: f64 = 0.04;
+    const EXPO1: f64 = 0.2 - BETA * 0.75;
+    const FAC_MAX: f64 = 10.0;
+    const FAC_MIN: f64 = 0.2;
+    let n = x0.len();
+    let (t0, tf) = (opts.t0, opts.tf);
+    let h_max = o.h_max.unwrap_or(tf - t0);
+    let h_min = |t: f64| 1e-14 * t.abs().max(tf - t0);
+    let mut rec = Recorder::new(opts.output, t0, tf, x0, rhs);
+    let mut watch = opts.event.as_ref().map(|e| Watch::new(e, t0, x0));
+    let dense_needed = rec.needs_dense() || watch.is_some();
+    if let Some(st) = check_finite(x0) {
+        return rec.finish(t0, x0, st, rhs);
+    }
+    let mut dp = Dopri5::new(n);
+    let mut x = x0.to_vec();
+    let mut t = t0;
+    let mut h = 0.0;
+    let mut fac_old: f64 = 1e-4;
+    let mut ends: Vec<f64> = breakpoints.to_vec();
+    ends.push(tf);
+    for (interval, &b) in ends.iter().enumerate() {
+        rhs.interval_end = b;
+        if let Err(st) = dp.first_stage(|s, y, dy| rhs.eval(s, y, dy), t, &x) {
+            return rec.finish(t, &x, st, rhs);
+        }
+        if interval == 0 {
+            h = match o.h0 {
+                Some(h0) => h0,
+                None => initial_step(rhs, t, &x, &dp.k[0], o, h_max),
+            };
+        }
+        let mut rejected = false;
+        let mut non_finite = false;
+        while t < b {
+            let last = t + 1.01 * h >= b;
+            if last {
+                h = b - t;
+            }
+            if h < h_min(t) {
+                let st = if non_finite {
+                    Status::NonFinite
+                } else {
+                    Status::StepUnderflow
+                };
+                return rec.finish(t, &x, st, rhs);
+            }
+            match dp.step(|s, y, dy| rhs.eval(s, y, dy), t, &x, h) {
+                Ok(()) => non_finite = false,
+                Err(Status::NonFinite) => {
+                    rec.rejected();
+                    non_finite = true;
+                    rejected = true;
+                    h *= 0.25;
+                    continue;
+                }
+                Err(st) => return rec.finish(t, &x, st, rhs),
+            }
+            let err = dp.error_norm(&x, h, o.rtol, o.atol);
+            if !err.is_finite() {
+                rec.rejected();
+                rejected = true;
+                h *= 0.25;
+                continue;
+            }
+            let fac11 = err.powf(EXPO1);
+            if err <= 1.0 {
+                let fac = (fac11 / fac_old.powf(BETA) / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                let mut h_new = (h / fac).min(h_max);
+                if rejected {
+                    h_new = h_new.min(h);
+                }
+                fac_old = err.max(1e-4);
+                rec.accepted();
+                let t_new = if last { b } else { t + h };
+                if dense_needed {
+                    dp.prepare_dense(&x, h);
+                }
+                let (t_old, h_step) = (t, h);
+                let dense = |s: f64, out: &mut [f64]| dp.dense(t_old, h_step, s, out);
+                if let Some(w) = watch.as_mut() {
+                    if let Some(te) = w.check(t, t_new, dp.solution(), dense) {
+                        let mut xe = vec![0.0; n];
+                        dense(te, &mut xe);
+                        rec.step(te, &xe, dense, rhs);
+                        return rec.finish(te, &xe, Status::Event, rhs);
+                    }
+                }
+                rec.step(t_new, dp.solution(), dense, rhs);
+                x.copy_from_slice(dp.solution());
+                t = t_new;
+                dp.accept();
+                h = h_new;
+                rejected = false;
+            } else {
+                rec.rejected();
+                h /= (fac11 / SAFE).min(1.0 / FAC_MIN);
+                rejected = true;
+            }
+        }
+    }
+    rec.finish(t, &x, Status::Finished, rhs)
+}

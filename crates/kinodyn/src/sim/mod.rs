@@ -1,0 +1,204 @@
+//! Simulation: integrate ẋ = f(t, x, u(t, x)) from an initial state.
+//!
+//! - [`System`]: the dynamics (compiled models and hand-written Rust alike;
+//!   [`FnSystem`] adapts a closure).
+//! - [`Input`]: u(t, x), constant, piecewise, tabulated, expressions, closures.
+//! - Methods ([`Method`]): [`rk4`] at a fixed step, [`dopri5`] adaptive with
+//!   dense output and event location ([`Event`]).
+//! - [`simulate`] returns a [`Trajectory`] whose [`Status`] tells how the run
+//!   ended; failures (step underflow, non-finite values, a singular mass matrix)
+//!   end the run with the trajectory so far, never a panic.
+//! - [`batch`]: many runs from sampled initial states or parameters, on all cores.
+//!
+//! ```
+//! use kinodyn::sim::{simulate, Dopri5Options, FnSystem, Input, Method, Options, Status};
+//! // the kinematic unicycle ẋ = v cos θ, ẏ = v sin θ, θ̇ = ω
+//! let unicycle = FnSystem::new(3, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
+//!     dx[0] = u[0] * x[2].cos();
+//!     dx[1] = u[0] * x[2].sin();
+//!     dx[2] = u[1];
+//! });
+//! let opts = Options::new(0.0, 2.0, Method::Dopri5(Dopri5Options { rtol: 1e-10, atol: 1e-10, ..Default::default() }));
+//! let traj = simulate(&unicycle, &mut Input::constant(&[1.0, 0.5]), &[0.0, 0.0, 0.0], &opts).unwrap();
+//! assert_eq!(traj.status, Status::Finished);
+//! let (t, x) = traj.last().unwrap();
+//! assert_eq!(t, 2.0);
+//! assert!((x[0] - 2.0 * 1.0f64.sin()).abs() < 1e-8); // (v/ω) sin ωt
+//! ```
+
+pub mod batch;
+mod brent;
+pub mod dopri5;
+mod event;
+mod input;
+mod record;
+mod rhs;
+pub mod rk4;
+mod system;
+mod trajectory;
+pub mod xoshiro;
+
+pub use brent::brent;
+pub use dopri5::{Dopri5, Dopri5Options};
+pub use event::{Direction, Event};
+pub use input::{
+    ExpressionInput, Input, InputError, InputFn, Interpolation, Piecewise, Segment, Table,
+    TableError,
+};
+pub use rk4::Rk4;
+pub use system::{FnSystem, Infallible, RhsFn, System, SystemError};
+pub use trajectory::{Stats, Status, Trajectory};
+
+/// The integration method.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Method {
+    /// Classical RK4 at the fixed step `dt` [s].
+    Rk4 {
+        /// The step [s], > 0.
+        dt: f64,
+    },
+    /// Dormand–Prince 5(4), adaptive.
+    Dopri5(Dopri5Options),
+}
+
+/// When samples are recorded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Output {
+    /// At t₀ and at the end of every step.
+    Steps,
+    /// At t₀ + kΔ (k = 0, 1, …) up to t_f, and at the last time reached; between
+    /// steps from the method's dense output.
+    Every(f64),
+}
+
+/// What a simulation does: the time span, method, output and an optional event.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Initial time t₀ [s].
+    pub t0: f64,
+    /// Final time t_f ≥ t₀ [s].
+    pub tf: f64,
+    /// The integrator.
+    pub method: Method,
+    /// The output times.
+    pub output: Output,
+    /// Stop where this condition crosses zero.
+    pub event: Option<Event>,
+}
+
+impl Options {
+    /// From t0 to tf with `method`, samples at the steps, no event.
+    pub fn new(t0: f64, tf: f64, method: Method) -> Self {
+        Options {
+            t0,
+            tf,
+            method,
+            output: Output::Steps,
+            event: None,
+        }
+    }
+
+    /// These options with the output `output`.
+    pub fn with_output(mut self, output: Output) -> Self {
+        self.output = output;
+        self
+    }
+
+    /// These options with the event `event`.
+    pub fn with_event(mut self, event: Event) -> Self {
+        self.event = Some(event);
+        self
+    }
+}
+
+/// A simulation that cannot start: the options or sizes are wrong.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The initial state does not have n values.
+    #[error("initial state: expected {expected} values, got {got}")]
+    StateLength {
+        /// n.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// The input does not have m values.
+    #[error("input: expected {expected} values, got {got}")]
+    InputLength {
+        /// m.
+        expected: usize,
+        /// The number given.
+        got: usize,
+    },
+    /// An option is out of its range (its name and the reason).
+    #[error("--{0}: {1}")]
+    Option(&'static str, String),
+}
+
+fn check(opts: &Options) -> Result<(), SimError> {
+    let bad = |name, why: &str| Err(SimError::Option(name, why.to_string()));
+    if !opts.t0.is_finite() || !opts.tf.is_finite() || opts.tf < opts.t0 {
+        return bad(
+            "tf",
+            "the final time must be finite and not before the initial time",
+        );
+    }
+    match opts.method {
+        Method::Rk4 { dt } if !(dt.is_finite() && dt > 0.0) => {
+            return bad("dt", "the step must be positive");
+        }
+        Method::Dopri5(o) => {
+            if !(o.rtol.is_finite() && o.rtol > 0.0) {
+                return bad("rtol", "must be positive");
+            }
+            if !(o.atol.is_finite() && o.atol > 0.0) {
+                return bad("atol", "must be positive");
+            }
+            if o.h0.is_some_and(|h| !(h.is_finite() && h > 0.0)) {
+                return bad("h0", "must be positive");
+            }
+            if o.h_max.is_some_and(|h| h.is_nan() || h <= 0.0) {
+                return bad("h-max", "must be positive");
+            }
+        }
+        Method::Rk4 { .. } => {}
+    }
+    if let Output::Every(d) = opts.output {
+        if !(d.is_finite() && d > 0.0) {
+            return bad("dt", "the output spacing must be positive");
+        }
+    }
+    Ok(())
+}
+
+/// The trajectory of ẋ = f(t, x, u(t, x)) from x(t₀) = `x0` (n values) under
+/// `input` (m values) over [t₀, t_f], as `opts` says.
+///
+/// Fails only if the setup is wrong ([`SimError`]); how the run itself ended is
+/// the trajectory's [`Status`].
+pub fn simulate<S: System + ?Sized>(
+    sys: &S,
+    input: &mut Input,
+    x0: &[f64],
+    opts: &Options,
+) -> Result<Trajectory, SimError> {
+    if x0.len() != sys.dim() {
+        return Err(SimError::StateLength {
+            expected: sys.dim(),
+            got: x0.len(),
+        });
+    }
+    if input.len() != sys.n_inputs() {
+        return Err(SimError::InputLength {
+            expected: sys.n_inputs(),
+            got: input.len(),
+        });
+    }
+    check(opts)?;
+    let breakpoints = input.breakpoints(opts.t0, opts.tf);
+    let mut rhs = rhs::Rhs::new(sys, input);
+    Ok(match opts.method {
+        Method::Rk4 { dt } => rk4::run(&mut rhs, x0, opts, dt, &breakpoints),
+        Method::Dopri5(o) => dopri5::run(&mut rhs, x0, opts, &o, &breakpoints),
+    })
+}

@@ -1,0 +1,157 @@
+//! The result of a simulation: sampled states, inputs and diagnostics, and how
+//! the run ended.
+
+use serde::Serialize;
+use std::fmt::Write;
+
+/// How a simulation ended (the `status` of the JSON output).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// The final time was reached.
+    Finished,
+    /// The event function crossed zero; the last sample is at the located time.
+    Event,
+    /// The adaptive step fell below 10⁻¹⁴·max(|t|, |t_f − t₀|) (a finite-time
+    /// blow-up or a discontinuity the method cannot step over).
+    StepUnderflow,
+    /// A state, or the right-hand side, became NaN or infinite.
+    NonFinite,
+    /// The system reported a singular mass matrix.
+    SingularMassMatrix,
+}
+
+impl Status {
+    /// The status as the JSON and CLI spell it (`"finished"`, `"step_underflow"`, …).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Finished => "finished",
+            Status::Event => "event",
+            Status::StepUnderflow => "step_underflow",
+            Status::NonFinite => "non_finite",
+            Status::SingularMassMatrix => "singular_mass_matrix",
+        }
+    }
+
+    /// Whether the run ended normally (`finished` or `event`); the command line
+    /// exits non-zero otherwise.
+    pub fn is_success(self) -> bool {
+        matches!(self, Status::Finished | Status::Event)
+    }
+}
+
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// Work counters of a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Stats {
+    /// Evaluations of the right-hand side f(t, x, u).
+    pub rhs_evaluations: usize,
+    /// Steps accepted.
+    pub accepted_steps: usize,
+    /// Steps rejected by the error control (or for non-finite stages).
+    pub rejected_steps: usize,
+}
+
+/// A sampled trajectory: at each output time tₖ the state x(tₖ) (n values), the
+/// input u(tₖ, x(tₖ)) (m values) and the diagnostics where the system has them.
+///
+/// The last sample is the last state reached: t_f when `finished`, the event
+/// time for `event`, and the last accepted step for the failure statuses.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Trajectory {
+    /// Output times [s].
+    pub t: Vec<f64>,
+    /// States, one vector of n per output time.
+    pub x: Vec<Vec<f64>>,
+    /// Inputs, one vector of m per output time.
+    pub u: Vec<Vec<f64>>,
+    /// Energy E(x(tₖ)) [J] where the system defines it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub energy: Option<Vec<f64>>,
+    /// Constraint residual at x(tₖ) where the system defines it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub constraint_residual: Option<Vec<f64>>,
+    /// How the run ended.
+    pub status: Status,
+    /// Work counters.
+    pub stats: Stats,
+}
+
+impl Trajectory {
+    /// An empty trajectory with the given diagnostics present.
+    pub(crate) fn empty(energy: bool, residual: bool) -> Self {
+        Trajectory {
+            t: Vec::new(),
+            x: Vec::new(),
+            u: Vec::new(),
+            energy: energy.then(Vec::new),
+            constraint_residual: residual.then(Vec::new),
+            status: Status::Finished,
+            stats: Stats::default(),
+        }
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// The last sample (t, x), if any.
+    pub fn last(&self) -> Option<(f64, &[f64])> {
+        Some((*self.t.last()?, self.x.last()?.as_slice()))
+    }
+
+    /// The CSV text: a header `t,STATE...,INPUT...[,energy][,constraint_residual]`
+    /// and one row per sample, numbers in Rust's shortest round-trip form.
+    ///
+    /// # Panics
+    /// If the numbers of names differ from n or m (programmer misuse).
+    pub fn to_csv<S: AsRef<str>, T: AsRef<str>>(&self, states: &[S], inputs: &[T]) -> String {
+        if let (Some(x), Some(u)) = (self.x.first(), self.u.first()) {
+            assert_eq!(x.len(), states.len(), "to_csv: state names");
+            assert_eq!(u.len(), inputs.len(), "to_csv: input names");
+        }
+        let mut header = vec!["t"];
+        header.extend(states.iter().map(AsRef::as_ref));
+        header.extend(inputs.iter().map(AsRef::as_ref));
+        if self.energy.is_some() {
+            header.push("energy");
+        }
+        if self.constraint_residual.is_some() {
+            header.push("constraint_residual");
+        }
+        let mut out = header.join(",");
+        out.push('\n');
+        for k in 0..self.t.len() {
+            let mut row: Vec<f64> = vec![self.t[k]];
+            row.extend(&self.x[k]);
+            row.extend(&self.u[k]);
+            row.extend(self.energy.as_ref().map(|e| e[k]));
+            row.extend(self.constraint_residual.as_ref().map(|r| r[k]));
+            for (i, v) in row.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                let _ = write!(out, "{v}");
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    /// The JSON text: keys `t`, `x`, `u`, `status`, `energy` and
+    /// `constraint_residual` where present, and `stats`.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("a trajectory serialises")
+    }
+}
