@@ -14,8 +14,11 @@
 //!   DOPRI5's CONTD5), used for output on a grid and for event location.
 //!
 //! The run ends with `step_underflow` where h < 10⁻¹⁴·max(|t|, |t_f − t₀|).
-//! A stage that is NaN or infinite rejects the step (h /= 4); if the step then
-//! underflows the status is `non_finite`. The run stops at each input
+//! A stage that is NaN or infinite, or where the system fails (a singular mass
+//! matrix), rejects the step (h /= 4): a step too long may reach where the
+//! solution does not. If the step then underflows, the run ends with that
+//! stage's status (`non_finite`, `singular_mass_matrix`): the solution itself
+//! runs into it. The run stops at each input
 //! breakpoint and restarts there (a new first stage).
 
 use super::Options;
@@ -317,31 +320,24 @@ pub(crate) fn run<S: System + ?Sized>(
             };
         }
         let mut rejected = false;
-        let mut non_finite = false;
+        let mut failure: Option<Status> = None;
         while t < b {
             let last = t + 1.01 * h >= b;
             if last {
                 h = b - t;
             }
             if h < h_min(t) {
-                let st = if non_finite {
-                    Status::NonFinite
-                } else {
-                    Status::StepUnderflow
-                };
+                let st = failure.unwrap_or(Status::StepUnderflow);
                 return rec.finish(t, &x, st, rhs);
             }
-            match dp.step(|s, y, dy| rhs.eval(s, y, dy), t, &x, h) {
-                Ok(()) => non_finite = false,
-                Err(Status::NonFinite) => {
-                    rec.rejected();
-                    non_finite = true;
-                    rejected = true;
-                    h *= 0.25;
-                    continue;
-                }
-                Err(st) => return rec.finish(t, &x, st, rhs),
+            if let Err(st) = dp.step(|s, y, dy| rhs.eval(s, y, dy), t, &x, h) {
+                rec.rejected();
+                failure = Some(st);
+                rejected = true;
+                h *= 0.25;
+                continue;
             }
+            failure = None;
             let err = dp.error_norm(&x, h, o.rtol, o.atol);
             if !err.is_finite() {
                 rec.rejected();
