@@ -112,13 +112,20 @@ impl Piecewise {
 
     pub(super) fn breakpoints(&self, t0: f64, tf: f64) -> Vec<f64> {
         let mut b: Vec<f64> = self.starts[1..].to_vec();
-        for (seg, &s) in self.segments.iter().zip(&self.starts) {
+        let last = self.segments.len() - 1;
+        for (k, (seg, &s)) in self.segments.iter().zip(&self.starts).enumerate() {
+            // the last segment continues past its duration
+            let end = if k == last {
+                f64::INFINITY
+            } else {
+                s + seg.duration
+            };
             b.extend(
                 seg.input
                     .breakpoints(t0 - s, tf - s)
                     .into_iter()
                     .map(|tau| tau + s)
-                    .filter(|&t| t < s + seg.duration),
+                    .filter(|&t| t < end),
             );
         }
         b
