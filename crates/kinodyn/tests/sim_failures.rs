@@ -105,7 +105,10 @@ fn singular_mass_matrix_ends_the_run() {
         let (t, x) = traj.last().unwrap();
         assert!(t > 0.98 && t < 1.0, "{t}");
         assert!((x[0] - t).abs() < 1e-12);
-        assert!(traj.to_json().contains("\"status\":\"singular_mass_matrix\""));
+        assert!(
+            traj.to_json()
+                .contains("\"status\":\"singular_mass_matrix\"")
+        );
     }
 }
 

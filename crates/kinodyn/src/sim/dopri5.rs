@@ -75,9 +75,9 @@ pub struct Dopri5Options {
     pub rtol: f64,
     /// Absolute tolerance (> 0), in the units of each state.
     pub atol: f64,
-    /// Initial step [s]; estimated (HINIT) when `None`.
+    /// Initial step (s); estimated (HINIT) when `None`.
     pub h0: Option<f64>,
-    /// Largest step [s]; t_f − t₀ when `None`.
+    /// Largest step (s); t_f − t₀ when `None`.
     pub h_max: Option<f64>,
 }
 

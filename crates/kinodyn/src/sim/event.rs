@@ -38,7 +38,7 @@ pub struct Event {
     g: Condition,
     /// Which crossings count.
     pub direction: Direction,
-    /// Tolerance of the located time [s] (default 1e-12).
+    /// Tolerance of the located time (s) (default 1e-12).
     pub tolerance: f64,
 }
 
@@ -55,7 +55,7 @@ impl Event {
         }
     }
 
-    /// The event with another tolerance on the located time [s].
+    /// The event with another tolerance on the located time (s).
     pub fn with_tolerance(mut self, tol: f64) -> Self {
         self.tolerance = tol;
         self

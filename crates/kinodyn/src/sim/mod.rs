@@ -52,9 +52,9 @@ pub use trajectory::{Stats, Status, Trajectory};
 /// The integration method.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Method {
-    /// Classical RK4 at the fixed step `dt` [s].
+    /// Classical RK4 at the fixed step `dt` (s).
     Rk4 {
-        /// The step [s], > 0.
+        /// The step (s), > 0.
         dt: f64,
     },
     /// Dormand–Prince 5(4), adaptive.
@@ -74,9 +74,9 @@ pub enum Output {
 /// What a simulation does: the time span, method, output and an optional event.
 #[derive(Clone, Debug)]
 pub struct Options {
-    /// Initial time t₀ [s].
+    /// Initial time t₀ (s).
     pub t0: f64,
-    /// Final time t_f ≥ t₀ [s].
+    /// Final time t_f ≥ t₀ (s).
     pub tf: f64,
     /// The integrator.
     pub method: Method,

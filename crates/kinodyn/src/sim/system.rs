@@ -38,7 +38,7 @@ pub trait System {
     /// Fails with a [`SystemError`] where f does not exist at the point.
     fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), SystemError>;
 
-    /// The total energy E(x) = T + V [J] where the system has one (recorded as
+    /// The total energy E(x) = T + V (J) where the system has one (recorded as
     /// the `energy` diagnostic); `None` by default.
     fn energy(&self, _x: &[f64]) -> Option<f64> {
         None
@@ -178,7 +178,7 @@ impl<F> FnSystem<F> {
         self
     }
 
-    /// The system with the energy diagnostic E(x) [J].
+    /// The system with the energy diagnostic E(x) (J).
     pub fn with_energy(mut self, e: impl Fn(&[f64]) -> f64 + Send + Sync + 'static) -> Self {
         self.energy = Some(Arc::new(e));
         self

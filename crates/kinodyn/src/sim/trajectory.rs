@@ -64,13 +64,13 @@ pub struct Stats {
 /// time for `event`, and the last accepted step for the failure statuses.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Trajectory {
-    /// Output times [s].
+    /// Output times (s).
     pub t: Vec<f64>,
     /// States, one vector of n per output time.
     pub x: Vec<Vec<f64>>,
     /// Inputs, one vector of m per output time.
     pub u: Vec<Vec<f64>>,
-    /// Energy E(x(tₖ)) [J] where the system defines it.
+    /// Energy E(x(tₖ)) (J) where the system defines it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub energy: Option<Vec<f64>>,
     /// Constraint residual at x(tₖ) where the system defines it.

@@ -6,7 +6,7 @@ use super::{Input, Side};
 /// One segment: `input` is applied for `duration` seconds, at local time τ.
 #[derive(Clone, Debug)]
 pub struct Segment {
-    /// Length of the segment [s], > 0.
+    /// Length of the segment (s), > 0.
     pub duration: f64,
     /// The input during the segment, evaluated at τ ∈ [0, duration).
     pub input: Input,
@@ -41,7 +41,7 @@ pub struct Piecewise {
 }
 
 impl Piecewise {
-    /// The segments in order, the first starting at `start` [s].
+    /// The segments in order, the first starting at `start` (s).
     ///
     /// # Panics
     /// If there are no segments, a duration is not positive and finite, or the
@@ -79,7 +79,7 @@ impl Piecewise {
         self.len() == 0
     }
 
-    /// The time at which the first segment starts [s].
+    /// The time at which the first segment starts (s).
     pub fn start(&self) -> f64 {
         self.start
     }
@@ -89,7 +89,7 @@ impl Piecewise {
         &self.segments
     }
 
-    /// The time at which the last segment ends [s].
+    /// The time at which the last segment ends (s).
     pub fn end(&self) -> f64 {
         self.starts[self.starts.len() - 1] + self.segments[self.segments.len() - 1].duration
     }
