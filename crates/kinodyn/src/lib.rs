@@ -7,3 +7,4 @@
 pub use kinodyn_sym as sym;
 pub mod model;
 pub mod plan;
+pub mod sim;
