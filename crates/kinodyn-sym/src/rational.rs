@@ -252,6 +252,30 @@ impl Rational {
         }
         Rational::from_big(BigRational::new(n, d))
     }
+    /// self · h/2, on a fast path for h = ±1, ±2 (the factors of the product-to-sum
+    /// rules).
+    pub fn mul_halves(&self, h: i64) -> Rational {
+        if h == 0 {
+            return Rational::ZERO;
+        }
+        if let (Rational::Small(n, d), -2..=2) = (self, h) {
+            let (n, d) = (*n, *d);
+            if h % 2 == 0 {
+                // n·(h/2) / d, h/2 = ±1: still coprime.
+                if let Some(m) = n.checked_mul(h / 2) {
+                    return Rational::Small(m, d);
+                }
+            } else if n % 2 == 0 {
+                // (n/2)·h / d.
+                return Rational::Small((n / 2) * h, d);
+            } else if let (Some(m), Some(d2)) = (n.checked_mul(h), d.checked_mul(2)) {
+                // n odd and coprime to d, so coprime to 2d.
+                return Rational::Small(m, d2);
+            }
+        }
+        self * &Rational::new(h, 2)
+    }
+
     /// Floor as a rational integer.
     pub fn floor(&self) -> Rational {
         match self {

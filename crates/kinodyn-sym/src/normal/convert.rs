@@ -15,8 +15,9 @@
 
 use super::frac::Frac;
 use super::generator::{self, Gen};
-use super::poly::{Mono, Poly, Term};
-use super::trig::{Freq, Trig};
+use super::monomial::MonoId;
+use super::poly::{Poly, Term};
+use super::trig::{Freq, TrigId};
 use crate::expr::{Expr, Func, Node};
 use crate::rational::Rational;
 use rustc_hash::FxHashMap;
@@ -27,7 +28,9 @@ type Memo = FxHashMap<usize, Arc<Frac>>;
 /// The normal form of `e`.
 pub fn from_expr(e: &Expr) -> Frac {
     let mut memo = FxHashMap::default();
-    convert(e, &mut memo)
+    let f = convert(e, &mut memo);
+    drop(memo);
+    Arc::unwrap_or_clone(f)
 }
 
 fn atom(e: Expr) -> Frac {
@@ -37,11 +40,7 @@ fn atom(e: Expr) -> Frac {
     }
 }
 
-fn convert(e: &Expr, memo: &mut Memo) -> Frac {
-    (*convert_shared(e, memo)).clone()
-}
-
-fn convert_shared(e: &Expr, memo: &mut Memo) -> Arc<Frac> {
+fn convert(e: &Expr, memo: &mut Memo) -> Arc<Frac> {
     if let Some(f) = memo.get(&e.addr()) {
         return f.clone();
     }
@@ -50,7 +49,7 @@ fn convert_shared(e: &Expr, memo: &mut Memo) -> Arc<Frac> {
         Node::Pi => Frac::poly(Poly::generator(generator::id_of(Gen::Pi))),
         Node::Sym(s) => Frac::poly(Poly::generator(generator::sym_id(*s))),
         Node::Add(xs) => {
-            let parts: Vec<Arc<Frac>> = xs.iter().map(|x| convert_shared(x, memo)).collect();
+            let parts: Vec<Arc<Frac>> = xs.iter().map(|x| convert(x, memo)).collect();
             if parts.iter().all(|p| p.is_poly()) {
                 // One merge of all the terms, rather than a chain of pairwise sums.
                 let terms = parts
@@ -69,7 +68,7 @@ fn convert_shared(e: &Expr, memo: &mut Memo) -> Arc<Frac> {
         Node::Mul(xs) => {
             let mut acc = Frac::constant(Rational::ONE);
             for x in xs.iter() {
-                acc = acc.mul(&convert_shared(x, memo));
+                acc = acc.mul(&convert(x, memo));
             }
             acc
         }
@@ -128,16 +127,17 @@ fn call(f: Func, args: &[Expr], memo: &mut Memo) -> Frac {
             let e = Expr::call(f, normalised);
             match e.node() {
                 Node::Call(..) => atom(e),
-                _ => convert(&e, memo),
+                _ => Arc::unwrap_or_clone(convert(&e, memo)),
             }
         }
     }
 }
 
 /// The product of the generators of `mono` as an expression.
-fn mono_expr(mono: &Mono) -> Expr {
+fn mono_expr(mono: MonoId) -> Expr {
     Expr::mul_all(
-        mono.iter()
+        mono.factors()
+            .iter()
             .map(|&(g, e)| generator::to_expr(g).powi(i64::from(e))),
     )
 }
@@ -157,16 +157,17 @@ fn trig_of(a: &Frac, sin: bool) -> Frac {
     let pi = generator::id_of(Gen::Pi);
     let mut freq: Vec<(u32, Rational)> = Vec::new();
     let mut pi_part = Rational::ZERO;
-    for t in &a.num.terms {
+    // Structural order, so that generators met on the way get ids in a fixed order.
+    for t in a.num.structural_terms() {
         if !t.trig.is_one() {
             return whole();
         }
-        match t.mono.as_slice() {
+        match t.mono.factors() {
             [] => freq.push((generator::id_of(Gen::Unit), t.coef.clone())),
             [(g, 1)] if *g == pi => pi_part += &t.coef,
             [(g, 1)] => freq.push((*g, t.coef.clone())),
             _ => freq.push((
-                generator::id_of(Gen::Atom(mono_expr(&t.mono))),
+                generator::id_of(Gen::Atom(mono_expr(t.mono))),
                 t.coef.clone(),
             )),
         }
@@ -201,14 +202,14 @@ fn trig_of(a: &Frac, sin: bool) -> Frac {
             _ => merged.push((g, k)),
         }
     }
-    let Some((s2, trig)) = Trig::canonical(is_sin, merged) else {
+    let Some((s2, trig)) = TrigId::canonical(is_sin, merged) else {
         return Frac::constant(Rational::ZERO);
     };
-    Frac::poly(Poly::from_terms(vec![Term {
-        coef: Rational::int(i64::from(sign * s2)),
-        mono: Mono::new(),
+    Frac::poly(Poly::term(
+        Rational::int(i64::from(sign * s2)),
+        MonoId::ONE,
         trig,
-    }]))
+    ))
 }
 
 /// exp a = Π exp(cᵢ tᵢ) over the terms of a; exp(p/q · t) = exp(t/q)^p.
@@ -217,17 +218,12 @@ fn exp_of(a: &Frac) -> Frac {
         return atom(Expr::call(Func::Exp, vec![to_expr(a)]));
     }
     let mut acc = Frac::constant(Rational::ONE);
-    for t in &a.num.terms {
+    for t in a.num.structural_terms() {
         let (p, q) = match t.coef.to_small() {
             Some(pq) => pq,
             None => return atom(Expr::call(Func::Exp, vec![to_expr(a)])),
         };
-        let unit = Term {
-            coef: Rational::new(1, q),
-            mono: t.mono.clone(),
-            trig: t.trig.clone(),
-        };
-        let u = poly_to_expr(&Poly::from_terms(vec![unit]));
+        let u = poly_to_expr(&Poly::term(Rational::new(1, q), t.mono, t.trig));
         let g = atom(Expr::call(Func::Exp, vec![u]));
         match g.powi(p) {
             Some(f) => acc = acc.mul(&f),
@@ -252,26 +248,31 @@ pub fn poly_to_expr(p: &Poly) -> Expr {
 }
 
 fn term_to_expr(t: &Term) -> Expr {
-    let mut factors = Vec::with_capacity(t.mono.len() + 2);
+    let mono = t.mono.factors();
+    let mut factors = Vec::with_capacity(mono.len() + 2);
     let mut coef = t.coef.clone();
-    for &(g, e) in &t.mono {
+    for &(g, e) in mono {
         factors.push(generator::to_expr(g).powi(i64::from(e)));
     }
     if !t.trig.is_one() {
-        let mut arg = freq_expr(&t.trig.freq);
+        let mut arg = freq_expr(t.trig.freq());
         if leading_negative(&arg) {
             arg = -arg;
-            if t.trig.sin {
+            if t.trig.is_sin() {
                 coef = -coef;
             }
         }
-        factors.push(if t.trig.sin { arg.sin() } else { arg.cos() });
+        factors.push(if t.trig.is_sin() {
+            arg.sin()
+        } else {
+            arg.cos()
+        });
     }
     factors.push(Expr::num(coef));
     Expr::mul_all(factors)
 }
 
-fn freq_expr(freq: &Freq) -> Expr {
+fn freq_expr(freq: &[(u32, Rational)]) -> Expr {
     Expr::add_all(
         freq.iter()
             .map(|(g, k)| Expr::num(k.clone()) * generator::to_expr(*g)),

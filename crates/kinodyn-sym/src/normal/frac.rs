@@ -8,8 +8,9 @@
 
 use super::generator;
 use super::laurent;
-use super::poly::{Mono, Poly, Term, mono_gcd};
-use super::trig::Trig;
+use super::monomial::{Mono, MonoId};
+use super::poly::Poly;
+use super::trig::TrigId;
 use crate::rational::Rational;
 
 /// N/D, D ≠ 0.
@@ -61,22 +62,24 @@ impl Frac {
             let inv = c.recip().expect("nonzero constant");
             return Frac::poly(num.scale(&inv));
         }
-        let g = mono_gcd(&num.monomial_content(), &den.monomial_content());
-        let (mut num, mut den) = (num.div_monomial(&g), den.div_monomial(&g));
+        let g = num.monomial_content().gcd(den.monomial_content());
+        let (mut num, mut den) = (num.div_monomial(g), den.div_monomial(g));
         // Divide out the denominator's non-monomial part when it divides exactly.
         let content = den.monomial_content();
-        let primitive = den.div_monomial(&content);
+        let primitive = den.div_monomial(content);
         if primitive.as_constant().is_none() && laurent::worth_trying(&num, &primitive) {
             if let Some(q) = laurent::exact_div(&num, &primitive) {
                 num = q;
-                den = monomial_poly(&content, primitive.terms[0].coef.clone());
+                let lead = primitive.leading().expect("a nonzero divisor").coef.clone();
+                den = Poly::term(lead, content, TrigId::ONE);
             }
         }
         if let Some(c) = den.as_constant() {
             let inv = c.recip().expect("nonzero constant");
             return Frac::poly(num.scale(&inv));
         }
-        let lead = den.terms[0].coef.recip().expect("nonzero coefficient");
+        let lead = den.leading().expect("a nonzero denominator");
+        let lead = lead.coef.recip().expect("nonzero coefficient");
         Frac {
             num: num.scale(&lead),
             den: den.scale(&lead),
@@ -150,6 +153,7 @@ impl Frac {
         let needs = |p: &Poly| {
             p.terms.iter().any(|t| {
                 t.mono
+                    .factors()
                     .iter()
                     .any(|&(g, e)| generator::root(g).is_some_and(|(q, _)| e >= q))
             })
@@ -163,21 +167,13 @@ impl Frac {
     }
 }
 
-/// c · x^m as a polynomial.
-fn monomial_poly(m: &Mono, c: Rational) -> Poly {
-    Poly::from_terms(vec![Term {
-        coef: c,
-        mono: m.clone(),
-        trig: Trig::one(),
-    }])
-}
-
 fn reduce_poly(p: &Poly) -> Frac {
     let mut acc = Frac::constant(Rational::ZERO);
-    for t in &p.terms {
+    // Structural order, so that generators met on the way get ids in a fixed order.
+    for t in p.structural_terms() {
         let mut mono = Mono::new();
         let mut factor = Frac::constant(Rational::ONE);
-        for &(g, e) in &t.mono {
+        for &(g, e) in t.mono.factors() {
             match generator::root(g) {
                 Some((q, radicand)) if e >= q => {
                     let a = super::convert::from_expr(&radicand);
@@ -190,11 +186,7 @@ fn reduce_poly(p: &Poly) -> Frac {
                 _ => mono.push((g, e)),
             }
         }
-        let term = Frac::poly(Poly::from_terms(vec![Term {
-            coef: t.coef.clone(),
-            mono,
-            trig: t.trig.clone(),
-        }]));
+        let term = Frac::poly(Poly::term(t.coef.clone(), MonoId::new(&mono), t.trig));
         acc = acc.add(&term.mul(&factor));
     }
     acc

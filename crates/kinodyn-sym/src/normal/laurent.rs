@@ -9,8 +9,9 @@
 //! is bounded per variable by the extreme exponents of N and D, which bounds the work
 //! and ends the search early when D does not divide N.
 
-use super::poly::{Mono, Poly, Term};
-use super::trig::{Freq, Trig};
+use super::monomial::{Mono, MonoId};
+use super::poly::{Poly, Term};
+use super::trig::{Freq, TrigId};
 use crate::rational::Rational;
 use rustc_hash::FxHashMap;
 use std::collections::BTreeMap;
@@ -58,8 +59,8 @@ impl Layout {
         let mut angle_ids: Vec<u32> = Vec::new();
         for p in ps {
             for t in &p.terms {
-                poly_ids.extend(t.mono.iter().map(|&(g, _)| g));
-                angle_ids.extend(t.trig.freq.iter().map(|(g, _)| *g));
+                poly_ids.extend(t.mono.factors().iter().map(|&(g, _)| g));
+                angle_ids.extend(t.trig.freq().iter().map(|(g, _)| *g));
             }
         }
         poly_ids.sort_unstable();
@@ -84,7 +85,7 @@ impl Layout {
         let np = self.poly_ids.len();
         for t in &p.terms {
             let mut key = vec![Rational::ZERO; self.len()];
-            for &(g, e) in &t.mono {
+            for &(g, e) in t.mono.factors() {
                 key[self.poly[&g]] = Rational::int(i64::from(e));
             }
             let half = &t.coef * &Rational::new(1, 2);
@@ -93,11 +94,11 @@ impl Layout {
                 continue;
             }
             let mut minus = key.clone();
-            for (g, k) in &t.trig.freq {
+            for (g, k) in t.trig.freq() {
                 key[np + self.angle[g]] = k.clone();
                 minus[np + self.angle[g]] = -k;
             }
-            let (cp, cm) = if t.trig.sin {
+            let (cp, cm) = if t.trig.is_sin() {
                 (Gauss(Rational::ZERO, -&half), Gauss(Rational::ZERO, half))
             } else {
                 (
@@ -135,8 +136,8 @@ impl Layout {
                 }
                 terms.push(Term {
                     coef: c.0.clone(),
-                    mono,
-                    trig: Trig::one(),
+                    mono: MonoId::new(&mono),
+                    trig: TrigId::ONE,
                 });
                 continue;
             }
@@ -153,21 +154,19 @@ impl Layout {
                 continue;
             }
             let two = Rational::int(2);
+            let mono = MonoId::new(&mono);
             if !c.0.is_zero() {
                 terms.push(Term {
                     coef: &two * &c.0,
-                    mono: mono.clone(),
-                    trig: Trig {
-                        sin: false,
-                        freq: freq.clone(),
-                    },
+                    mono,
+                    trig: TrigId::new(false, &freq),
                 });
             }
             if !c.1.is_zero() {
                 terms.push(Term {
                     coef: -&(&two * &c.1),
                     mono,
-                    trig: Trig { sin: true, freq },
+                    trig: TrigId::new(true, &freq),
                 });
             }
         }

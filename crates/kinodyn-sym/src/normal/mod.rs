@@ -19,7 +19,9 @@
 pub mod convert;
 pub mod frac;
 pub mod generator;
+pub mod intern;
 pub mod laurent;
+pub mod monomial;
 pub mod poly;
 pub mod trig;
 

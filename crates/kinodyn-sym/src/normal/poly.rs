@@ -1,59 +1,56 @@
 //! Polynomials over exact rationals in the generators, with Fourier trigonometric
 //! monomials: Σ c · x^e · {cos, sin}(k·θ).
 //!
-//! A [`Poly`] keeps its terms sorted by (monomial, trigonometric part), every
-//! coefficient nonzero, so equal polynomials have equal term vectors.
+//! A [`Poly`] keeps its terms sorted by the key (monomial id, trigonometric id), every
+//! coefficient nonzero, so equal polynomials have equal term vectors. The key order is
+//! process-local and internal; where an order must not depend on the process history
+//! (the leading term that normalises a denominator), the structural order of
+//! [`Term::structural_cmp`] is used instead.
 
-use super::trig::{self, Trig};
+use super::monomial::MonoId;
+use super::trig::{self, TrigId};
 use crate::rational::Rational;
-use rustc_hash::FxHashMap;
-use smallvec::SmallVec;
+use std::cmp::Ordering;
 
-/// A monomial x₁^e₁ ⋯: (generator id, exponent ≥ 1), sorted by id.
-pub type Mono = SmallVec<[(u32, u32); 4]>;
+pub use super::monomial::Mono;
 
 /// One term c · x^e · trig.
 #[derive(Clone, PartialEq, Eq, Hash, Debug)]
 pub struct Term {
     /// The rational coefficient, nonzero.
     pub coef: Rational,
-    /// The monomial.
-    pub mono: Mono,
+    /// The monomial x^e.
+    pub mono: MonoId,
     /// The trigonometric part (cos 0 = 1 when absent).
-    pub trig: Trig,
+    pub trig: TrigId,
+}
+
+impl Term {
+    /// The sort key: monomial id, then trigonometric id.
+    pub fn key(&self) -> u64 {
+        key(self.mono, self.trig)
+    }
+
+    /// The structural order: by the monomial's factors, then sin after cos, then the
+    /// frequency vector (independent of id creation order for the same generators).
+    pub fn structural_cmp(&self, other: &Term) -> Ordering {
+        (self.mono.factors(), self.trig.is_sin(), self.trig.freq()).cmp(&(
+            other.mono.factors(),
+            other.trig.is_sin(),
+            other.trig.freq(),
+        ))
+    }
+}
+
+fn key(m: MonoId, t: TrigId) -> u64 {
+    (u64::from(m.index()) << 32) | u64::from(t.index())
 }
 
 /// A sum of terms in canonical order.
 #[derive(Clone, PartialEq, Eq, Hash, Debug, Default)]
 pub struct Poly {
-    /// The terms, sorted by (mono, trig), coefficients nonzero.
+    /// The terms, sorted by [`Term::key`], coefficients nonzero.
     pub terms: Vec<Term>,
-}
-
-/// x^a · x^b.
-pub fn mono_mul(a: &Mono, b: &Mono) -> Mono {
-    if a.is_empty() {
-        return b.clone();
-    }
-    if b.is_empty() {
-        return a.clone();
-    }
-    let mut out = Mono::with_capacity(a.len() + b.len());
-    let (mut i, mut j) = (0, 0);
-    while i < a.len() || j < b.len() {
-        if j == b.len() || (i < a.len() && a[i].0 < b[j].0) {
-            out.push(a[i]);
-            i += 1;
-        } else if i == a.len() || b[j].0 < a[i].0 {
-            out.push(b[j]);
-            j += 1;
-        } else {
-            out.push((a[i].0, a[i].1 + b[j].1));
-            i += 1;
-            j += 1;
-        }
-    }
-    out
 }
 
 impl Poly {
@@ -64,36 +61,41 @@ impl Poly {
 
     /// The constant c.
     pub fn constant(c: Rational) -> Poly {
-        Poly::from_terms(vec![Term {
-            coef: c,
-            mono: Mono::new(),
-            trig: Trig::one(),
-        }])
+        Poly::term(c, MonoId::ONE, TrigId::ONE)
+    }
+
+    /// The single term c · x^m · t.
+    pub fn term(c: Rational, mono: MonoId, trig: TrigId) -> Poly {
+        if c.is_zero() {
+            return Poly::zero();
+        }
+        Poly {
+            terms: vec![Term {
+                coef: c,
+                mono,
+                trig,
+            }],
+        }
     }
 
     /// The generator with id `g`.
     pub fn generator(g: u32) -> Poly {
-        Poly::from_terms(vec![Term {
-            coef: Rational::ONE,
-            mono: SmallVec::from_slice(&[(g, 1)]),
-            trig: Trig::one(),
-        }])
+        Poly::term(Rational::ONE, MonoId::generator(g), TrigId::ONE)
     }
 
     /// Sorts and merges arbitrary terms into canonical form.
     pub fn from_terms(mut terms: Vec<Term>) -> Poly {
-        terms.sort_by(|a, b| (&a.mono, &a.trig).cmp(&(&b.mono, &b.trig)));
+        if !terms.is_sorted_by(|a, b| a.key() < b.key()) {
+            terms.sort_unstable_by_key(Term::key);
+        }
         let mut out: Vec<Term> = Vec::with_capacity(terms.len());
         for t in terms {
             match out.last_mut() {
-                Some(last) if last.mono == t.mono && last.trig == t.trig => {
-                    last.coef += &t.coef;
-                }
+                Some(last) if last.key() == t.key() => last.coef += &t.coef,
                 _ => out.push(t),
             }
         }
         out.retain(|t| !t.coef.is_zero());
-        // A merge may have left zeros between equal keys; keys stay unique after retain.
         Poly { terms: out }
     }
 
@@ -106,9 +108,21 @@ impl Poly {
     pub fn as_constant(&self) -> Option<Rational> {
         match self.terms.as_slice() {
             [] => Some(Rational::ZERO),
-            [t] if t.mono.is_empty() && t.trig.is_one() => Some(t.coef.clone()),
+            [t] if t.mono.is_one() && t.trig.is_one() => Some(t.coef.clone()),
             _ => None,
         }
+    }
+
+    /// The first term in the structural order (see [`Term::structural_cmp`]).
+    pub fn leading(&self) -> Option<&Term> {
+        self.terms.iter().min_by(|a, b| a.structural_cmp(b))
+    }
+
+    /// The terms in the structural order.
+    pub fn structural_terms(&self) -> Vec<&Term> {
+        let mut v: Vec<&Term> = self.terms.iter().collect();
+        v.sort_by(|a, b| a.structural_cmp(b));
+        v
     }
 
     /// c · self.
@@ -116,13 +130,16 @@ impl Poly {
         if c.is_zero() {
             return Poly::zero();
         }
+        if c.is_one() {
+            return self.clone();
+        }
         Poly {
             terms: self
                 .terms
                 .iter()
                 .map(|t| Term {
                     coef: &t.coef * c,
-                    ..t.clone()
+                    ..*t
                 })
                 .collect(),
         }
@@ -133,54 +150,41 @@ impl Poly {
         let (a, b) = (&self.terms, &other.terms);
         let mut out = Vec::with_capacity(a.len() + b.len());
         let (mut i, mut j) = (0, 0);
-        let neg = |t: &Term| {
-            if s > 0 {
-                t.clone()
-            } else {
-                Term {
-                    coef: -&t.coef,
-                    ..t.clone()
-                }
-            }
+        let signed = |t: &Term| Term {
+            coef: if s > 0 { t.coef.clone() } else { -&t.coef },
+            ..*t
         };
-        while i < a.len() || j < b.len() {
-            let ord = if i == a.len() {
-                std::cmp::Ordering::Greater
-            } else if j == b.len() {
-                std::cmp::Ordering::Less
-            } else {
-                (&a[i].mono, &a[i].trig).cmp(&(&b[j].mono, &b[j].trig))
-            };
-            match ord {
-                std::cmp::Ordering::Less => {
+        while i < a.len() && j < b.len() {
+            match a[i].key().cmp(&b[j].key()) {
+                Ordering::Less => {
                     out.push(a[i].clone());
                     i += 1;
                 }
-                std::cmp::Ordering::Greater => {
-                    out.push(neg(&b[j]));
+                Ordering::Greater => {
+                    out.push(signed(&b[j]));
                     j += 1;
                 }
-                std::cmp::Ordering::Equal => {
+                Ordering::Equal => {
                     let c = if s > 0 {
                         &a[i].coef + &b[j].coef
                     } else {
                         &a[i].coef - &b[j].coef
                     };
                     if !c.is_zero() {
-                        out.push(Term {
-                            coef: c,
-                            ..a[i].clone()
-                        });
+                        out.push(Term { coef: c, ..a[i] });
                     }
                     i += 1;
                     j += 1;
                 }
             }
         }
+        out.extend_from_slice(&a[i..]);
+        out.extend(b[j..].iter().map(signed));
         Poly { terms: out }
     }
 
-    /// self · other, trigonometric parts by the product-to-sum rules.
+    /// self · other: monomials multiply, trigonometric parts by the product-to-sum
+    /// rules; the products are collected by key, sorted and merged.
     pub fn mul(&self, other: &Poly) -> Poly {
         if self.is_zero() || other.is_zero() {
             return Poly::zero();
@@ -191,24 +195,57 @@ impl Poly {
         if let Some(c) = other.as_constant() {
             return self.scale(&c);
         }
-        let mut acc: FxHashMap<(Mono, Trig), Rational> = FxHashMap::default();
-        acc.reserve(self.terms.len() * other.terms.len());
+        let (short, long) = if self.terms.len() <= other.terms.len() {
+            (self, other)
+        } else {
+            (other, self)
+        };
+        if let [t] = short.terms.as_slice() {
+            if t.trig.is_one() {
+                return long.mul_monomial(&t.coef, t.mono);
+            }
+        }
+        let mut acc: Vec<(u64, Rational)> =
+            Vec::with_capacity(2 * self.terms.len() * other.terms.len());
         for a in &self.terms {
             for b in &other.terms {
-                let mono = mono_mul(&a.mono, &b.mono);
+                let mono = a.mono.mul(b.mono);
                 let c = &a.coef * &b.coef;
-                for (f, t) in trig::product(&a.trig, &b.trig) {
-                    let v = acc.entry((mono.clone(), t)).or_insert(Rational::ZERO);
-                    *v += &(&c * &f);
+                for (h, t) in trig::product(a.trig, b.trig) {
+                    acc.push((key(mono, t), c.mul_halves(i64::from(h))));
                 }
             }
         }
-        Poly::from_terms(
-            acc.into_iter()
-                .filter(|(_, c)| !c.is_zero())
-                .map(|((mono, trig), coef)| Term { coef, mono, trig })
-                .collect(),
-        )
+        acc.sort_unstable_by_key(|e| e.0);
+        let mut terms: Vec<Term> = Vec::with_capacity(acc.len());
+        let mut it = acc.into_iter().peekable();
+        while let Some((k, mut c)) = it.next() {
+            while let Some((_, d)) = it.next_if(|e| e.0 == k) {
+                c += &d;
+            }
+            if !c.is_zero() {
+                terms.push(Term {
+                    coef: c,
+                    mono: MonoId::from_index((k >> 32) as u32),
+                    trig: TrigId::from_index(k as u32),
+                });
+            }
+        }
+        Poly { terms }
+    }
+
+    /// c · x^m · self.
+    pub fn mul_monomial(&self, c: &Rational, m: MonoId) -> Poly {
+        let terms = self
+            .terms
+            .iter()
+            .map(|t| Term {
+                coef: &t.coef * c,
+                mono: t.mono.mul(m),
+                trig: t.trig,
+            })
+            .collect();
+        Poly::from_terms(terms)
     }
 
     /// self^n, n ≥ 0, by repeated squaring.
@@ -228,15 +265,15 @@ impl Poly {
     }
 
     /// The monomial dividing every term (the gcd of the monomials), exponent-wise.
-    pub fn monomial_content(&self) -> Mono {
+    pub fn monomial_content(&self) -> MonoId {
         let mut it = self.terms.iter();
         let Some(first) = it.next() else {
-            return Mono::new();
+            return MonoId::ONE;
         };
-        let mut g = first.mono.clone();
+        let mut g = first.mono;
         for t in it {
-            g = mono_gcd(&g, &t.mono);
-            if g.is_empty() {
+            g = g.gcd(t.mono);
+            if g.is_one() {
                 break;
             }
         }
@@ -244,61 +281,23 @@ impl Poly {
     }
 
     /// self / x^m, for a monomial m dividing every term.
-    pub fn div_monomial(&self, m: &Mono) -> Poly {
-        if m.is_empty() {
+    pub fn div_monomial(&self, m: MonoId) -> Poly {
+        if m.is_one() {
             return self.clone();
         }
         let terms = self
             .terms
             .iter()
             .map(|t| Term {
-                mono: mono_div(&t.mono, m),
+                mono: t.mono.div(m),
                 ..t.clone()
             })
             .collect();
-        // Dividing every key by the same monomial can reorder keys: re-sort.
         Poly::from_terms(terms)
     }
 
-    /// Generators that occur in the polynomial part of any term.
+    /// Whether generator `g` occurs in the polynomial part of any term.
     pub fn has_generator(&self, g: u32) -> bool {
-        self.terms
-            .iter()
-            .any(|t| t.mono.iter().any(|&(id, _)| id == g))
+        self.terms.iter().any(|t| t.mono.degree(g) > 0)
     }
-}
-
-/// The exponent-wise minimum of two monomials.
-pub fn mono_gcd(a: &Mono, b: &Mono) -> Mono {
-    let mut out = Mono::new();
-    let (mut i, mut j) = (0, 0);
-    while i < a.len() && j < b.len() {
-        if a[i].0 < b[j].0 {
-            i += 1;
-        } else if b[j].0 < a[i].0 {
-            j += 1;
-        } else {
-            out.push((a[i].0, a[i].1.min(b[j].1)));
-            i += 1;
-            j += 1;
-        }
-    }
-    out
-}
-
-/// a / b for b dividing a.
-pub fn mono_div(a: &Mono, b: &Mono) -> Mono {
-    let mut out = Mono::new();
-    let mut j = 0;
-    for &(g, e) in a {
-        let mut e = e;
-        if j < b.len() && b[j].0 == g {
-            e -= b[j].1;
-            j += 1;
-        }
-        if e > 0 {
-            out.push((g, e));
-        }
-    }
-    out
 }

@@ -3,15 +3,20 @@
 //!
 //! A frequency vector k is sparse, sorted by generator id, with no zero entries, and
 //! canonical: its first entry is positive (cos(−a) = cos a, sin(−a) = −sin a). The empty
-//! vector with `sin = false` is the constant 1.
+//! vector with `sin = false` is the constant 1. Frequency vectors are interned, so a
+//! trigonometric monomial is a [`TrigId`] (freq id · 2 + sin) and the product of two is
+//! cached per thread by the pair of ids.
 
+use super::intern::{Interner, Mirror};
 use crate::rational::Rational;
+use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
+use std::cell::RefCell;
 
 /// A sparse frequency vector: (generator id, rational frequency), sorted by id.
 pub type Freq = SmallVec<[(u32, Rational); 3]>;
 
-/// cos(k·θ) (`sin == false`) or sin(k·θ) (`sin == true`).
+/// cos(k·θ) (`sin == false`) or sin(k·θ) (`sin == true`), as its parts.
 #[derive(Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Debug, Default)]
 pub struct Trig {
     /// Which of the two.
@@ -20,23 +25,41 @@ pub struct Trig {
     pub freq: Freq,
 }
 
-impl Trig {
-    /// The constant 1 = cos(0).
-    pub fn one() -> Trig {
-        Trig::default()
-    }
+/// An interned trigonometric monomial; `TrigId::ONE` is cos 0 = 1.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Debug, Default)]
+pub struct TrigId(u32);
 
-    /// Is this the constant 1?
-    pub fn is_one(&self) -> bool {
-        self.freq.is_empty()
+static TABLE: Interner<(u32, Rational)> = Interner::new();
+
+/// Cache entries kept per thread before the product cache is reset.
+const CACHE_LIMIT: usize = 1 << 20;
+
+/// The product of two trigonometric monomials: at most two (h, t), meaning Σ (h/2)·t.
+pub type Product = SmallVec<[(i8, TrigId); 2]>;
+
+thread_local! {
+    static MIRROR: Mirror<(u32, Rational)> = const { RefCell::new(Vec::new()) };
+    static PRODUCTS: RefCell<FxHashMap<u64, Product>> = RefCell::new(FxHashMap::default());
+}
+
+impl TrigId {
+    /// The constant 1 = cos(0).
+    pub const ONE: TrigId = TrigId(0);
+
+    /// cos(k·θ) or sin(k·θ) for a canonical k (nonempty, first entry positive, no zeros).
+    pub fn new(sin: bool, freq: &[(u32, Rational)]) -> TrigId {
+        debug_assert!(freq.first().is_some_and(|f| !f.1.is_negative()) || !sin);
+        let id = TABLE.intern(freq);
+        assert!(id < 1 << 31, "fewer than 2^31 frequency vectors");
+        TrigId((id << 1) | u32::from(sin))
     }
 
     /// cos(k·θ) or sin(k·θ) for any k, made canonical: returns (sign, trig), or `None`
     /// when the value is 0 (sin 0).
-    pub fn canonical(sin: bool, mut freq: Freq) -> Option<(i8, Trig)> {
+    pub fn canonical(sin: bool, mut freq: Freq) -> Option<(i8, TrigId)> {
         freq.retain(|(_, k)| !k.is_zero());
         if freq.is_empty() {
-            return (!sin).then(|| (1, Trig::one()));
+            return (!sin).then_some((1, TrigId::ONE));
         }
         let mut sign = 1;
         if freq[0].1.is_negative() {
@@ -47,12 +70,50 @@ impl Trig {
                 sign = -1;
             }
         }
-        Some((sign, Trig { sin, freq }))
+        Some((sign, TrigId::new(sin, &freq)))
+    }
+
+    /// Is this sin (rather than cos)?
+    pub fn is_sin(self) -> bool {
+        self.0 & 1 == 1
+    }
+
+    /// Is this the constant 1?
+    pub fn is_one(self) -> bool {
+        self.0 == 0
+    }
+
+    /// The frequency vector k.
+    pub fn freq(self) -> &'static [(u32, Rational)] {
+        TABLE.get(self.0 >> 1, &MIRROR)
+    }
+
+    /// The raw id (an index into the process-local table).
+    pub fn index(self) -> u32 {
+        self.0
+    }
+
+    /// The trigonometric monomial with raw id `i` (as returned by [`TrigId::index`]).
+    pub(super) fn from_index(i: u32) -> TrigId {
+        TrigId(i)
+    }
+
+    /// The parts.
+    pub fn to_trig(self) -> Trig {
+        Trig {
+            sin: self.is_sin(),
+            freq: self.freq().iter().cloned().collect(),
+        }
+    }
+
+    /// The same frequency vector, as cos (`false`) or sin (`true`).
+    pub fn with_sin(self, sin: bool) -> TrigId {
+        TrigId((self.0 & !1) | u32::from(sin))
     }
 }
 
 /// a + s·b for sparse frequency vectors, s = ±1.
-fn combine(a: &Freq, b: &Freq, s: i8) -> Freq {
+fn combine(a: &[(u32, Rational)], b: &[(u32, Rational)], s: i8) -> Freq {
     let mut out = Freq::with_capacity(a.len() + b.len());
     let (mut i, mut j) = (0, 0);
     let scale = |k: &Rational| if s > 0 { k.clone() } else { -k };
@@ -76,44 +137,82 @@ fn combine(a: &Freq, b: &Freq, s: i8) -> Freq {
 }
 
 /// The product of two trigonometric monomials as a sum of at most two, each with its
-/// rational factor:
+/// factor in halves:
 /// cos a cos b = ½cos(a−b) + ½cos(a+b), sin a sin b = ½cos(a−b) − ½cos(a+b),
 /// sin a cos b = ½sin(a+b) + ½sin(a−b), cos a sin b = ½sin(a+b) − ½sin(a−b).
-pub fn product(a: &Trig, b: &Trig) -> SmallVec<[(Rational, Trig); 2]> {
-    let mut out = SmallVec::new();
+/// Cached per thread by the pair of ids.
+pub fn product(a: TrigId, b: TrigId) -> Product {
     if a.is_one() {
-        out.push((Rational::ONE, b.clone()));
-        return out;
+        return SmallVec::from_buf_and_len([(2, b), (0, TrigId::ONE)], 1);
     }
     if b.is_one() {
-        out.push((Rational::ONE, a.clone()));
-        return out;
+        return SmallVec::from_buf_and_len([(2, a), (0, TrigId::ONE)], 1);
     }
-    let half = Rational::new(1, 2);
-    let sum = combine(&a.freq, &b.freq, 1);
-    let diff = combine(&a.freq, &b.freq, -1);
+    let key = (u64::from(a.0) << 32) | u64::from(b.0);
+    if let Some(p) = PRODUCTS.with(|p| p.borrow().get(&key).cloned()) {
+        return p;
+    }
+    let p = product_uncached(a, b);
+    PRODUCTS.with(|c| {
+        let mut c = c.borrow_mut();
+        if c.len() >= CACHE_LIMIT {
+            c.clear();
+        }
+        c.insert(key, p.clone());
+    });
+    p
+}
+
+fn product_uncached(a: TrigId, b: TrigId) -> Product {
+    let sum = combine(a.freq(), b.freq(), 1);
+    let diff = combine(a.freq(), b.freq(), -1);
     // (sin?, factor) for the (a+b) part and the (a−b) part.
-    let (plus, minus) = match (a.sin, b.sin) {
+    let (plus, minus) = match (a.is_sin(), b.is_sin()) {
         (false, false) => ((false, 1), (false, 1)),
         (true, true) => ((false, -1), (false, 1)),
         (true, false) => ((true, 1), (true, 1)),
         (false, true) => ((true, 1), (true, -1)),
     };
+    let mut out = Product::new();
     for ((sin, f), freq) in [(plus, sum), (minus, diff)] {
-        if let Some((sign, t)) = Trig::canonical(sin, freq) {
-            let c = if sign * f > 0 { half.clone() } else { -&half };
-            out.push((c, t));
+        if let Some((sign, t)) = TrigId::canonical(sin, freq) {
+            out.push((sign * f, t));
         }
     }
-    // The two parts can coincide (a+b and a−b canonicalise alike when a or b is 0 — not
-    // here — or by sign folding): merge them.
+    // The two parts coincide when a+b and a−b canonicalise alike: merge them.
     if out.len() == 2 && out[0].1 == out[1].1 {
-        let c = &out[0].0 + &out[1].0;
-        let t = out[0].1.clone();
+        let (h, t) = (out[0].0 + out[1].0, out[0].1);
         out.clear();
-        if !c.is_zero() {
-            out.push((c, t));
+        if h != 0 {
+            out.push((h, t));
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn r(n: i64) -> Rational {
+        Rational::int(n)
+    }
+
+    #[test]
+    fn product_to_sum_on_ids() {
+        // sin x · sin x = ½ − ½ cos 2x.
+        let sx = TrigId::new(true, &[(1, r(1))]);
+        let p = product(sx, sx);
+        assert_eq!(p.len(), 2);
+        assert!(p.contains(&(-1, TrigId::new(false, &[(1, r(2))]))));
+        assert!(p.contains(&(1, TrigId::ONE)));
+        // cos x · sin y = ½ sin(x + y) − ½ sin(x − y).
+        let cx = TrigId::new(false, &[(1, r(1))]);
+        let sy = TrigId::new(true, &[(2, r(1))]);
+        let p = product(cx, sy);
+        assert!(p.contains(&(1, TrigId::new(true, &[(1, r(1)), (2, r(1))]))));
+        assert!(p.contains(&(-1, TrigId::new(true, &[(1, r(1)), (2, r(-1))]))));
+        assert_eq!(TrigId::canonical(true, Freq::new()), None);
+        assert_eq!(product(TrigId::ONE, sy).as_slice(), &[(2, sy)]);
+    }
 }
