@@ -21,16 +21,23 @@ use super::trig::{Freq, TrigId};
 use crate::expr::{Expr, Func, Node};
 use crate::rational::Rational;
 use rustc_hash::FxHashMap;
-use std::sync::Arc;
+use smallvec::SmallVec;
 
-type Memo = FxHashMap<usize, Arc<Frac>>;
+/// Normal forms of the nodes met so far: node address → index into `arena`. Nodes
+/// created during the conversion are kept alive in `keep`, so that no address is
+/// reused while the memo lives.
+#[derive(Default)]
+struct Memo {
+    index: FxHashMap<usize, usize>,
+    arena: Vec<Frac>,
+    keep: Vec<Expr>,
+}
 
 /// The normal form of `e`.
 pub fn from_expr(e: &Expr) -> Frac {
-    let mut memo = FxHashMap::default();
-    let f = convert(e, &mut memo);
-    drop(memo);
-    Arc::unwrap_or_clone(f)
+    let mut memo = Memo::default();
+    let i = convert(e, &mut memo);
+    memo.arena.swap_remove(i)
 }
 
 fn atom(e: Expr) -> Frac {
@@ -40,56 +47,64 @@ fn atom(e: Expr) -> Frac {
     }
 }
 
-fn convert(e: &Expr, memo: &mut Memo) -> Arc<Frac> {
-    if let Some(f) = memo.get(&e.addr()) {
-        return f.clone();
+/// Converts `e` (memoised) and returns the index of its normal form in the arena.
+fn convert(e: &Expr, memo: &mut Memo) -> usize {
+    if let Some(&i) = memo.index.get(&e.addr()) {
+        return i;
     }
     let f = match e.node() {
         Node::Num(r) => Frac::constant(r.clone()),
-        Node::Pi => Frac::poly(Poly::generator(generator::id_of(Gen::Pi))),
+        Node::Pi => Frac::poly(Poly::generator(generator::pi_id())),
         Node::Sym(s) => Frac::poly(Poly::generator(generator::sym_id(*s))),
         Node::Add(xs) => {
-            let parts: Vec<Arc<Frac>> = xs.iter().map(|x| convert(x, memo)).collect();
-            if parts.iter().all(|p| p.is_poly()) {
+            let parts: SmallVec<[usize; 8]> = xs.iter().map(|x| convert(x, memo)).collect();
+            let parts = parts.iter().map(|&i| &memo.arena[i]);
+            if parts.clone().all(Frac::is_poly) {
                 // One merge of all the terms, rather than a chain of pairwise sums.
-                let terms = parts
-                    .iter()
-                    .flat_map(|p| p.num.terms.iter().cloned())
-                    .collect();
+                let mut terms = Vec::with_capacity(parts.clone().map(|p| p.num.terms.len()).sum());
+                for p in parts {
+                    terms.extend_from_slice(&p.num.terms);
+                }
                 Frac::poly(Poly::from_terms(terms))
             } else {
                 let mut acc = Frac::constant(Rational::ZERO);
-                for p in &parts {
+                for p in parts {
                     acc = acc.add(p);
                 }
                 acc
             }
         }
-        Node::Mul(xs) => {
-            let mut acc = Frac::constant(Rational::ONE);
-            for x in xs.iter() {
-                acc = acc.mul(&convert(x, memo));
+        Node::Mul(xs) => match xs.split_first() {
+            None => Frac::constant(Rational::ONE),
+            Some((first, rest)) => {
+                let i = convert(first, memo);
+                let mut acc = memo.arena[i].clone();
+                for x in rest {
+                    let i = convert(x, memo);
+                    acc = acc.mul(&memo.arena[i]);
+                }
+                acc
             }
-            acc
-        }
+        },
         Node::Pow(b, x) => power(b, x, memo),
         Node::Call(f, args) => call(*f, args, memo),
     };
-    let f = Arc::new(f);
-    memo.insert(e.addr(), f.clone());
-    f
+    memo.arena.push(f);
+    memo.index.insert(e.addr(), memo.arena.len() - 1);
+    memo.arena.len() - 1
 }
 
 fn power(b: &Expr, x: &Expr, memo: &mut Memo) -> Frac {
-    let base = convert(b, memo);
+    let bi = convert(b, memo);
+    let base = &memo.arena[bi];
     match x.as_num() {
         Some(r) if r.is_integer() => match r.to_i64().and_then(|n| base.powi(n)) {
             Some(f) => f,
-            None => atom(Expr::pow(to_expr(&base), x.clone())),
+            None => atom(Expr::pow(to_expr(base), x.clone())),
         },
         Some(r) => match r.to_small() {
             Some((p, q)) if q <= i64::from(u32::MAX) => {
-                let a = to_expr(&base);
+                let a = to_expr(base);
                 let root = if q == 2 {
                     Expr::call(Func::Sqrt, vec![a])
                 } else {
@@ -97,37 +112,47 @@ fn power(b: &Expr, x: &Expr, memo: &mut Memo) -> Frac {
                 };
                 match atom(root).powi(p) {
                     Some(f) => f,
-                    None => atom(Expr::pow(to_expr(&base), x.clone())),
+                    None => atom(Expr::pow(to_expr(base), x.clone())),
                 }
             }
-            _ => atom(Expr::pow(to_expr(&base), x.clone())),
+            _ => atom(Expr::pow(to_expr(base), x.clone())),
         },
-        None => atom(Expr::pow(to_expr(&base), to_expr(&convert(x, memo)))),
+        None => {
+            let xi = convert(x, memo);
+            let exponent = to_expr(&memo.arena[xi]);
+            atom(Expr::pow(to_expr(&memo.arena[bi]), exponent))
+        }
     }
 }
 
 fn call(f: Func, args: &[Expr], memo: &mut Memo) -> Frac {
-    let a = convert(&args[0], memo);
+    let ai = convert(&args[0], memo);
+    let a = &memo.arena[ai];
     match f {
-        Func::Sin | Func::Cos => trig_of(&a, f == Func::Sin),
+        Func::Sin | Func::Cos => trig_of(a, f == Func::Sin),
         Func::Tan => {
-            let c = trig_of(&a, false);
+            let c = trig_of(a, false);
             match c.recip() {
-                Some(inv) => trig_of(&a, true).mul(&inv),
-                None => atom(Expr::call(Func::Tan, vec![to_expr(&a)])),
+                Some(inv) => trig_of(a, true).mul(&inv),
+                None => atom(Expr::call(Func::Tan, vec![to_expr(a)])),
             }
         }
         Func::Sqrt => power(&args[0], &Expr::num(Rational::new(1, 2)), memo),
-        Func::Exp => exp_of(&a),
+        Func::Exp => exp_of(a),
         _ => {
-            let mut normalised = vec![to_expr(&a)];
+            let mut normalised = vec![to_expr(a)];
             for x in &args[1..] {
-                normalised.push(to_expr(&convert(x, memo)));
+                let i = convert(x, memo);
+                normalised.push(to_expr(&memo.arena[i]));
             }
             let e = Expr::call(f, normalised);
             match e.node() {
                 Node::Call(..) => atom(e),
-                _ => Arc::unwrap_or_clone(convert(&e, memo)),
+                _ => {
+                    let i = convert(&e, memo);
+                    memo.keep.push(e);
+                    memo.arena[i].clone()
+                }
             }
         }
     }
@@ -154,11 +179,18 @@ fn trig_of(a: &Frac, sin: bool) -> Frac {
     if !a.is_poly() {
         return whole();
     }
-    let pi = generator::id_of(Gen::Pi);
-    let mut freq: Vec<(u32, Rational)> = Vec::new();
+    let pi = generator::pi_id();
+    let mut freq = Freq::new();
     let mut pi_part = Rational::ZERO;
-    // Structural order, so that generators met on the way get ids in a fixed order.
-    for t in a.num.structural_terms() {
+    // A monomial argument becomes an atom: then take the terms in structural order, so
+    // that the atoms get ids in a fixed order.
+    let linear = |t: &&Term| matches!(t.mono.factors(), [] | [(_, 1)]);
+    let terms: Vec<&Term> = if a.num.terms.iter().all(|t| linear(&t)) {
+        a.num.terms.iter().collect()
+    } else {
+        a.num.structural_terms()
+    };
+    for t in terms {
         if !t.trig.is_one() {
             return whole();
         }
@@ -195,7 +227,7 @@ fn trig_of(a: &Frac, sin: bool) -> Frac {
         (true, _) => (false, -1),
     };
     freq.sort_by_key(|(g, _)| *g);
-    let mut merged: Freq = Freq::new();
+    let mut merged = Freq::with_capacity(freq.len());
     for (g, k) in freq {
         match merged.last_mut() {
             Some((h, c)) if *h == g => *c += &k,

@@ -107,6 +107,12 @@ pub fn root(id: u32) -> Option<(u32, Expr)> {
         .clone()
 }
 
+/// The id of π as a generator (created on first use, then read without a lock).
+pub fn pi_id() -> u32 {
+    static PI: OnceLock<u32> = OnceLock::new();
+    *PI.get_or_init(|| id_of(Gen::Pi))
+}
+
 /// The id of symbol `s` as a generator.
 pub fn sym_id(s: Symbol) -> u32 {
     id_of(Gen::Sym(s))

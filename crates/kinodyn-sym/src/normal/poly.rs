@@ -42,6 +42,11 @@ impl Term {
     }
 }
 
+/// The maximal runs of terms with the same monomial.
+fn mono_runs(terms: &[Term]) -> Vec<&[Term]> {
+    terms.chunk_by(|a, b| a.mono == b.mono).collect()
+}
+
 fn key(m: MonoId, t: TrigId) -> u64 {
     (u64::from(m.index()) << 32) | u64::from(t.index())
 }
@@ -86,7 +91,8 @@ impl Poly {
     /// Sorts and merges arbitrary terms into canonical form.
     pub fn from_terms(mut terms: Vec<Term>) -> Poly {
         if !terms.is_sorted_by(|a, b| a.key() < b.key()) {
-            terms.sort_unstable_by_key(Term::key);
+            // Stable sort: it merges the sorted runs of a concatenation in near-linear time.
+            terms.sort_by_key(Term::key);
         }
         let mut out: Vec<Term> = Vec::with_capacity(terms.len());
         for t in terms {
@@ -207,15 +213,23 @@ impl Poly {
         }
         let mut acc: Vec<(u64, Rational)> =
             Vec::with_capacity(2 * self.terms.len() * other.terms.len());
-        for a in &self.terms {
-            for b in &other.terms {
-                let mono = a.mono.mul(b.mono);
-                let c = &a.coef * &b.coef;
-                for (h, t) in trig::product(a.trig, b.trig) {
-                    acc.push((key(mono, t), c.mul_halves(i64::from(h))));
+        let runs_b = mono_runs(&other.terms);
+        trig::with_products(|product| {
+            for run_a in mono_runs(&self.terms) {
+                for run_b in &runs_b {
+                    // Terms are sorted by monomial first: one monomial product per run.
+                    let mono = run_a[0].mono.mul(run_b[0].mono);
+                    for a in run_a {
+                        for b in *run_b {
+                            let c = &a.coef * &b.coef;
+                            for (h, t) in product(a.trig, b.trig) {
+                                acc.push((key(mono, t), c.mul_halves(i64::from(h))));
+                            }
+                        }
+                    }
                 }
             }
-        }
+        });
         acc.sort_unstable_by_key(|e| e.0);
         let mut terms: Vec<Term> = Vec::with_capacity(acc.len());
         let mut it = acc.into_iter().peekable();

@@ -142,25 +142,33 @@ fn combine(a: &[(u32, Rational)], b: &[(u32, Rational)], s: i8) -> Freq {
 /// sin a cos b = ½sin(a+b) + ½sin(a−b), cos a sin b = ½sin(a+b) − ½sin(a−b).
 /// Cached per thread by the pair of ids.
 pub fn product(a: TrigId, b: TrigId) -> Product {
-    if a.is_one() {
-        return SmallVec::from_buf_and_len([(2, b), (0, TrigId::ONE)], 1);
-    }
-    if b.is_one() {
-        return SmallVec::from_buf_and_len([(2, a), (0, TrigId::ONE)], 1);
-    }
-    let key = (u64::from(a.0) << 32) | u64::from(b.0);
-    if let Some(p) = PRODUCTS.with(|p| p.borrow().get(&key).cloned()) {
-        return p;
-    }
-    let p = product_uncached(a, b);
+    with_products(|p| p(a, b))
+}
+
+/// Runs `f` with the product of [`product`], borrowing the thread's cache once for
+/// many products.
+pub fn with_products<R>(f: impl FnOnce(&mut dyn FnMut(TrigId, TrigId) -> Product) -> R) -> R {
     PRODUCTS.with(|c| {
         let mut c = c.borrow_mut();
-        if c.len() >= CACHE_LIMIT {
-            c.clear();
-        }
-        c.insert(key, p.clone());
-    });
-    p
+        f(&mut |a: TrigId, b: TrigId| {
+            if a.is_one() {
+                return SmallVec::from_buf_and_len([(2, b), (0, TrigId::ONE)], 1);
+            }
+            if b.is_one() {
+                return SmallVec::from_buf_and_len([(2, a), (0, TrigId::ONE)], 1);
+            }
+            let key = (u64::from(a.0) << 32) | u64::from(b.0);
+            if let Some(p) = c.get(&key) {
+                return p.clone();
+            }
+            let p = product_uncached(a, b);
+            if c.len() >= CACHE_LIMIT {
+                c.clear();
+            }
+            c.insert(key, p.clone());
+            p
+        })
+    })
 }
 
 fn product_uncached(a: TrigId, b: TrigId) -> Product {
