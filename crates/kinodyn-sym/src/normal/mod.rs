@@ -17,6 +17,7 @@
 //! ```
 
 pub mod convert;
+pub mod derivative;
 pub mod frac;
 pub mod generator;
 pub mod intern;

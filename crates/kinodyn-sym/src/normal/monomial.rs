@@ -70,8 +70,34 @@ impl MonoId {
             .map_or(0, |&(_, e)| e)
     }
 
+    /// The exponent-wise minimum gcd(x^a, x^b) = x^min(a,b).
+    pub fn gcd(self, other: MonoId) -> MonoId {
+        if self.is_one() || other.is_one() || self == other {
+            return if self == other { self } else { MonoId::ONE };
+        }
+        let (a, b) = (self.factors(), other.factors());
+        let mut out = Mono::new();
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() && j < b.len() {
+            if a[i].0 < b[j].0 {
+                i += 1;
+            } else if b[j].0 < a[i].0 {
+                j += 1;
+            } else {
+                out.push((a[i].0, a[i].1.min(b[j].1)));
+                i += 1;
+                j += 1;
+            }
+        }
+        MonoId::new(&out)
+    }
+}
+
+impl std::ops::Mul for MonoId {
+    type Output = MonoId;
+
     /// x^a · x^b, cached.
-    pub fn mul(self, other: MonoId) -> MonoId {
+    fn mul(self, other: MonoId) -> MonoId {
         if self.is_one() {
             return other;
         }
@@ -97,31 +123,13 @@ impl MonoId {
         });
         m
     }
+}
 
-    /// The exponent-wise minimum gcd(x^a, x^b) = x^min(a,b).
-    pub fn gcd(self, other: MonoId) -> MonoId {
-        if self.is_one() || other.is_one() || self == other {
-            return if self == other { self } else { MonoId::ONE };
-        }
-        let (a, b) = (self.factors(), other.factors());
-        let mut out = Mono::new();
-        let (mut i, mut j) = (0, 0);
-        while i < a.len() && j < b.len() {
-            if a[i].0 < b[j].0 {
-                i += 1;
-            } else if b[j].0 < a[i].0 {
-                j += 1;
-            } else {
-                out.push((a[i].0, a[i].1.min(b[j].1)));
-                i += 1;
-                j += 1;
-            }
-        }
-        MonoId::new(&out)
-    }
+impl std::ops::Div for MonoId {
+    type Output = MonoId;
 
     /// x^a / x^b for b dividing a.
-    pub fn div(self, other: MonoId) -> MonoId {
+    fn div(self, other: MonoId) -> MonoId {
         if other.is_one() {
             return self;
         }
@@ -170,10 +178,10 @@ mod tests {
     fn products_gcd_and_quotients_agree_with_exponent_arithmetic() {
         let a = MonoId::new(&[(1, 2), (3, 1)]);
         let b = MonoId::new(&[(1, 1), (2, 4)]);
-        let ab = a.mul(b);
+        let ab = a * b;
         assert_eq!(ab.factors(), &[(1, 3), (2, 4), (3, 1)]);
-        assert_eq!(b.mul(a), ab);
-        assert_eq!(ab.div(b), a);
+        assert_eq!(b * a, ab);
+        assert_eq!(ab / b, a);
         assert_eq!(a.gcd(b).factors(), &[(1, 1)]);
         assert_eq!(ab.degree(2), 4);
         assert_eq!(MonoId::new(&[]), MonoId::ONE);

@@ -218,7 +218,7 @@ impl Poly {
             for run_a in mono_runs(&self.terms) {
                 for run_b in &runs_b {
                     // Terms are sorted by monomial first: one monomial product per run.
-                    let mono = run_a[0].mono.mul(run_b[0].mono);
+                    let mono = run_a[0].mono * run_b[0].mono;
                     for a in run_a {
                         for b in *run_b {
                             let c = &a.coef * &b.coef;
@@ -255,7 +255,7 @@ impl Poly {
             .iter()
             .map(|t| Term {
                 coef: &t.coef * c,
-                mono: t.mono.mul(m),
+                mono: t.mono * m,
                 trig: t.trig,
             })
             .collect();
@@ -303,7 +303,7 @@ impl Poly {
             .terms
             .iter()
             .map(|t| Term {
-                mono: t.mono.div(m),
+                mono: t.mono / m,
                 ..t.clone()
             })
             .collect();
