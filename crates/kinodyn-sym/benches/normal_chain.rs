@@ -17,11 +17,14 @@ fn bench(c: &mut Criterion) {
         .warm_up_time(Duration::from_millis(300));
     for n in [2, 3, 4, 5, 6, 7, 8, 10, 12] {
         let m = chain_common::chain_mass_matrix(n);
+        // The first pass meets new monomials and frequency vectors (cold product caches).
+        let first = std::time::Instant::now();
         let terms: usize = m
             .iter()
             .map(|e| convert::from_expr(e).num.terms.len())
             .sum();
-        eprintln!("n = {n}: {terms} terms in the upper triangle of M");
+        let first = first.elapsed();
+        eprintln!("n = {n}: {terms} terms in the upper triangle of M (first pass {first:.2?})");
         group.bench_with_input(BenchmarkId::from_parameter(n), &m, |b, m| {
             b.iter(|| {
                 for e in m {
