@@ -35,7 +35,10 @@ struct Memo {
 
 /// The normal form of `e`.
 pub fn from_expr(e: &Expr) -> Frac {
-    let mut memo = Memo::default();
+    let mut memo = Memo {
+        index: FxHashMap::with_capacity_and_hasher(32, Default::default()),
+        ..Memo::default()
+    };
     let i = convert(e, &mut memo);
     memo.arena.swap_remove(i)
 }

@@ -5,7 +5,7 @@
 //! ids, so the inner loop of a polynomial product is one hash lookup.
 
 use super::intern::{Interner, Mirror};
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxBuildHasher, FxHashMap};
 use smallvec::SmallVec;
 use std::cell::RefCell;
 
@@ -23,7 +23,8 @@ const CACHE_LIMIT: usize = 1 << 20;
 
 thread_local! {
     static MIRROR: Mirror<(u32, u32)> = const { RefCell::new(Vec::new()) };
-    static PRODUCTS: RefCell<FxHashMap<u64, MonoId>> = RefCell::new(FxHashMap::default());
+    static PRODUCTS: RefCell<FxHashMap<u64, MonoId>> =
+        const { RefCell::new(FxHashMap::with_hasher(FxBuildHasher)) };
 }
 
 impl MonoId {

@@ -95,13 +95,15 @@ impl Poly {
             terms.sort_by_key(Term::key);
         }
         let mut out: Vec<Term> = Vec::with_capacity(terms.len());
-        for t in terms {
-            match out.last_mut() {
-                Some(last) if last.key() == t.key() => last.coef += &t.coef,
-                _ => out.push(t),
+        let mut it = terms.into_iter().peekable();
+        while let Some(mut t) = it.next() {
+            while let Some(u) = it.next_if(|u| u.key() == t.key()) {
+                t.coef += &u.coef;
+            }
+            if !t.coef.is_zero() {
+                out.push(t);
             }
         }
-        out.retain(|t| !t.coef.is_zero());
         Poly { terms: out }
     }
 

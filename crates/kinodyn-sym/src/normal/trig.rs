@@ -9,7 +9,7 @@
 
 use super::intern::{Interner, Mirror};
 use crate::rational::Rational;
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxBuildHasher, FxHashMap};
 use smallvec::SmallVec;
 use std::cell::RefCell;
 
@@ -39,7 +39,8 @@ pub type Product = SmallVec<[(i8, TrigId); 2]>;
 
 thread_local! {
     static MIRROR: Mirror<(u32, Rational)> = const { RefCell::new(Vec::new()) };
-    static PRODUCTS: RefCell<FxHashMap<u64, Product>> = RefCell::new(FxHashMap::default());
+    static PRODUCTS: RefCell<FxHashMap<u64, Product>> =
+        const { RefCell::new(FxHashMap::with_hasher(FxBuildHasher)) };
 }
 
 impl TrigId {
