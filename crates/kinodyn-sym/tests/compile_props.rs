@@ -127,13 +127,21 @@ proptest! {
         for (i, e) in es.iter().enumerate() {
             prop_assert!(close(vj[i], tree(e, &x), 1e-12));
             for k in 0..3 {
-                let (mut xp, mut xm) = (x, x);
-                xp[k] += h;
-                xm[k] -= h;
-                let fd = (tree(e, &xp) - tree(e, &xm)) / (2.0 * h);
+                let central = |h: f64| {
+                    let (mut xp, mut xm) = (x, x);
+                    xp[k] += h;
+                    xm[k] -= h;
+                    (tree(e, &xp) - tree(e, &xm)) / (2.0 * h)
+                };
+                let (fd, fd_half) = (central(h), central(h / 2.0));
                 let got = j[i * 3 + k];
-                prop_assert!(close(got, fd, 1e-5), "∂/∂{}: tape {got} vs fd {fd} for {e}", NAMES[k]);
                 prop_assert!(close(vj[es.len() + i * 3 + k], got, 1e-12));
+                // Where halving h moves the difference quotient, the function varies too
+                // fast here for h to resolve it: finite differences decide nothing.
+                if !close(fd, fd_half, 1e-6) {
+                    continue;
+                }
+                prop_assert!(close(got, fd_half, 1e-5), "∂/∂{}: tape {got} vs fd {fd_half} for {e}", NAMES[k]);
             }
         }
     }

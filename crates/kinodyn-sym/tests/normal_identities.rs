@@ -127,3 +127,20 @@ fn two_link_mass_matrix_from_link_positions() {
         }
     }
 }
+
+#[test]
+fn quotients_with_roots_are_decided_through_the_root_rule() {
+    assert!(equivalent(&p("1/sqrt(x)"), &p("sqrt(x)/x")));
+    assert!(equivalent(
+        &p("1/(1 + sqrt(x))"),
+        &p("(1 - sqrt(x))/(1 - x)")
+    ));
+    assert!(!equivalent(&p("1/sqrt(x)"), &p("sqrt(x)")));
+}
+
+#[test]
+fn vanishing_root_denominators_do_not_panic() {
+    let e = p("1/0^(100/3)");
+    let _ = normal(&e);
+    let _ = equivalent(&e, &e);
+}

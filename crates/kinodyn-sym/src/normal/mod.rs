@@ -17,9 +17,12 @@
 //! ```
 
 pub mod convert;
+pub mod derivative;
 pub mod frac;
 pub mod generator;
+pub mod intern;
 pub mod laurent;
+pub mod monomial;
 pub mod poly;
 pub mod trig;
 
@@ -39,10 +42,9 @@ pub fn equivalent(a: &Expr, b: &Expr) -> bool {
     if fa == fb {
         return true;
     }
-    fa.num
-        .mul(&fb.den)
-        .add_scaled(&fb.num.mul(&fa.den), -1)
-        .is_zero()
+    // Through Frac::mul, so that (a^(1/q))^q = a applies to the cross products too.
+    let cross = |n: &Frac, d: &Frac| Frac::poly(n.num.clone()).mul(&Frac::poly(d.den.clone()));
+    cross(&fa, &fb).add(&cross(&fb, &fa).neg()).is_zero()
 }
 
 /// Whether `e` is identically zero.
