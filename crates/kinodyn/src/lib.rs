@@ -5,4 +5,8 @@
 //! simulation and steering, built on the [`kinodyn_sym`] expression engine.
 
 pub use kinodyn_sym as sym;
+pub mod analysis;
+pub mod constraints;
+pub mod lie;
 pub mod model;
+pub mod nonholonomic_reduction;

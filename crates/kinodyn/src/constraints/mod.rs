@@ -1,0 +1,23 @@
+//! Constraints: Pfaffian A(q)ᵀq̇ = 0 and holonomic h(q) = 0, the feasible directions
+//! G(q) with AᵀG = 0, and integrability.
+//!
+//! - [`pfaffian`]: the constraint rows aᵢ(q)ᵀ of a model (holonomic h as a = ∇h).
+//! - [`feasible_directions`]: G(q) derived by exact elimination, or a given G checked.
+//! - [`integrability`]: each constraint alone: exact (with h), integrable with a
+//!   factor, or nonholonomic.
+//! - [`frobenius`]: for the set, how many constraints are holonomic, from the
+//!   dimension of the involutive closure of span G.
+//! - [`gaussian_elimination`]: the exact linear algebra underneath.
+
+pub mod feasible_directions;
+pub mod frobenius;
+pub mod gaussian_elimination;
+pub mod integrability;
+pub mod pfaffian;
+
+pub use feasible_directions::{
+    FeasibleDirectionsError, check_feasible_directions, feasible_directions,
+};
+pub use frobenius::{ConstraintCounts, constraint_counts};
+pub use integrability::{ConstraintClass, Integrability, classify};
+pub use pfaffian::{ConstraintRow, ConstraintSource, constraint_rows};
