@@ -21,14 +21,18 @@
 //! [Xᵢ, Y] = Σ c_Z [Xᵢ, Z] + (Xᵢ c_Z) Z adds nothing new. Ranks are generic ranks at
 //! random points ([`super::generic_rank`]).
 //!
-//! At a given point, the rank is that of every bracket computed (kept or not); the
-//! point is *singular* when it is lower than the generic rank. Limit: brackets of
-//! fields not kept are not formed, so at a singular point a longer bracket that would
-//! restore the rank there is not searched for.
+//! At a given point, the rank is that of every bracket computed (kept or not). If it is
+//! below the generic rank, brackets are formed further at that point alone, all of
+//! them (the pruning argument above holds at generic points, not at a given one), up
+//! to bracket length n + 2 or [`POINT_FIELD_LIMIT`] fields; the point is *singular*
+//! when the rank found there stays below the generic rank.
 
 use super::generic_rank::{SamplePoints, evaluate_field, numeric_rank, ranks_at_points};
 use super::lie_bracket::{is_zero_field, lie_bracket};
 use kinodyn_sym::{Expr, Symbol, UnboundSymbol};
+
+/// The most brackets formed when searching the rank at one given point.
+pub const POINT_FIELD_LIMIT: usize = 256;
 
 /// A vector field of the filtration: a generator or a bracket of generators.
 #[derive(Debug, Clone)]
@@ -176,20 +180,7 @@ pub fn accessibility(
         }
     }
     let at_point = match at {
-        Some(at) => {
-            let mut cols = Vec::new();
-            for f in &all_fields {
-                if let Some(v) = evaluate_field(f, at)?.pop().flatten() {
-                    cols.push(v);
-                }
-            }
-            let r = numeric_rank(&cols);
-            Some(PointRank {
-                rank: r,
-                generic_rank: rank,
-                singular: r < rank,
-            })
-        }
+        Some(at) => Some(rank_at_point(generators, state, at, all_fields, rank)?),
         None => None,
     };
     Ok(Accessibility {
@@ -204,5 +195,61 @@ pub fn accessibility(
             })
             .collect(),
         at_point,
+    })
+}
+
+/// The rank at the single point `at` of the brackets of `generators`: first of
+/// `computed` (those of the generic filtration), then of longer brackets, level by
+/// level, until it reaches `generic_rank` or the limits.
+fn rank_at_point(
+    generators: &[Vec<Expr>],
+    state: &[Symbol],
+    at: &SamplePoints,
+    computed: Vec<Vec<Expr>>,
+    generic_rank: usize,
+) -> Result<PointRank, UnboundSymbol> {
+    let mut values: Vec<Vec<f64>> = Vec::new();
+    let push = |f: &[Expr], values: &mut Vec<Vec<f64>>| -> Result<(), UnboundSymbol> {
+        if let Some(v) = evaluate_field(f, at)?.pop().flatten() {
+            values.push(v);
+        }
+        Ok(())
+    };
+    for f in &computed {
+        push(f, &mut values)?;
+    }
+    let mut rank = numeric_rank(&values);
+    let mut frontier: Vec<Vec<Expr>> = generators.to_vec();
+    let mut total = computed.len();
+    let n = state.len();
+    'levels: for _ in 2..=n + 2 {
+        if rank >= generic_rank {
+            break;
+        }
+        let mut next = Vec::new();
+        for g in generators {
+            for y in &frontier {
+                if total >= POINT_FIELD_LIMIT {
+                    break 'levels;
+                }
+                let b = lie_bracket(g, y, state);
+                if is_zero_field(&b) {
+                    continue;
+                }
+                push(&b, &mut values)?;
+                total += 1;
+                next.push(b);
+            }
+        }
+        rank = numeric_rank(&values);
+        if next.is_empty() {
+            break;
+        }
+        frontier = next;
+    }
+    Ok(PointRank {
+        rank,
+        generic_rank,
+        singular: rank < generic_rank,
     })
 }
