@@ -69,7 +69,7 @@ impl Frac {
         if primitive.as_constant().is_none() && laurent::worth_trying(&num, &primitive) {
             if let Some(q) = laurent::exact_div(&num, &primitive) {
                 num = q;
-                den = monomial_poly(&content, primitive.terms[0].coef.clone());
+                den = monomial_poly(&content, Rational::ONE);
             }
         }
         if let Some(c) = den.as_constant() {
