@@ -43,8 +43,8 @@ fn chained_forms_grow_one_dimension_per_level() {
         assert_eq!(a.degree_of_nonholonomy(), n - 1);
         assert!(a.full_rank());
         // The basis brackets are the ad^k_{g1} g2 = ±eₖ₊₂: constant fields.
-        for b in &a.basis[2..] {
-            assert!(b.field.iter().all(|e| e.as_num().is_some()), "{}", b.word);
+        for (b, f) in a.basis.iter().zip(a.normalized_basis()).skip(2) {
+            assert!(f.iter().all(|e| e.as_num().is_some()), "{}", b.word);
         }
         let (c, _) = constraint_counts(&g, &x, &pts).unwrap();
         assert_eq!(

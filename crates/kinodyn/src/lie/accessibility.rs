@@ -15,6 +15,12 @@
 //! - the **rank condition** (Chow): a driftless system is controllable where
 //!   dim Δ̄ = n; with drift, dim Δ̄ = n is the accessibility rank condition.
 //!
+//! Brackets are built by differentiation without the normal form (their values are
+//! what the ranks need): the normal form of a bracket of large quotients (a dynamic
+//! model's M⁻¹b) can be far larger than its DAG. [`Accessibility::normalized_basis`]
+//! simplifies the basis on demand. A bracket that vanishes identically evaluates to 0
+//! and never raises a rank.
+//!
 //! Δₖ is spanned by left-normed brackets [X_{i₁}, [X_{i₂}, … X_{iₖ}]], so level k
 //! brackets each Xᵢ with the fields kept at level k − 1. A bracket that does not raise
 //! the generic rank is not kept: if Y = Σ c_Z Z over kept fields, then
@@ -28,7 +34,8 @@
 //! when the rank found there stays below the generic rank.
 
 use super::generic_rank::{SamplePoints, evaluate_field, numeric_rank, ranks_at_points};
-use super::lie_bracket::{is_zero_field, lie_bracket};
+use super::lie_bracket::lie_bracket_unsimplified;
+use kinodyn_sym::normal;
 use kinodyn_sym::{Expr, Symbol, UnboundSymbol};
 
 /// The most brackets formed when searching the rank at one given point.
@@ -41,7 +48,7 @@ pub struct BracketField {
     pub word: String,
     /// Its bracket length (1 for a generator).
     pub level: usize,
-    /// Its components, in normal form (n entries).
+    /// Its components (n entries), as built by differentiation (not simplified).
     pub field: Vec<Expr>,
 }
 
@@ -77,6 +84,13 @@ impl Accessibility {
     /// The degree of nonholonomy s: the length of the growth vector.
     pub fn degree_of_nonholonomy(&self) -> usize {
         self.growth_vector.len()
+    }
+    /// The basis fields in normal form (may be slow for large quotients).
+    pub fn normalized_basis(&self) -> Vec<Vec<Expr>> {
+        self.basis
+            .iter()
+            .map(|b| b.field.iter().map(normal).collect())
+            .collect()
     }
     /// The rank condition: dim Δ̄ = n at generic points.
     pub fn full_rank(&self) -> bool {
@@ -143,10 +157,8 @@ pub fn accessibility(
                     if y.generator.is_some_and(|j| j <= i) {
                         continue;
                     }
-                    let b = lie_bracket(g, &y.field, state);
-                    if !is_zero_field(&b) {
-                        raw.push((format!("[{}, {}]", names[i], y.word), b, None));
-                    }
+                    let b = lie_bracket_unsimplified(g, &y.field, state);
+                    raw.push((format!("[{}, {}]", names[i], y.word), b, None));
                 }
             }
         }
@@ -232,10 +244,7 @@ fn rank_at_point(
                 if total >= POINT_FIELD_LIMIT {
                     break 'levels;
                 }
-                let b = lie_bracket(g, y, state);
-                if is_zero_field(&b) {
-                    continue;
-                }
+                let b = lie_bracket_unsimplified(g, y, state);
                 push(&b, &mut values)?;
                 total += 1;
                 next.push(b);

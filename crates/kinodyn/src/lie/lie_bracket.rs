@@ -27,6 +27,16 @@ use kinodyn_sym::{Expr, Symbol, diff, normal};
 /// assert!(b[2].is_zero());
 /// ```
 pub fn lie_bracket(f: &[Expr], g: &[Expr], q: &[Symbol]) -> Vec<Expr> {
+    lie_bracket_unsimplified(f, g, q)
+        .iter()
+        .map(normal)
+        .collect()
+}
+
+/// [f, g] = (∂g/∂q) f − (∂f/∂q) g as built by differentiation, without the normal
+/// form: the same function, cheaper to build and to evaluate for large fields (the
+/// normal form of a bracket of quotients can be far larger than its DAG).
+pub fn lie_bracket_unsimplified(f: &[Expr], g: &[Expr], q: &[Symbol]) -> Vec<Expr> {
     let n = q.len();
     assert_eq!(
         f.len(),
@@ -57,9 +67,18 @@ pub fn lie_bracket(f: &[Expr], g: &[Expr], q: &[Symbol]) -> Vec<Expr> {
                     }
                 }
             }
-            normal(&Expr::add_all(terms))
+            Expr::add_all(terms)
         })
         .collect()
+}
+
+/// The number of distinct nodes of the DAG of `field`.
+pub fn dag_size(field: &[Expr]) -> usize {
+    let mut seen = rustc_hash::FxHashSet::default();
+    for e in field {
+        e.visit(&mut |_| {}, &mut seen);
+    }
+    seen.len()
 }
 
 /// Whether every component of `field` is identically 0 (in normal form).

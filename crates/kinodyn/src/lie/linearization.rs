@@ -142,7 +142,11 @@ pub fn linearize(
     system: &ControlSystem,
     point: &FxHashMap<Symbol, f64>,
 ) -> Result<Linearization, UnboundSymbol> {
-    let (ja, jb) = system.jacobians();
+    let rhs = system.rhs();
+    let (ja, jb) = (
+        jacobian(&rhs, &system.state),
+        jacobian(&rhs, &system.inputs),
+    );
     let num = |m: &[Vec<Expr>]| -> Result<Vec<Vec<f64>>, UnboundSymbol> {
         m.iter()
             .map(|r| r.iter().map(|e| eval(e, point)).collect())
