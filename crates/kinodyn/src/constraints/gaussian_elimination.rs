@@ -1,6 +1,6 @@
 //! Symbolic Gauss-Jordan elimination over quotients of Fourier polynomials.
 //!
-//! Matrices of [`Frac`] (the normal form N/D of [`kinodyn_sym::normal`]) are reduced
+//! Matrices of [`Frac`] (the normal form N/D of [`kinodyn_sym::normal`](mod@kinodyn_sym::normal)) are reduced
 //! to reduced row echelon form with exact arithmetic. Each pivot is the *simplest*
 //! nonzero entry left (a nonzero constant first, then the entry with the fewest terms
 //! in N and D), so that the quotients stay small and a pivot is never an expression

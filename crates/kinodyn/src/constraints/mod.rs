@@ -2,7 +2,7 @@
 //! G(q) with AᵀG = 0, and integrability.
 //!
 //! - [`pfaffian`]: the constraint rows aᵢ(q)ᵀ of a model (holonomic h as a = ∇h).
-//! - [`feasible_directions`]: G(q) derived by exact elimination, or a given G checked.
+//! - [`feasible_directions`](mod@feasible_directions): G(q) derived by exact elimination, or a given G checked.
 //! - [`integrability`]: each constraint alone: exact (with h), integrable with a
 //!   factor, or nonholonomic.
 //! - [`frobenius`]: for the set, how many constraints are holonomic, from the

@@ -1,6 +1,6 @@
 //! The Lie bracket of two vector fields.
 //!
-//! [f, g](q) = (∂g/∂q) f − (∂f/∂q) g, the rate at which the flows of f and g fail to
+//! \[f, g\](q) = (∂g/∂q) f − (∂f/∂q) g, the rate at which the flows of f and g fail to
 //! commute: following f, g, −f, −g for time ε each moves q by ε²[f, g] + O(ε³). It is
 //! what a driftless system q̇ = G(q)v can reach beyond span G (the unicycle's
 //! [g₁, g₂] is the sideways motion its constraint forbids instantaneously).
