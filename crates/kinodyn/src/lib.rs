@@ -5,6 +5,10 @@
 //! simulation and steering, built on the [`kinodyn_sym`] expression engine.
 
 pub use kinodyn_sym as sym;
+pub mod analysis;
+pub mod constraints;
+pub mod lie;
 pub mod model;
+pub mod nonholonomic_reduction;
 pub mod plan;
 pub mod sim;

@@ -70,8 +70,8 @@ impl Frac {
         if primitive.as_constant().is_none() && laurent::worth_trying(&num, &primitive) {
             if let Some(q) = laurent::exact_div(&num, &primitive) {
                 num = q;
-                let lead = primitive.leading().expect("a nonzero divisor").coef.clone();
-                den = Poly::term(lead, content, TrigId::ONE);
+                // N/D = (N/P)/content exactly: D = content · P, P divided out whole.
+                den = Poly::term(Rational::ONE, content, TrigId::ONE);
             }
         }
         if let Some(c) = den.as_constant() {
