@@ -17,8 +17,8 @@
 
 use kinodyn_sym::normal::convert::{from_expr, to_expr};
 use kinodyn_sym::normal::generator::{self, Gen};
+use kinodyn_sym::normal::monomial::MonoId;
 use kinodyn_sym::normal::poly::{Poly, Term};
-use kinodyn_sym::normal::trig::Trig;
 use kinodyn_sym::normal::{Frac, is_zero};
 use kinodyn_sym::{Expr, Rational, Symbol, diff, normal};
 
@@ -150,8 +150,11 @@ fn generator_depends(g: u32, x: Symbol) -> bool {
 
 fn poly_depends(p: &Poly, x: Symbol) -> bool {
     p.terms.iter().any(|t| {
-        t.mono.iter().any(|&(g, _)| generator_depends(g, x))
-            || t.trig.freq.iter().any(|(g, _)| generator_depends(*g, x))
+        t.mono
+            .factors()
+            .iter()
+            .any(|&(g, _)| generator_depends(g, x))
+            || t.trig.freq().iter().any(|(g, _)| generator_depends(*g, x))
     })
 }
 
@@ -169,7 +172,7 @@ pub fn antiderivative(f: &Frac, x: Symbol) -> Option<Frac> {
 }
 
 fn with_exponent(t: &Term, xid: u32, e: u32) -> Term {
-    let mut mono = t.mono.clone();
+    let mut mono: Vec<(u32, u32)> = t.mono.factors().to_vec();
     mono.retain(|(g, _)| *g != xid);
     if e > 0 {
         let at = mono
@@ -180,8 +183,8 @@ fn with_exponent(t: &Term, xid: u32, e: u32) -> Term {
     }
     Term {
         coef: t.coef.clone(),
-        mono,
-        trig: t.trig.clone(),
+        mono: MonoId::new(&mono),
+        trig: t.trig,
     }
 }
 
@@ -189,21 +192,23 @@ fn with_exponent(t: &Term, xid: u32, e: u32) -> Term {
 fn integrate_term(t: &Term, x: Symbol, xid: u32) -> Option<Vec<Term>> {
     let e = t
         .mono
+        .factors()
         .iter()
         .find(|(g, _)| *g == xid)
         .map_or(0, |(_, e)| *e);
     let k = t
         .trig
-        .freq
+        .freq()
         .iter()
         .find(|(g, _)| *g == xid)
         .map(|(_, k)| k.clone());
     let others_depend = t
         .mono
+        .factors()
         .iter()
         .any(|&(g, _)| g != xid && generator_depends(g, x))
         || t.trig
-            .freq
+            .freq()
             .iter()
             .any(|(g, _)| *g != xid && generator_depends(*g, x));
     if others_depend {
@@ -215,7 +220,7 @@ fn integrate_term(t: &Term, x: Symbol, xid: u32) -> Option<Vec<Term>> {
             r.coef = &t.coef / &Rational::int(i64::from(e) + 1);
             Some(vec![r])
         }
-        Some(k) => Some(integrate_trig(t, xid, e, t.trig.sin, &k)),
+        Some(k) => Some(integrate_trig(t, xid, e, t.trig.is_sin(), &k)),
     }
 }
 
@@ -224,10 +229,7 @@ fn integrate_term(t: &Term, x: Symbol, xid: u32) -> Option<Vec<Term>> {
 /// ∫x^e sin φ = −x^e cos φ / k + (e/k)∫x^(e−1) cos φ.
 fn integrate_trig(t: &Term, xid: u32, e: u32, sin: bool, k: &Rational) -> Vec<Term> {
     let mut first = with_exponent(t, xid, e);
-    first.trig = Trig {
-        sin: !sin,
-        freq: t.trig.freq.clone(),
-    };
+    first.trig = t.trig.with_sin(!sin);
     let c = &t.coef / k;
     first.coef = if sin { -c } else { c };
     let mut out = vec![first];
