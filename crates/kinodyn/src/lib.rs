@@ -5,4 +5,6 @@
 //! simulation and steering, built on the [`kinodyn_sym`] expression engine.
 
 pub use kinodyn_sym as sym;
+pub mod compiled;
+pub mod mechanics;
 pub mod model;

@@ -1,0 +1,100 @@
+//! Numeric evaluation of a kinematic model q̇ = G(q)v.
+
+use super::constants::fold;
+use crate::mechanics::MechanicsError;
+use crate::model::Model;
+use kinodyn_sym::compile::{Workspace, compile_with_jacobian};
+use kinodyn_sym::{Expr, Symbol, Tape};
+use std::cell::RefCell;
+use std::sync::Arc;
+
+/// Compiled G(q) (n × m) of q̇ = G(q)v, with ∂/∂q; parameters folded in.
+///
+/// ```
+/// use kinodyn::compiled::CompiledKinematics;
+/// use kinodyn::model::Model;
+/// let uni = CompiledKinematics::from_model(&Model::load("unicycle").unwrap()).unwrap();
+/// let mut qdot = [0.0; 3];
+/// uni.xdot(&[0.0, 0.0, 0.0], &[2.0, 0.5], &mut qdot);
+/// assert_eq!(qdot, [2.0, 0.0, 0.5]);
+/// ```
+#[derive(Clone)]
+pub struct CompiledKinematics {
+    n: usize,
+    m: usize,
+    tape: Arc<Tape>,
+    scratch: RefCell<(Workspace, Vec<f64>)>,
+}
+
+impl std::fmt::Debug for CompiledKinematics {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CompiledKinematics")
+            .field("n", &self.n)
+            .field("m", &self.m)
+            .finish_non_exhaustive()
+    }
+}
+
+impl CompiledKinematics {
+    /// The model's G(q) with its current parameter values. Fails when the model
+    /// gives no G (derive it from the constraints first, then use
+    /// [`CompiledKinematics::new`]).
+    pub fn from_model(model: &Model) -> Result<CompiledKinematics, MechanicsError> {
+        let g = model
+            .kinematics_g()
+            .ok_or_else(|| MechanicsError::NoKinematics(model.name().to_string()))?;
+        let values: Vec<(Symbol, f64)> = model
+            .parameters()
+            .iter()
+            .map(|p| (p.symbol, p.value))
+            .collect();
+        CompiledKinematics::new(&model.coordinate_symbols(), g, &values)
+    }
+
+    /// G(q) (n × m) in the coordinates `q`, with the symbols of `values` folded in.
+    pub fn new(
+        q: &[Symbol],
+        g: &[Vec<Expr>],
+        values: &[(Symbol, f64)],
+    ) -> Result<CompiledKinematics, MechanicsError> {
+        let n = q.len();
+        let m = g.first().map_or(0, Vec::len);
+        let flat: Vec<Expr> = g.iter().flatten().cloned().collect();
+        let flat = fold(&flat, values)?;
+        let tape = compile_with_jacobian(&flat, q, q)?;
+        let buf = vec![0.0; tape.n_outputs()];
+        Ok(CompiledKinematics {
+            n,
+            m,
+            tape: Arc::new(tape),
+            scratch: RefCell::new((Workspace::new(), buf)),
+        })
+    }
+
+    /// q̇ = G(q)v into `out` (n).
+    pub fn xdot(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
+        let (n, m) = (self.n, self.m);
+        assert_eq!(v.len(), m, "v has m = {m} entries");
+        let (ws, buf) = &mut *self.scratch.borrow_mut();
+        self.tape.eval(q, buf, ws);
+        for i in 0..n {
+            out[i] = (0..m).map(|c| buf[i * m + c] * v[c]).sum();
+        }
+    }
+
+    /// ∂q̇/∂q (n × n, entries Σ_c ∂G_ic/∂q_j v_c) and ∂q̇/∂v = G (n × m), row-major.
+    pub fn jacobians(&self, q: &[f64], v: &[f64], dfdq: &mut [f64], dfdv: &mut [f64]) {
+        let (n, m) = (self.n, self.m);
+        assert_eq!(dfdq.len(), n * n, "df/dq is n × n");
+        assert_eq!(dfdv.len(), n * m, "df/dv is n × m");
+        let (ws, buf) = &mut *self.scratch.borrow_mut();
+        self.tape.eval(q, buf, ws);
+        let (g, d) = buf.split_at(n * m);
+        dfdv.copy_from_slice(g);
+        for i in 0..n {
+            for j in 0..n {
+                dfdq[i * n + j] = (0..m).map(|c| d[(i * m + c) * n + j] * v[c]).sum();
+            }
+        }
+    }
+}

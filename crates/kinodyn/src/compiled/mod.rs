@@ -1,0 +1,20 @@
+//! Numeric evaluators of the symbolic models, compiled to tapes
+//! ([`kinodyn_sym::compile`]).
+//!
+//! - [`CompiledDynamics`]: M(q), b(q, q̇), B(q) of M q̈ + b = B u; the control form
+//!   ẋ = f(x) + g(x)u with q̈ = M⁻¹(Bu − b) by a Cholesky solve; the inverse dynamics
+//!   τ = M q̈ + b; the Jacobians ∂ẋ/∂x and ∂ẋ/∂u; the energy T + V.
+//! - [`CompiledKinematics`]: q̇ = G(q)v and its Jacobians.
+//!
+//! Parameters are folded in as exact constants, or kept as tape inputs. No call
+//! allocates; a mass matrix that is not positive definite is reported as
+//! [`NotPositiveDefinite`], never a panic.
+
+pub mod cholesky;
+mod constants;
+mod dynamics;
+mod kinematics;
+
+pub use cholesky::NotPositiveDefinite;
+pub use dynamics::CompiledDynamics;
+pub use kinematics::CompiledKinematics;

@@ -1,0 +1,164 @@
+//! Euler-Lagrange dynamics: M(q)q̈ + b(q, q̇) = B(q)u and the control form.
+//!
+//! From the kinetic energy T = ½ q̇ᵀM(q)q̇ (M given, or derived from bodies:
+//! [`kinetic_energy`](mod@kinetic_energy)), the potential V(q) ([`potential`]), the
+//! external forces f_ext = f − ∂R/∂q̇ ([`dissipation`]) and B(q), the Euler-Lagrange
+//! equations give b = Ṁq̇ − ½∇(q̇ᵀMq̇) + ∇V − f_ext ([`euler_lagrange`]); the Coriolis
+//! matrix C(q, q̇) from the Christoffel symbols ([`christoffel`]) has
+//! C q̇ = Ṁq̇ − ½∇(q̇ᵀMq̇); the control form is ẋ = f(x) + g(x)u ([`control_form`]).
+//!
+//! Everything is symbolic, parameters stay symbols, and every result is in normal form
+//! ([`kinodyn_sym::normal`]). The work is done inside the normal form (a derivative of
+//! Fourier polynomials, [`derivative`]) and converted to expressions once.
+//!
+//! For a nonholonomic dynamic model (constraints and dynamics) the same derivation
+//! gives K(q) as `mass_matrix`, n(q, q̇) as `b` and S(q) as `input_matrix`,
+//! unreduced: K q̈ + n = Aλ + S u.
+//!
+//! ```
+//! use kinodyn::mechanics::equations_of_motion;
+//! use kinodyn::model::Model;
+//! use kinodyn_sym::{equivalent, parse};
+//! let eom = equations_of_motion(&Model::load("planar_2link").unwrap()).unwrap();
+//! let b2 = parse("m2*l1*lc2*sin(q2)*q1_dot^2 + m2*lc2*g*sin(q1 + q2)").unwrap();
+//! assert!(equivalent(&eom.b[1], &b2));
+//! ```
+
+pub mod christoffel;
+pub mod control_form;
+pub mod derivative;
+pub mod dissipation;
+pub mod euler_lagrange;
+pub mod kinetic_energy;
+pub mod potential;
+
+mod accumulate;
+
+pub use christoffel::coriolis_matrix;
+pub use control_form::{ControlForm, ExplicitControlForm, control_form, explicit_inverse};
+pub use dissipation::external_forces;
+pub use euler_lagrange::velocity_product_terms;
+pub use kinetic_energy::{kinetic_energy, mass_matrix_from_bodies};
+pub use potential::{gradient, gravity_potential};
+
+use crate::model::{Model, ModelKind};
+use kinodyn_sym::normal::Frac;
+use kinodyn_sym::normal::convert::{from_expr, to_expr};
+use kinodyn_sym::{Expr, Symbol};
+
+/// Why equations of motion could not be derived or used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MechanicsError {
+    /// The model is kinematic: it has no `[dynamics]` or `[[bodies]]`.
+    #[error(
+        "model `{0}` is kinematic (no [dynamics] or [[bodies]]): it has no equations of motion"
+    )]
+    NoDynamics(String),
+    /// An explicit symbolic inverse was asked of a matrix larger than 3 × 3.
+    #[error(
+        "an explicit symbolic inverse is built for n ≤ 3 only (here n = {n}); solve numerically instead"
+    )]
+    InverseTooLarge {
+        /// The matrix size.
+        n: usize,
+    },
+    /// The determinant is identically zero.
+    #[error("the matrix is singular: its determinant is identically 0")]
+    SingularMatrix,
+    /// The model has no kinematic model q̇ = G(q)v.
+    #[error("model `{0}` gives no kinematic model G(q)")]
+    NoKinematics(String),
+    /// A parameter value given for folding is not finite.
+    #[error("parameter `{name}` = {value} is not finite")]
+    NonFiniteParameter {
+        /// The parameter's name.
+        name: String,
+        /// The value given.
+        value: f64,
+    },
+    /// A symbol has no value and is not an input of the evaluator.
+    #[error("cannot compile: {0}")]
+    Compile(#[from] kinodyn_sym::compile::CompileError),
+}
+
+/// M(q)q̈ + b(q, q̇) = B(q)u with its pieces, all in normal form.
+///
+/// Sizes: n coordinates, m inputs. Units follow the model: M in kg (or kg m²),
+/// b, ∇V and f_ext in N (or N m), T and V in J.
+#[derive(Debug, Clone)]
+pub struct EquationsOfMotion {
+    /// What kind of model this comes from (dynamic or nonholonomic dynamic).
+    pub kind: ModelKind,
+    /// The coordinates q (n).
+    pub q: Vec<Symbol>,
+    /// The velocities q̇ (n), named `<q>_dot`.
+    pub qdot: Vec<Symbol>,
+    /// The inputs u (m).
+    pub inputs: Vec<Symbol>,
+    /// The model's parameters, in file order (they stay symbols in every expression).
+    pub parameters: Vec<Symbol>,
+    /// M(q), n × n, symmetric (K(q) for a nonholonomic dynamic model).
+    pub mass_matrix: Vec<Vec<Expr>>,
+    /// b(q, q̇) = Ṁq̇ − ½∇(q̇ᵀMq̇) + ∇V − f_ext (n(q, q̇) for a nonholonomic model).
+    pub b: Vec<Expr>,
+    /// C(q, q̇), n × n, from the Christoffel symbols: C q̇ = Ṁq̇ − ½∇(q̇ᵀMq̇).
+    pub coriolis: Vec<Vec<Expr>>,
+    /// ∇V (n).
+    pub gravity: Vec<Expr>,
+    /// f_ext = forces − ∂R/∂q̇ (n).
+    pub external: Vec<Expr>,
+    /// B(q), n × m (S(q) for a nonholonomic model).
+    pub input_matrix: Vec<Vec<Expr>>,
+    /// V(q): the bodies' gravity potential plus the model's potential.
+    pub potential: Expr,
+    /// T = ½ q̇ᵀ M q̇.
+    pub kinetic_energy: Expr,
+}
+
+/// The Euler-Lagrange equations of a dynamic or nonholonomic dynamic model.
+///
+/// Fails with [`MechanicsError::NoDynamics`] for a kinematic model.
+pub fn equations_of_motion(model: &Model) -> Result<EquationsOfMotion, MechanicsError> {
+    if model.kind() == ModelKind::Kinematic {
+        return Err(MechanicsError::NoDynamics(model.name().to_string()));
+    }
+    let q = model.coordinate_symbols();
+    let qdot = model.velocity_symbols();
+    let m: Vec<Vec<Frac>> = match model.mass_matrix() {
+        Some(mm) => mm
+            .iter()
+            .map(|r| r.iter().map(from_expr).collect())
+            .collect(),
+        None => kinetic_energy::bodies_mass_matrix(model.bodies(), &q),
+    };
+    let v = potential::potential_frac(model.bodies(), model.gravity(), model.potential());
+    let grad_v: Vec<Frac> = q.iter().map(|&s| derivative::derivative(&v, s)).collect();
+    let external = dissipation::external_forces_frac(model.forces(), model.dissipation(), &qdot);
+    let dm = euler_lagrange::mass_derivatives(&m, &q);
+    let velocity = euler_lagrange::velocity_terms(&dm, &qdot);
+    let b = euler_lagrange::bias(&velocity, &grad_v, &external);
+    let coriolis = christoffel::coriolis(&dm, &qdot);
+    let t = kinetic_energy::kinetic_energy_frac(&m, &qdot);
+    let input_matrix = model
+        .input_matrix()
+        .unwrap_or(&[])
+        .iter()
+        .map(|r| r.iter().map(kinodyn_sym::normal).collect())
+        .collect();
+    let vec_expr = |v: &[Frac]| v.iter().map(to_expr).collect::<Vec<Expr>>();
+    Ok(EquationsOfMotion {
+        kind: model.kind(),
+        q,
+        qdot,
+        inputs: model.inputs().iter().map(|s| Symbol::new(s)).collect(),
+        parameters: model.parameters().iter().map(|p| p.symbol).collect(),
+        mass_matrix: kinetic_energy::to_exprs(&m),
+        b: vec_expr(&b),
+        coriolis: kinetic_energy::to_exprs(&coriolis),
+        gravity: vec_expr(&grad_v),
+        external: vec_expr(&external),
+        input_matrix,
+        potential: to_expr(&v),
+        kinetic_energy: to_expr(&t),
+    })
+}
