@@ -205,3 +205,20 @@ fn bodies_mass_matrix_equals_sum_of_jacobian_products() {
         }
     }
 }
+
+#[test]
+fn velocity_product_terms_complete_b_in_normal_form() {
+    // Ṁq̇ − ½∇(q̇ᵀMq̇) by its own formula, plus ∇V − f_ext, is b (which is built from C q̇).
+    for model in models() {
+        let eom = equations_of_motion(&model).unwrap();
+        let v = kinodyn::mechanics::velocity_product_terms(&eom.mass_matrix, &eom.q, &eom.qdot);
+        for i in 0..eom.q.len() {
+            let sum = v[i].clone() + eom.gravity[i].clone() - eom.external[i].clone();
+            assert!(
+                kinodyn_sym::equivalent(&sum, &eom.b[i]),
+                "{} b[{i}]",
+                model.name()
+            );
+        }
+    }
+}

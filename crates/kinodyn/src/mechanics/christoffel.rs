@@ -58,3 +58,17 @@ pub(crate) fn coriolis(dm: &MassDerivatives, qdot: &[Symbol]) -> Vec<Vec<Frac>> 
         })
         .collect()
 }
+
+/// C q̇ (n entries): (C q̇)ᵢ = Σⱼ Cᵢⱼ q̇ⱼ = Ṁq̇ − ½∇(q̇ᵀMq̇).
+pub(crate) fn times_velocity(c: &[Vec<Frac>], qdot: &[Symbol]) -> Vec<Frac> {
+    let ids: Vec<u32> = qdot.iter().map(|&s| sym_id(s)).collect();
+    c.iter()
+        .map(|row| {
+            let mut s = Sum::new();
+            for (cij, &id) in row.iter().zip(&ids) {
+                s.add_term_times(&Rational::ONE, &monomial1(id), cij);
+            }
+            s.finish()
+        })
+        .collect()
+}

@@ -9,12 +9,15 @@
 //! exp x, …) the derivative goes through the expression tree instead
 //! ([`kinodyn_sym::diff`], then back into normal form).
 
+use kinodyn_sym::Expr;
 use kinodyn_sym::normal::Frac;
 use kinodyn_sym::normal::convert::{from_expr, to_expr};
 use kinodyn_sym::normal::generator::{self, Gen};
 use kinodyn_sym::normal::poly::{Poly, Term};
 use kinodyn_sym::{Rational, Symbol};
+use rustc_hash::FxHashSet;
 use smallvec::SmallVec;
+use std::cell::RefCell;
 
 /// ∂f/∂x in normal form.
 pub fn derivative(f: &Frac, x: Symbol) -> Frac {
@@ -49,7 +52,7 @@ fn has_atom_containing(p: &Poly, g: u32, x: Symbol) -> bool {
                 continue;
             }
             seen.push(id);
-            if let Gen::Atom(e) = generator::info(id).generator {
+            if let Some(e) = atom(id) {
                 if e.contains(x) {
                     return true;
                 }
@@ -57,6 +60,24 @@ fn has_atom_containing(p: &Poly, g: u32, x: Symbol) -> bool {
         }
     }
     false
+}
+
+/// The expression of generator `id` when it is an atom. Symbols, π and the unit angle
+/// are remembered (per thread) so that the generator table is read once for them.
+fn atom(id: u32) -> Option<Expr> {
+    thread_local! {
+        static PLAIN: RefCell<FxHashSet<u32>> = RefCell::new(FxHashSet::default());
+    }
+    if PLAIN.with(|p| p.borrow().contains(&id)) {
+        return None;
+    }
+    match generator::info(id).generator {
+        Gen::Atom(e) => Some(e),
+        _ => {
+            PLAIN.with(|p| p.borrow_mut().insert(id));
+            None
+        }
+    }
 }
 
 /// ∂p/∂x for a polynomial in which x (generator id `g`) occurs only as itself.

@@ -135,9 +135,11 @@ pub fn equations_of_motion(model: &Model) -> Result<EquationsOfMotion, Mechanics
     let grad_v: Vec<Frac> = q.iter().map(|&s| derivative::derivative(&v, s)).collect();
     let external = dissipation::external_forces_frac(model.forces(), model.dissipation(), &qdot);
     let dm = euler_lagrange::mass_derivatives(&m, &q);
-    let velocity = euler_lagrange::velocity_terms(&dm, &qdot);
-    let b = euler_lagrange::bias(&velocity, &grad_v, &external);
     let coriolis = christoffel::coriolis(&dm, &qdot);
+    // Ṁq̇ − ½∇(q̇ᵀMq̇) = C q̇: cheaper from C than from ∂M again
+    // (`velocity_product_terms` computes it directly).
+    let velocity = christoffel::times_velocity(&coriolis, &qdot);
+    let b = euler_lagrange::bias(&velocity, &grad_v, &external);
     let t = kinetic_energy::kinetic_energy_frac(&m, &qdot);
     let input_matrix = model
         .input_matrix()
