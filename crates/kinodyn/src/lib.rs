@@ -6,8 +6,10 @@
 
 pub use kinodyn_sym as sym;
 pub mod analysis;
+pub mod compiled;
 pub mod constraints;
 pub mod lie;
+pub mod mechanics;
 pub mod model;
 pub mod nonholonomic_reduction;
 pub mod plan;
