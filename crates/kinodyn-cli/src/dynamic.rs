@@ -3,23 +3,33 @@
 //! `mechanics` module).
 
 use crate::report::{Entry, Key, Value};
-use kinodyn::model::Model;
+use kinodyn::model::{Model, ModelKind};
 use kinodyn_sym::{Expr, Symbol};
 
-/// The Euler-Lagrange derivation is not part of this build of kinodyn.
+/// derive and eval do not yet give the reduced model of a nonholonomic dynamic model.
 #[derive(Debug, Clone, thiserror::Error)]
 #[error(
-    "dynamics derivation not available in this build: `{0}` is a {1} model, and M, b, B of a dynamic model come from kinodyn::mechanics"
+    "`{0}` is a nonholonomic dynamic model: derive and eval do not give its reduced model M v̇ + b = B u yet (the library has it in kinodyn::nonholonomic_reduction)"
 )]
-pub struct DynamicsUnavailable(pub String, pub &'static str);
+pub struct ReducedModelUnavailable(pub String);
 
 /// The symbolic entries of the dynamic (or nonholonomic dynamic) model `model`.
 ///
-/// The derivation is `kinodyn::mechanics::equations_of_motion`; this build has no
-/// `mechanics` module, so this fails with [`DynamicsUnavailable`]. With it, the body is
-/// `equations_of_motion(model)` passed through [`equation_entries`].
+/// The derivation is `kinodyn::mechanics::equations_of_motion`, passed through
+/// [`equation_entries`].
 pub fn dynamic_entries(model: &Model) -> anyhow::Result<Vec<Entry<Expr>>> {
-    Err(DynamicsUnavailable(model.name().to_string(), model.kind().as_str()).into())
+    if model.kind() == ModelKind::NonholonomicDynamic {
+        return Err(ReducedModelUnavailable(model.name().to_string()).into());
+    }
+    let e = kinodyn::mechanics::equations_of_motion(model)?;
+    let parts = EquationParts {
+        mass_matrix: &e.mass_matrix,
+        b: &e.b,
+        coriolis: &e.coriolis,
+        gravity: &e.gravity,
+        input_matrix: &e.input_matrix,
+    };
+    Ok(equation_entries(parts, &acceleration_names(model)))
 }
 
 /// The pieces of M(q)q̈ + b(q, q̇) = B(q)u, as `kinodyn::mechanics::EquationsOfMotion`
@@ -48,13 +58,6 @@ pub fn acceleration_names(model: &Model) -> Vec<String> {
 }
 
 /// The entries M, b, B, C, gravity and τ = M q̈ + b (q̈ the symbols `accelerations`).
-#[cfg_attr(
-    not(test),
-    expect(
-        dead_code,
-        reason = "dynamic_entries calls it once kinodyn::mechanics is in the build"
-    )
-)]
 pub fn equation_entries(p: EquationParts<'_>, accelerations: &[String]) -> Vec<Entry<Expr>> {
     let qddot: Vec<Expr> = accelerations
         .iter()
@@ -138,12 +141,20 @@ mod tests {
     }
 
     #[test]
-    fn without_mechanics_the_error_says_so() {
+    fn the_two_link_arm_gives_the_lecture_s_mass_matrix() {
         let m = Model::load("planar_2link").unwrap();
+        let entries = dynamic_entries(&m).unwrap();
+        let Value::Matrix(mm) = &entries[0].value else {
+            panic!("M is a matrix")
+        };
+        let printed = kinodyn_sym::parse("m2*(lc2^2 + l1*lc2*cos(q2)) + I2").unwrap();
+        assert!(kinodyn_sym::equivalent(&mm[0][1], &printed), "{}", mm[0][1]);
+    }
+
+    #[test]
+    fn nonholonomic_models_say_the_reduced_model_is_missing() {
+        let m = Model::load("unicycle_dynamic").unwrap();
         let e = dynamic_entries(&m).unwrap_err().to_string();
-        assert!(
-            e.contains("dynamics derivation not available in this build"),
-            "{e}"
-        );
+        assert!(e.contains("reduced model"), "{e}");
     }
 }
