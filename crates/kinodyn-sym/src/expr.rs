@@ -74,8 +74,35 @@ fn shallow_eq(a: &Node, b: &Node) -> bool {
 
 const SHARDS: usize = 64;
 
+/// One shard of the interning table: hash → the live nodes with that hash.
+#[derive(Default)]
+struct Shard {
+    map: rustc_hash::FxHashMap<u64, Vec<Weak<Node>>>,
+    /// Insertions since the last sweep of dead entries.
+    inserted: usize,
+    /// Buckets left after the last sweep.
+    live: usize,
+}
+
+impl Shard {
+    /// Drops dead entries and empty buckets once the shard has grown past twice its
+    /// size at the last sweep, so rebuilding and dropping expressions does not grow
+    /// the table without bound (amortised O(1) per insertion).
+    fn sweep_if_grown(&mut self) {
+        if self.inserted <= self.live.max(1024) {
+            return;
+        }
+        self.map.retain(|_, bucket| {
+            bucket.retain(|w| w.strong_count() > 0);
+            !bucket.is_empty()
+        });
+        self.live = self.map.len();
+        self.inserted = 0;
+    }
+}
+
 struct Interner {
-    shards: Vec<Mutex<rustc_hash::FxHashMap<u64, Vec<Weak<Node>>>>>,
+    shards: Vec<Mutex<Shard>>,
 }
 
 fn interner() -> &'static Interner {
@@ -90,8 +117,9 @@ fn interner() -> &'static Interner {
 fn intern(node: Node) -> Expr {
     let h = shallow_hash(&node);
     let shard = &interner().shards[(h as usize) % SHARDS];
-    let mut map = shard.lock().unwrap_or_else(|e| e.into_inner());
-    let bucket = map.entry(h).or_default();
+    let mut shard = shard.lock().unwrap_or_else(|e| e.into_inner());
+    shard.sweep_if_grown();
+    let bucket = shard.map.entry(h).or_default();
     let mut found = None;
     bucket.retain(|w| match w.upgrade() {
         Some(arc) => {
@@ -107,6 +135,7 @@ fn intern(node: Node) -> Expr {
     }
     let arc = Arc::new(node);
     bucket.push(Arc::downgrade(&arc));
+    shard.inserted += 1;
     Expr(arc)
 }
 
