@@ -144,3 +144,10 @@ fn vanishing_root_denominators_do_not_panic() {
     let _ = normal(&e);
     let _ = equivalent(&e, &e);
 }
+
+#[test]
+fn pi_phases_fold_after_products() {
+    same("sin(x + pi/4)^2", "1/2 + sin(2*x)/2");
+    same("cos(x + pi/4)^2", "1/2 - sin(2*x)/2");
+    same("cos(x + pi/4)*cos(y + pi/4)", "(cos(x - y) - sin(x + y))/2");
+}

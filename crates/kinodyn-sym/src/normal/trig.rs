@@ -43,6 +43,12 @@ thread_local! {
         const { RefCell::new(FxHashMap::with_hasher(FxBuildHasher)) };
 }
 
+/// The generator id of π, looked up once.
+fn pi_id() -> u32 {
+    static PI: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
+    *PI.get_or_init(|| super::generator::id_of(super::generator::Gen::Pi))
+}
+
 impl TrigId {
     /// The constant 1 = cos(0).
     pub const ONE: TrigId = TrigId(0);
@@ -56,20 +62,50 @@ impl TrigId {
     }
 
     /// cos(k·θ) or sin(k·θ) for any k, made canonical: returns (sign, trig), or `None`
-    /// when the value is 0 (sin 0).
-    pub fn canonical(sin: bool, mut freq: Freq) -> Option<(i8, TrigId)> {
-        freq.retain(|(_, k)| !k.is_zero());
-        if freq.is_empty() {
-            return (!sin).then_some((1, TrigId::ONE));
-        }
-        let mut sign = 1;
-        if freq[0].1.is_negative() {
-            for (_, k) in freq.iter_mut() {
-                *k = -&*k;
+    /// when the value is 0 (sin 0). Canonical means: the first entry of k positive
+    /// (cos(−a) = cos a, sin(−a) = −sin a), and π's frequency in [0, 1/2), quarter turns
+    /// folded exactly (cos(a + π/2) = −sin a, sin(a + π/2) = cos a).
+    pub fn canonical(mut sin: bool, mut freq: Freq) -> Option<(i8, TrigId)> {
+        let pi = pi_id();
+        let mut sign: i8 = 1;
+        // Each pass either ends or folds π once; a fold can need one more sign flip and
+        // one more fold (see the module docs), so three passes suffice.
+        for _ in 0..4 {
+            freq.retain(|(_, k)| !k.is_zero());
+            if freq.is_empty() {
+                return (!sin).then_some((sign, TrigId::ONE));
             }
-            if sin {
-                sign = -1;
+            if freq[0].1.is_negative() {
+                for (_, k) in freq.iter_mut() {
+                    *k = -&*k;
+                }
+                if sin {
+                    sign = -sign;
+                }
             }
+            let Some(i) = freq.iter().position(|(g, _)| *g == pi) else {
+                break;
+            };
+            let quarters = (&freq[i].1 * &Rational::int(2)).floor();
+            if quarters.is_zero() {
+                break;
+            }
+            freq[i].1 = &freq[i].1 - &(&quarters * &Rational::new(1, 2));
+            let Some(m) = quarters.to_i64() else {
+                break;
+            };
+            // {cos, sin}(a + mπ/2) as ±{cos, sin} a.
+            let (now_sin, s) = match (sin, m.rem_euclid(4)) {
+                (_, 0) => (sin, 1),
+                (false, 1) => (true, -1),
+                (false, 2) => (false, -1),
+                (false, _) => (true, 1),
+                (true, 1) => (false, 1),
+                (true, 2) => (true, -1),
+                (true, _) => (false, -1),
+            };
+            sin = now_sin;
+            sign *= s;
         }
         Some((sign, TrigId::new(sin, &freq)))
     }
