@@ -15,8 +15,10 @@ use crate::args::{ModelArgs, numbers};
 use crate::cmd::show::input_names;
 use crate::derivation::derive;
 use crate::input::BadInput;
-use crate::report::{self, Depends, Element};
+use crate::report::{self, Depends, Element, Entry, Key, Value};
 use clap::Args;
+use kinodyn::compiled::CompiledDynamics;
+use kinodyn::compiled::NotPositiveDefinite;
 use kinodyn::model::ModelKind;
 use kinodyn_sym::Symbol;
 use std::collections::HashMap;
@@ -133,10 +135,94 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             .map_err(|u| anyhow::anyhow!("`{}` has no value for `{}`", e.key.json(), u.0))
     })?;
     values.notes = notes;
+    if kind == ModelKind::Dynamic {
+        control_form_values(m, &point, args.u.is_some(), args.jacobians, &mut values)?;
+    }
     if args.json {
         println!("{}", report::json(&values, false));
     } else {
         print!("{}", report::text(&values));
+    }
+    Ok(())
+}
+
+/// f(x) = (q̇, −M⁻¹b), g(x) = (0, M⁻¹B) and, with inputs, ẋ = f + g u (and with
+/// `jacobians` ∂ẋ/∂x, ∂ẋ/∂u), evaluated by the compiled dynamics: M is factored
+/// numerically (Cholesky), never inverted symbolically.
+fn control_form_values(
+    m: &kinodyn::model::Model,
+    point: &HashMap<Symbol, f64>,
+    with_inputs: bool,
+    jacobians: bool,
+    values: &mut report::Report<f64>,
+) -> anyhow::Result<()> {
+    let dynamics = CompiledDynamics::from_model(m)?;
+    let (n, k) = (dynamics.n_coordinates(), dynamics.n_inputs());
+    let value = |s: &Symbol| point.get(s).copied().unwrap_or(0.0);
+    let x: Vec<f64> = m
+        .coordinate_symbols()
+        .iter()
+        .chain(m.velocity_symbols().iter())
+        .map(value)
+        .collect();
+    let u: Vec<f64> = input_names(m)
+        .iter()
+        .map(|s| value(&Symbol::new(s)))
+        .collect();
+    let singular = |e: NotPositiveDefinite| {
+        anyhow::anyhow!(
+            "the mass matrix M(q) is singular or not positive definite at this state: {e}"
+        )
+    };
+    let rows = |flat: &[f64], width: usize| -> Vec<Vec<f64>> {
+        (0..flat.len().checked_div(width).unwrap_or(2 * n))
+            .map(|i| flat[i * width..(i + 1) * width].to_vec())
+            .collect()
+    };
+    let (mut f, mut g) = (vec![0.0; 2 * n], vec![0.0; 2 * n * k]);
+    dynamics
+        .drift_and_input_fields(&x, &mut f, &mut g)
+        .map_err(singular)?;
+    let g_rows = if k == 0 {
+        vec![Vec::new(); 2 * n]
+    } else {
+        rows(&g, k)
+    };
+    if with_inputs {
+        let xdot: Vec<f64> = (0..2 * n)
+            .map(|i| f[i] + (0..k).map(|j| g[i * k + j] * u[j]).sum::<f64>())
+            .collect();
+        values.insert(Entry {
+            key: Key::StateDerivative,
+            value: Value::Vector(xdot),
+        });
+    }
+    values.insert(Entry {
+        key: Key::Drift,
+        value: Value::Vector(f),
+    });
+    values.insert(Entry {
+        key: Key::InputFields,
+        value: Value::Matrix(g_rows),
+    });
+    if jacobians {
+        let (mut dfdx, mut dfdu) = (vec![0.0; 4 * n * n], vec![0.0; 2 * n * k]);
+        dynamics
+            .jacobians(&x, &u, &mut dfdx, &mut dfdu)
+            .map_err(singular)?;
+        let dfdu_rows = if k == 0 {
+            vec![Vec::new(); 2 * n]
+        } else {
+            rows(&dfdu, k)
+        };
+        values.insert(Entry {
+            key: Key::StateJacobian,
+            value: Value::Matrix(rows(&dfdx, 2 * n)),
+        });
+        values.insert(Entry {
+            key: Key::InputJacobian,
+            value: Value::Matrix(dfdu_rows),
+        });
     }
     Ok(())
 }
