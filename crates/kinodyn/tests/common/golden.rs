@@ -88,13 +88,16 @@ fn read(path: &Path) -> Golden {
             .collect()
     };
     assert_eq!(text_of("generated_by"), "tools/golden_models.py", "{file}");
-    let parameters = obj
+    // Sorted here: serde_json keeps file order when another crate of the workspace
+    // enables its `preserve_order` feature, and sorted order otherwise.
+    let mut parameters: Vec<(String, f64)> = obj
         .get("parameters")
         .and_then(Value::as_object)
         .unwrap_or_else(|| panic!("{file}: no parameters"))
         .iter()
         .map(|(k, v)| (k.clone(), v.as_f64().expect("a number")))
         .collect();
+    parameters.sort_by(|a, b| a.0.cmp(&b.0));
     let cases = obj
         .get("cases")
         .and_then(Value::as_array)
