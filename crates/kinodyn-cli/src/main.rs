@@ -43,6 +43,9 @@ enum Command {
     Eval(cmd::eval::EvalArgs),
     /// Work with a single expression: simplify, differentiate, print as LaTeX, evaluate.
     Expr(cmd::expr::ExprArgs),
+    /// Steer a vehicle from one pose to another: the plan's segments, the pose it
+    /// reaches and the error.
+    Steer(cmd::steer::SteerArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -52,6 +55,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Derive(args) => cmd::derive::run(args),
         Command::Eval(args) => cmd::eval::run(args),
         Command::Expr(args) => cmd::expr::run(args),
+        Command::Steer(args) => cmd::steer::run(args),
     }
 }
 

@@ -5,3 +5,4 @@ pub mod eval;
 pub mod expr;
 pub mod models;
 pub mod show;
+pub mod steer;
