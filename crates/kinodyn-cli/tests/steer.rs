@@ -265,3 +265,35 @@ fn json_has_the_contract_keys_and_text_one_line_per_segment() {
         "{text}"
     );
 }
+
+#[test]
+fn car_limits_come_from_the_parameters() {
+    // A larger φ_max turns tighter: ρ = ℓ / tan φ_max, so the path is no longer.
+    let base = json(&["steer", "car_rwd", "--from", "0,0,0", "--to", "3,4,1"]);
+    let tight = json(&[
+        "steer",
+        "car_rwd",
+        "--from",
+        "0,0,0",
+        "--to",
+        "3,4,1",
+        "--param",
+        "phi_max=1",
+    ]);
+    assert!(tight["length"].as_f64().unwrap() <= base["length"].as_f64().unwrap() + 1e-12);
+    assert!(tight["error"].as_f64().unwrap() < 1e-6);
+    // Turning the wheel to φ_max = 1 at ω_max = 1 takes 1 s.
+    assert!((tight["segments"][0]["duration"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    let (code, err) = failure(&[
+        "steer",
+        "car_rwd",
+        "--from",
+        "0,0,0",
+        "--to",
+        "3,4,1",
+        "--param",
+        "phi_max=2",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("phi_max") && err.contains("--param"), "{err}");
+}

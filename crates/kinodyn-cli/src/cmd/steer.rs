@@ -270,7 +270,11 @@ fn steer_car(
         ),
     };
     let err = |e| plan_error(method, e);
-    limits.validate().map_err(err)?;
+    limits.validate().map_err(|e| {
+        BadInput(format!(
+            "the car's limits (--param l, phi_max; --v-max, --omega-max): {e}"
+        ))
+    })?;
     let rho = limits.turning_radius();
     let (plan, path) = match method {
         Method::ReedsShepp | Method::Dubins => {
