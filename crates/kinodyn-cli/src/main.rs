@@ -39,6 +39,9 @@ enum Command {
     /// Derive a model's objects: G, f, g, xdot for a kinematic model; M, b, B, C,
     /// gravity, tau for a dynamic one.
     Derive(cmd::derive::DeriveArgs),
+    /// Analyse a model: constraints, nonholonomy, controllability, accessibility and
+    /// the linearisation at a point.
+    Analyze(cmd::analyze::AnalyzeArgs),
     /// Evaluate a model's objects at a point.
     Eval(cmd::eval::EvalArgs),
     /// Work with a single expression: simplify, differentiate, print as LaTeX, evaluate.
@@ -51,6 +54,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Show(args) => cmd::show::run(args),
         Command::Derive(args) => cmd::derive::run(args),
         Command::Eval(args) => cmd::eval::run(args),
+        Command::Analyze(args) => cmd::analyze::run(args),
         Command::Expr(args) => cmd::expr::run(args),
     }
 }

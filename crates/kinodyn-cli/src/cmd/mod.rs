@@ -1,5 +1,6 @@
 //! One module per subcommand of `kinodyn`.
 
+pub mod analyze;
 pub mod derive;
 pub mod eval;
 pub mod expr;

@@ -1,0 +1,310 @@
+//! `kinodyn analyze MODEL [--at NAME=VALUE,...] [--json]`: the constraints of a model
+//! classified row by row, the holonomic and nonholonomic counts of the set, the growth
+//! vector and degree of nonholonomy of q̇ = G(q)v with its controllability (Chow's rank
+//! condition), and for a system with drift ẋ = f(x) + g(x)u its accessibility and, at
+//! `--at`, the linearisation δẋ = A δx + B δu with its Kalman rank.
+//!
+//! The mathematics is `kinodyn::analysis`; a dynamic model's control form comes from
+//! `kinodyn::mechanics` (x = (q, q̇), with M⁻¹ written out, n ≤ 3).
+
+use crate::args::{ModelArgs, split_list};
+use crate::input::{self, BadInput};
+use clap::Args;
+use kinodyn::analysis::{Analysis, AnalysisError, analyze_with};
+use kinodyn::constraints::pfaffian::ConstraintSource;
+use kinodyn::lie::ControlSystem;
+use kinodyn::mechanics::{MechanicsError, control_form, equations_of_motion};
+use kinodyn::model::{Model, ModelKind};
+use kinodyn_sym::{Expr, Symbol};
+use serde_json::{Value as Json, json};
+use std::fmt::Write as _;
+
+/// Arguments of `kinodyn analyze`.
+#[derive(Debug, Args)]
+pub struct AnalyzeArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// The point of the pointwise ranks and of the linearisation: coordinates,
+    /// velocities and inputs, `--at q1=pi,q1_dot=0`; the names left out are 0.
+    #[arg(long, value_name = "NAME=VALUE,...", allow_hyphen_values = true)]
+    at: Vec<String>,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+/// A dynamic model whose control form has no explicit f, g here.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error(
+    "`{model}` is a dynamic model with n = {n} coordinates: its accessibility is not computed, because the control form x_dot = f(x) + g(x) u needs M(q)^-1 written out, which is built for n <= 3 only"
+)]
+pub struct AccessibilityNotComputed {
+    /// The model's name.
+    pub model: String,
+    /// Its number of coordinates.
+    pub n: usize,
+}
+
+/// Runs `kinodyn analyze`.
+pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
+    let loaded = args.model.load()?;
+    let model = &loaded.model;
+    let at = point(&args.at)?;
+    let control = control_system(model)?;
+    let analysis = analyze_with(model, control.as_ref(), at.as_deref()).map_err(|e| match e {
+        AnalysisError::UnknownPointSymbol { .. } | AnalysisError::NonFinite { .. } => {
+            anyhow::Error::new(BadInput(e.to_string()))
+        }
+        _ => anyhow::Error::new(e),
+    })?;
+    if args.json {
+        println!("{}", to_json(&analysis));
+    } else {
+        print!("{}", to_text(model, &analysis));
+    }
+    Ok(())
+}
+
+/// The bindings of `--at`, every list split; each value a constant expression.
+fn point(at: &[String]) -> Result<Option<Vec<(Symbol, f64)>>, BadInput> {
+    if at.is_empty() {
+        return Ok(None);
+    }
+    let items: Vec<String> = at
+        .iter()
+        .flat_map(|a| split_list(a).into_iter().map(|(_, s)| s.trim().to_string()))
+        .collect();
+    let bindings = input::bindings(&items).map_err(|e| BadInput(format!("--at: {e}")))?;
+    bindings
+        .iter()
+        .map(|b| {
+            let v = input::constant(b).map_err(|e| BadInput(format!("--at: {e}")))?;
+            Ok((b.name, v))
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map(Some)
+}
+
+/// The control form ẋ = f(x) + g(x)u of a dynamic model (x = (q, q̇)); `None` for the
+/// other kinds, which `analyze_with` handles itself.
+fn control_system(model: &Model) -> anyhow::Result<Option<ControlSystem>> {
+    if model.kind() != ModelKind::Dynamic {
+        return Ok(None);
+    }
+    let eom = equations_of_motion(model)?;
+    let explicit = control_form(&eom).explicit().map_err(|e| match e {
+        MechanicsError::InverseTooLarge { n } => anyhow::Error::new(AccessibilityNotComputed {
+            model: model.name().to_string(),
+            n,
+        }),
+        e => anyhow::Error::new(e),
+    })?;
+    Ok(Some(ControlSystem::new(
+        explicit.state,
+        explicit.inputs,
+        explicit.f,
+        explicit.g,
+    )))
+}
+
+/// Where a constraint row comes from, as a person reads it (rows from 1).
+fn source(s: ConstraintSource) -> (&'static str, usize) {
+    match s {
+        ConstraintSource::Pfaffian(i) => ("pfaffian", i + 1),
+        ConstraintSource::Holonomic(i) => ("holonomic", i + 1),
+    }
+}
+
+fn strings(v: &[Expr]) -> Vec<String> {
+    v.iter().map(Expr::to_string).collect()
+}
+
+/// The analysis as one JSON object (keys of DESIGN.md's `analyze`).
+fn to_json(a: &Analysis) -> Json {
+    let constraints: Vec<Json> = a
+        .constraints
+        .iter()
+        .map(|c| {
+            let (from, row) = source(c.source);
+            let mut o = json!({
+                "source": from,
+                "row": row,
+                "class": c.class.as_str(),
+                "a": strings(&c.a),
+            });
+            if let Some(h) = &c.h {
+                o["h"] = Json::from(h.to_string());
+            }
+            o
+        })
+        .collect();
+    let mut o = json!({
+        "kind": a.kind.as_str(),
+        "coordinates": a.coordinates.iter().map(Symbol::to_string).collect::<Vec<_>>(),
+        "constraints": constraints,
+        "holonomic_count": a.holonomic_count,
+        "nonholonomic_count": a.nonholonomic_count,
+        "growth_vector": a.growth_vector,
+        "degree_of_nonholonomy": a.degree_of_nonholonomy,
+        "controllable": a.controllable,
+    });
+    if let Some(p) = &a.at_point {
+        o["at"] = json!({
+            "rank": p.rank,
+            "generic_rank": p.generic_rank,
+            "singular": p.singular,
+        });
+    }
+    if let Some(d) = &a.drift {
+        o["state"] = json!(
+            d.system
+                .state
+                .iter()
+                .map(Symbol::to_string)
+                .collect::<Vec<_>>()
+        );
+        o["inputs"] = json!(
+            d.system
+                .inputs
+                .iter()
+                .map(Symbol::to_string)
+                .collect::<Vec<_>>()
+        );
+        o["accessible"] = Json::from(d.accessible);
+        o["accessibility_growth_vector"] = json!(d.accessibility.growth_vector);
+        if let Some(p) = &d.accessibility.at_point {
+            o["accessibility_at"] = json!({
+                "rank": p.rank,
+                "generic_rank": p.generic_rank,
+                "singular": p.singular,
+            });
+        }
+        if let Some(l) = &d.linearization {
+            o["linearization"] = json!({
+                "A": l.a,
+                "B": l.b,
+                "rank": l.rank,
+                "controllable": l.controllable,
+                "equilibrium": l.equilibrium,
+                "residual": l.residual,
+            });
+        }
+    }
+    o
+}
+
+fn yes_no(b: bool) -> &'static str {
+    if b { "yes" } else { "no" }
+}
+
+/// A numeric matrix, its columns aligned, each line indented.
+fn matrix_text(out: &mut String, name: &str, m: &[Vec<f64>]) {
+    let cells: Vec<Vec<String>> = m
+        .iter()
+        .map(|r| r.iter().map(|x| format!("{:.6}", x + 0.0)).collect())
+        .collect();
+    let width = cells.iter().flatten().map(String::len).max().unwrap_or(0);
+    let _ = writeln!(out, "  {name} =");
+    for r in &cells {
+        let row: Vec<String> = r.iter().map(|c| format!("{c:>width$}")).collect();
+        let _ = writeln!(out, "    [ {} ]", row.join("  "));
+    }
+}
+
+/// The analysis laid out for a person.
+fn to_text(model: &Model, a: &Analysis) -> String {
+    let mut out = String::new();
+    let q: Vec<String> = a.coordinates.iter().map(Symbol::to_string).collect();
+    let _ = writeln!(
+        out,
+        "model {} ({}), q = ({})",
+        model.name(),
+        a.kind.as_str(),
+        q.join(", ")
+    );
+    if a.constraints.is_empty() {
+        let _ = writeln!(out, "constraints: none");
+    } else {
+        let _ = writeln!(out, "constraints (each row alone):");
+        for c in &a.constraints {
+            let (from, row) = source(c.source);
+            let _ = writeln!(out, "  {from} {row}: {}", c.class.as_str());
+            let _ = writeln!(out, "    a = [{}]", strings(&c.a).join(", "));
+            if let Some(h) = &c.h {
+                let _ = writeln!(out, "    h = {h}");
+            }
+        }
+    }
+    if a.g.is_some() {
+        let _ = writeln!(
+            out,
+            "holonomic constraints: {}\nnonholonomic constraints: {}",
+            a.holonomic_count, a.nonholonomic_count
+        );
+        let growth: Vec<String> = a.growth_vector.iter().map(usize::to_string).collect();
+        let _ = writeln!(out, "growth vector: [{}]", growth.join(", "));
+        if let Some(d) = a.degree_of_nonholonomy {
+            let _ = writeln!(out, "degree of nonholonomy: {d}");
+        }
+        if let Some(c) = a.controllable {
+            let _ = writeln!(
+                out,
+                "controllable (rank condition of q_dot = G(q) v): {}",
+                yes_no(c)
+            );
+        }
+        if let Some(p) = &a.at_point {
+            let _ = writeln!(
+                out,
+                "at the point: rank {} (generic {}), {}",
+                p.rank,
+                p.generic_rank,
+                if p.singular { "singular" } else { "regular" }
+            );
+        }
+    }
+    if let Some(d) = &a.drift {
+        let x: Vec<String> = d.system.state.iter().map(Symbol::to_string).collect();
+        let u: Vec<String> = d.system.inputs.iter().map(Symbol::to_string).collect();
+        let _ = writeln!(
+            out,
+            "with drift: x_dot = f(x) + g(x) u, x = ({}), u = ({})",
+            x.join(", "),
+            u.join(", ")
+        );
+        let growth: Vec<String> = d
+            .accessibility
+            .growth_vector
+            .iter()
+            .map(usize::to_string)
+            .collect();
+        let _ = writeln!(
+            out,
+            "  accessible: {} (dimensions of the accessibility algebra: [{}] of {})",
+            yes_no(d.accessible),
+            growth.join(", "),
+            x.len()
+        );
+        if let Some(l) = &d.linearization {
+            let _ = writeln!(
+                out,
+                "linearization at the point ({}):",
+                if l.equilibrium {
+                    "an equilibrium".to_string()
+                } else {
+                    format!("not an equilibrium, |f + g u| = {:e}", l.residual)
+                }
+            );
+            matrix_text(&mut out, "A", &l.a);
+            matrix_text(&mut out, "B", &l.b);
+            let _ = writeln!(
+                out,
+                "  Kalman rank: {} of {}, controllable: {}",
+                l.rank,
+                x.len(),
+                yes_no(l.controllable)
+            );
+        }
+    }
+    out
+}
