@@ -183,3 +183,36 @@ fn at_with_an_unknown_name_is_a_usage_error() {
     assert_eq!(code, 2);
     assert!(err.contains("--at") && err.contains("`y`"), "{err}");
 }
+
+#[test]
+fn pendulum_upright_linearization_is_the_closed_form() {
+    // M = m l², V = −m g l cos q: at q = π, A = [[0, 1], [g/l, 0]], B = (0, 1/(m l²)).
+    let j = json(&[
+        "analyze",
+        "pendulum",
+        "--param",
+        "m=2,l=0.5",
+        "--at",
+        "q=pi",
+    ]);
+    let lin = &j["linearization"];
+    close(
+        &matrix(&lin["A"]).concat(),
+        &[0.0, 1.0, 9.81 / 0.5, 0.0],
+        1e-12,
+    );
+    close(
+        &matrix(&lin["B"]).concat(),
+        &[0.0, 1.0 / (2.0 * 0.25)],
+        1e-12,
+    );
+    assert_eq!(lin["rank"], 2);
+    assert_eq!(j["accessible"], true);
+    // Hanging down, the sign of g/l flips.
+    let j = json(&["analyze", "pendulum", "--param", "m=2,l=0.5", "--at", "q=0"]);
+    close(
+        &matrix(&j["linearization"]["A"])[1],
+        &[-9.81 / 0.5, 0.0],
+        1e-12,
+    );
+}
