@@ -216,3 +216,43 @@ fn pendulum_upright_linearization_is_the_closed_form() {
         1e-12,
     );
 }
+
+/// Four unit masses on a line, the first one pushed.
+const FOUR_MASSES: &str = r#"format = 1
+name = "four_masses"
+title = "Four free unit masses"
+
+[coordinates]
+x1 = {}
+x2 = {}
+x3 = {}
+x4 = {}
+
+[inputs]
+names = ["F"]
+
+[dynamics]
+mass_matrix = [["1", "0", "0", "0"], ["0", "1", "0", "0"], ["0", "0", "1", "0"], ["0", "0", "0", "1"]]
+potential = "0"
+input_matrix = [["1"], ["0"], ["0"], ["0"]]
+"#;
+
+#[test]
+fn accessibility_beyond_three_coordinates_is_reported_as_not_computed() {
+    let path =
+        std::env::temp_dir().join(format!("kinodyn_four_masses_{}.toml", std::process::id()));
+    std::fs::write(&path, FOUR_MASSES).expect("a temporary model file");
+    let file = path.to_str().expect("a UTF-8 path");
+    let j = json(&["analyze", file]);
+    assert_eq!(j["accessible"], Value::Null);
+    let note = j["accessibility"].as_str().expect("a note");
+    assert!(
+        note.starts_with("not computed") && note.contains("n = 4"),
+        "{note}"
+    );
+    assert_eq!(j["constraints"].as_array().map(Vec::len), Some(0));
+    let (code, err) = failure(&["analyze", file, "--at", "x1=1"]);
+    let _ = std::fs::remove_file(&path);
+    assert_eq!(code, 2);
+    assert!(err.contains("--at"), "{err}");
+}

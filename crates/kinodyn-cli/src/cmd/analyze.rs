@@ -36,7 +36,7 @@ pub struct AnalyzeArgs {
 /// A dynamic model whose control form has no explicit f, g here.
 #[derive(Debug, Clone, thiserror::Error)]
 #[error(
-    "`{model}` is a dynamic model with n = {n} coordinates: its accessibility is not computed, because the control form x_dot = f(x) + g(x) u needs M(q)^-1 written out, which is built for n <= 3 only"
+    "`{model}` is a dynamic model with n = {n} coordinates, and the control form x_dot = f(x) + g(x) u needs M(q)^-1 written out, which is built for n <= 3 only"
 )]
 pub struct AccessibilityNotComputed {
     /// The model's name.
@@ -50,19 +50,66 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
     let loaded = args.model.load()?;
     let model = &loaded.model;
     let at = point(&args.at)?;
-    let control = control_system(model)?;
-    let analysis = analyze_with(model, control.as_ref(), at.as_deref()).map_err(|e| match e {
-        AnalysisError::UnknownPointSymbol { .. } | AnalysisError::NonFinite { .. } => {
-            anyhow::Error::new(BadInput(e.to_string()))
+    let (analysis, note) = match control_system(model) {
+        Ok(control) => {
+            let a = analyze_with(model, control.as_ref(), at.as_deref()).map_err(|e| match e {
+                AnalysisError::UnknownPointSymbol { .. } | AnalysisError::NonFinite { .. } => {
+                    anyhow::Error::new(BadInput(e.to_string()))
+                }
+                _ => anyhow::Error::new(e),
+            })?;
+            (a, None)
         }
-        _ => anyhow::Error::new(e),
-    })?;
+        Err(ControlFormError::NotComputed(n)) => {
+            if !args.at.is_empty() {
+                return Err(BadInput(format!("--at: {n}; no point can be analysed")).into());
+            }
+            (without_drift(model), Some(n))
+        }
+        Err(ControlFormError::Other(e)) => return Err(e),
+    };
     if args.json {
-        println!("{}", to_json(&analysis));
+        let mut j = to_json(&analysis);
+        if let Some(n) = &note {
+            j["accessible"] = Json::Null;
+            j["accessibility"] = Json::from(format!("not computed: {n}"));
+        }
+        println!("{j}");
     } else {
         print!("{}", to_text(model, &analysis));
+        if let Some(n) = &note {
+            println!("accessibility: not computed: {n}");
+        }
     }
     Ok(())
+}
+
+/// Why a dynamic model has no control form here.
+enum ControlFormError {
+    /// n > 3: no explicit M⁻¹.
+    NotComputed(AccessibilityNotComputed),
+    /// Any other failure of the mechanics.
+    Other(anyhow::Error),
+}
+
+/// The analysis of a dynamic model (no constraints, no G) whose drift is not analysed.
+fn without_drift(model: &Model) -> Analysis {
+    Analysis {
+        kind: model.kind(),
+        coordinates: model.coordinate_symbols(),
+        constraints: Vec::new(),
+        g: None,
+        g_derived: false,
+        counts: None,
+        holonomic_count: 0,
+        nonholonomic_count: 0,
+        kinematic: None,
+        growth_vector: Vec::new(),
+        degree_of_nonholonomy: None,
+        controllable: None,
+        at_point: None,
+        drift: None,
+    }
 }
 
 /// The bindings of `--at`, every list split; each value a constant expression.
@@ -87,17 +134,19 @@ fn point(at: &[String]) -> Result<Option<Vec<(Symbol, f64)>>, BadInput> {
 
 /// The control form ẋ = f(x) + g(x)u of a dynamic model (x = (q, q̇)); `None` for the
 /// other kinds, which `analyze_with` handles itself.
-fn control_system(model: &Model) -> anyhow::Result<Option<ControlSystem>> {
+fn control_system(model: &Model) -> Result<Option<ControlSystem>, ControlFormError> {
     if model.kind() != ModelKind::Dynamic {
         return Ok(None);
     }
-    let eom = equations_of_motion(model)?;
+    let eom = equations_of_motion(model).map_err(|e| ControlFormError::Other(e.into()))?;
     let explicit = control_form(&eom).explicit().map_err(|e| match e {
-        MechanicsError::InverseTooLarge { n } => anyhow::Error::new(AccessibilityNotComputed {
-            model: model.name().to_string(),
-            n,
-        }),
-        e => anyhow::Error::new(e),
+        MechanicsError::InverseTooLarge { n } => {
+            ControlFormError::NotComputed(AccessibilityNotComputed {
+                model: model.name().to_string(),
+                n,
+            })
+        }
+        e => ControlFormError::Other(e.into()),
     })?;
     Ok(Some(ControlSystem::new(
         explicit.state,
