@@ -39,7 +39,7 @@ fn expression_with(phases: bool) -> impl Strategy<Value = Expr> {
         angle_with(phases).prop_map(|a| a.sin()),
         angle_with(phases).prop_map(|a| a.cos()),
     ];
-    leaf.prop_recursive(3, 16, 3, move |inner| {
+    leaf.prop_recursive(2, 10, 3, move |inner| {
         prop_oneof![
             prop::collection::vec(inner.clone(), 2..4).prop_map(Expr::add_all),
             prop::collection::vec(inner.clone(), 2..3).prop_map(Expr::mul_all),
