@@ -127,6 +127,29 @@ pub enum AnalysisError {
     ControlFormNeeded,
 }
 
+impl Analysis {
+    /// The analysis of `model` before anything is found: no constraints, no G, no
+    /// drift, counts 0.
+    pub fn empty(model: &Model) -> Analysis {
+        Analysis {
+            kind: model.kind(),
+            coordinates: model.coordinate_symbols(),
+            constraints: Vec::new(),
+            g: None,
+            g_derived: false,
+            counts: None,
+            holonomic_count: 0,
+            nonholonomic_count: 0,
+            kinematic: None,
+            growth_vector: Vec::new(),
+            degree_of_nonholonomy: None,
+            controllable: None,
+            at_point: None,
+            drift: None,
+        }
+    }
+}
+
 /// The analysis of `model`, with the ranks and linearisation at `at` if given (`at`
 /// names state and input symbols; those it leaves out are 0). For a dynamic model
 /// without constraints, use [`analyze_with`] and its control form.
@@ -207,20 +230,10 @@ pub fn analyze_with(
     let single = point.clone().map(SamplePoints::single);
 
     let mut analysis = Analysis {
-        kind: model.kind(),
-        coordinates: q.clone(),
         constraints,
         g: g.clone(),
         g_derived,
-        counts: None,
-        holonomic_count: 0,
-        nonholonomic_count: 0,
-        kinematic: None,
-        growth_vector: Vec::new(),
-        degree_of_nonholonomy: None,
-        controllable: None,
-        at_point: None,
-        drift: None,
+        ..Analysis::empty(model)
     };
     if let Some(g) = &g {
         let cols = columns(g);

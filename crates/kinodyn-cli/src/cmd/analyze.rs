@@ -64,7 +64,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
             if !args.at.is_empty() {
                 return Err(BadInput(format!("--at: {n}; no point can be analysed")).into());
             }
-            (without_drift(model), Some(n))
+            (Analysis::empty(model), Some(n))
         }
         Err(ControlFormError::Other(e)) => return Err(e),
     };
@@ -90,26 +90,6 @@ enum ControlFormError {
     NotComputed(AccessibilityNotComputed),
     /// Any other failure of the mechanics.
     Other(anyhow::Error),
-}
-
-/// The analysis of a dynamic model (no constraints, no G) whose drift is not analysed.
-fn without_drift(model: &Model) -> Analysis {
-    Analysis {
-        kind: model.kind(),
-        coordinates: model.coordinate_symbols(),
-        constraints: Vec::new(),
-        g: None,
-        g_derived: false,
-        counts: None,
-        holonomic_count: 0,
-        nonholonomic_count: 0,
-        kinematic: None,
-        growth_vector: Vec::new(),
-        degree_of_nonholonomy: None,
-        controllable: None,
-        at_point: None,
-        drift: None,
-    }
 }
 
 /// The bindings of `--at`, every list split; each value a constant expression.
