@@ -5,6 +5,7 @@
 //!   ẋ = f(x) + g(x)u with q̈ = M⁻¹(Bu − b) by a Cholesky solve; the inverse dynamics
 //!   τ = M q̈ + b; the Jacobians ∂ẋ/∂x and ∂ẋ/∂u; the energy T + V.
 //! - [`CompiledKinematics`]: q̇ = G(q)v and its Jacobians.
+//! - [`DynamicSystem`], [`KinematicSystem`]: both as [`crate::sim::System`]s.
 //!
 //! Parameters are folded in as exact constants, or kept as tape inputs. No call
 //! allocates; a mass matrix that is not positive definite is reported as
@@ -14,7 +15,9 @@ pub mod cholesky;
 mod constants;
 mod dynamics;
 mod kinematics;
+mod system;
 
 pub use cholesky::NotPositiveDefinite;
 pub use dynamics::CompiledDynamics;
 pub use kinematics::CompiledKinematics;
+pub use system::{DynamicSystem, KinematicSystem, dynamic_state_names};
