@@ -9,6 +9,7 @@
 //!
 //! The output is meant for reading, not for parsing back.
 
+use super::signed::{strip_sign, write_signed_terms};
 use crate::expr::{Expr, Func, Node};
 use crate::rational::Rational;
 use std::fmt::{self, Write};
@@ -251,10 +252,6 @@ fn write_product(out: &mut dyn Write, xs: &[Expr]) -> fmt::Result {
 }
 
 /// Splits a leading negative coefficient off a term: (is_negative, |term|).
-fn strip_sign(e: &Expr) -> (bool, Expr) {
-    super::text::strip_sign(e)
-}
-
 fn write_num(out: &mut dyn Write, r: &Rational) -> fmt::Result {
     if r.is_negative() {
         out.write_char('-')?;
@@ -352,17 +349,7 @@ pub fn write_latex(out: &mut dyn Write, e: &Expr) -> fmt::Result {
             if terms[0].as_num().is_some() {
                 terms.rotate_left(1);
             }
-            for (i, x) in terms.into_iter().enumerate() {
-                let (neg, abs) = strip_sign(x);
-                match (i, neg) {
-                    (0, false) => {}
-                    (0, true) => out.write_char('-')?,
-                    (_, false) => out.write_str(" + ")?,
-                    (_, true) => out.write_str(" - ")?,
-                }
-                write_paren(out, &abs, 2)?;
-            }
-            Ok(())
+            write_signed_terms(out, terms, |out, t| write_paren(out, t, 2))
         }
         Node::Mul(xs) => {
             let (neg, abs) = strip_sign(e);

@@ -3,6 +3,7 @@
 pub mod code;
 pub mod cse;
 pub mod latex;
+mod signed;
 pub mod text;
 
 pub use code::{CodeError, c_function, rust_function};

@@ -3,6 +3,7 @@
 //! What it prints parses back to the same expression (`parse(print(e)) == e` up to the
 //! light rewrites of the constructors).
 
+use super::signed::{strip_sign, write_signed_terms};
 use crate::expr::{Expr, Node};
 use std::fmt::{self, Write};
 
@@ -61,41 +62,13 @@ fn write_product(out: &mut dyn Write, xs: &[Expr]) -> fmt::Result {
     Ok(())
 }
 
-/// Splits a leading negative coefficient off a term: (is_negative, |term|).
-pub(crate) fn strip_sign(e: &Expr) -> (bool, Expr) {
-    match e.node() {
-        Node::Num(r) if r.is_negative() => (true, Expr::num(-r)),
-        Node::Mul(xs) => match xs[0].as_num() {
-            Some(r) if r.is_negative() => {
-                let mut v = xs.to_vec();
-                v[0] = Expr::num(-r);
-                (true, Expr::mul_all(v))
-            }
-            _ => (false, e.clone()),
-        },
-        _ => (false, e.clone()),
-    }
-}
-
 /// Writes `e` in the expression language.
 pub fn write_text(out: &mut dyn Write, e: &Expr) -> fmt::Result {
     match e.node() {
         Node::Num(r) => write!(out, "{r}"),
         Node::Pi => out.write_str("pi"),
         Node::Sym(s) => out.write_str(&s.name()),
-        Node::Add(xs) => {
-            for (i, x) in xs.iter().enumerate() {
-                let (neg, abs) = strip_sign(x);
-                match (i, neg) {
-                    (0, false) => {}
-                    (0, true) => out.write_char('-')?,
-                    (_, false) => out.write_str(" + ")?,
-                    (_, true) => out.write_str(" - ")?,
-                }
-                write_paren(out, &abs, 2)?;
-            }
-            Ok(())
-        }
+        Node::Add(xs) => write_signed_terms(out, xs, |out, t| write_paren(out, t, 2)),
         Node::Mul(xs) => {
             let (neg, abs) = strip_sign(e);
             if neg {
