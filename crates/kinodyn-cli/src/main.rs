@@ -46,6 +46,10 @@ enum Command {
     Eval(cmd::eval::EvalArgs),
     /// Work with a single expression: simplify, differentiate, print as LaTeX, evaluate.
     Expr(cmd::expr::ExprArgs),
+    /// Simulate a model from an initial state under given inputs: the trajectory,
+    /// how the run ended, the energy drift; batches of runs with drawn initial states
+    /// or parameters.
+    Simulate(cmd::simulate::SimulateArgs),
     /// Steer a vehicle from one pose to another: the plan's segments, the pose it
     /// reaches and the error.
     Steer(cmd::steer::SteerArgs),
@@ -59,6 +63,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Eval(args) => cmd::eval::run(args),
         Command::Analyze(args) => cmd::analyze::run(args),
         Command::Expr(args) => cmd::expr::run(args),
+        Command::Simulate(args) => cmd::simulate::run(args),
         Command::Steer(args) => cmd::steer::run(args),
     }
 }

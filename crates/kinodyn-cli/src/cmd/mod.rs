@@ -6,4 +6,5 @@ pub mod eval;
 pub mod expr;
 pub mod models;
 pub mod show;
+pub mod simulate;
 pub mod steer;

@@ -1,0 +1,326 @@
+//! `kinodyn simulate MODEL --x0 … [--u EXPR,…] --tf T [--method rk4|dopri5] …`: the
+//! trajectory of a model from an initial state under inputs given as expressions of
+//! the time `t`, the state names and the parameters.
+//!
+//! - A kinematic model's state is q and its inputs are the pseudo-velocities v.
+//! - A dynamic model's state is x = (q, q̇), named `q1, …, q1_dot, …`; its energy
+//!   E = T + V (J) is recorded as a diagnostic.
+//! - Constrained dynamic models are simulated in a `--form` (see [`system::build`]).
+//!
+//! The run starts at t = 0. Defaults: `--method dopri5` with `--rtol 1e-9 --atol
+//! 1e-9`; without `--u`, u = 0. A run that ends with a status other than `finished`
+//! or `event` writes the trajectory so far (to `--out`, and to stdout with `--json`)
+//! and exits with code 1.
+//!
+//! With `--batch N`, N runs draw the `--vary` ranges from `--seed` ([`batch`]).
+
+mod batch;
+mod output;
+mod parametric;
+mod progress;
+mod system;
+
+use crate::args::{ModelArgs, expressions, numbers};
+use crate::input::BadInput;
+use clap::{Args, ValueEnum};
+use kinodyn::model::Model;
+use kinodyn::sim::{
+    Dopri5Options, ExpressionInput, Input, Method, Options, Output, SimError, System, simulate,
+};
+use kinodyn_sym::Symbol;
+use output::OutFormat;
+use std::cell::Cell;
+use std::path::PathBuf;
+use system::{Family, Form};
+
+/// The default relative and absolute tolerances of `--method dopri5`.
+pub const DEFAULT_TOLERANCE: f64 = 1e-9;
+
+/// The integrators `simulate` offers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum MethodArg {
+    /// Classical Runge–Kutta of order 4 at the fixed step `--dt`.
+    Rk4,
+    /// Dormand–Prince 5(4), adaptive (`--rtol`, `--atol`).
+    Dopri5,
+}
+
+impl MethodArg {
+    fn name(self) -> &'static str {
+        match self {
+            MethodArg::Rk4 => "rk4",
+            MethodArg::Dopri5 => "dopri5",
+        }
+    }
+}
+
+/// Arguments of `kinodyn simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// The initial state, one value per state: q for a kinematic model, (q, q_dot)
+    /// for a dynamic one (`--x0 0.5,0`).
+    #[arg(long, value_name = "X0,...", allow_hyphen_values = true)]
+    x0: String,
+    /// The inputs, one expression each of t, the state names and the parameters
+    /// (`--u "sin(t), -0.5*q_dot"`); for a kinematic model its pseudo-velocities.
+    /// Absent: u = 0.
+    #[arg(long, value_name = "EXPR,...", allow_hyphen_values = true)]
+    u: Option<String>,
+    /// The final time (s, > 0); the run starts at t = 0.
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    tf: String,
+    /// The integrator.
+    #[arg(long, value_enum, default_value_t = MethodArg::Dopri5)]
+    method: MethodArg,
+    /// Relative tolerance of dopri5 (default 1e-9).
+    #[arg(long, value_name = "R", allow_hyphen_values = true)]
+    rtol: Option<String>,
+    /// Absolute tolerance of dopri5 (default 1e-9).
+    #[arg(long, value_name = "A", allow_hyphen_values = true)]
+    atol: Option<String>,
+    /// The step of rk4 (needed), or the output spacing of dopri5 (absent: its
+    /// accepted steps) (s).
+    #[arg(long, value_name = "H", allow_hyphen_values = true)]
+    dt: Option<String>,
+    /// How a constrained dynamic model is simulated (default reduced).
+    #[arg(long, value_enum)]
+    form: Option<Form>,
+    /// Write the trajectory to FILE: CSV for `.csv`, JSON for `.json`.
+    #[arg(long, value_name = "FILE.csv|FILE.json")]
+    out: Option<PathBuf>,
+    /// Run N simulations, drawing the `--vary` ranges.
+    #[arg(long, value_name = "N")]
+    batch: Option<usize>,
+    /// The seed of a batch's draws (default 0).
+    #[arg(long, value_name = "S")]
+    seed: Option<u64>,
+    /// A range a batch draws uniformly: a state (its initial value) or a
+    /// parameter, `--vary theta=-0.5..0.5`; repeatable.
+    #[arg(long, value_name = "NAME=LO..HI", allow_hyphen_values = true)]
+    vary: Vec<String>,
+    /// Print one JSON object instead of plain text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// What every run of the command shares: the systems, names, initial state, input
+/// and options.
+struct Setup {
+    model: Model,
+    family: Family,
+    states: Vec<String>,
+    inputs: Vec<String>,
+    x0: Vec<f64>,
+    input: Input,
+    opts: Options,
+    method: MethodArg,
+}
+
+/// Runs `kinodyn simulate`.
+pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
+    let loaded = args.model.load()?;
+    let model = loaded.model;
+    let out = args.out.as_deref().map(OutFormat::of).transpose()?;
+    let spec = batch::spec(args.batch, args.seed, &args.vary)?;
+    let varied = spec
+        .as_ref()
+        .map(|s| batch::varied_parameters(s, &model))
+        .unwrap_or_default();
+    let family = system::build(&model, &args.model.model, args.form, !varied.is_empty())?;
+    let states = family.nominal.state_names();
+    let inputs = family.nominal.input_names();
+    let x0 = numbers("x0", &args.x0, &states)?;
+    let input = input_signal(args.u.as_deref(), &inputs, &states, &model, &varied)?;
+    let opts = options(&args)?;
+    let setup = Setup {
+        model,
+        family,
+        states,
+        inputs,
+        x0,
+        input,
+        opts,
+        method: args.method,
+    };
+    match spec {
+        Some(spec) => batch::run(&setup, &spec, out, args.out.as_deref(), args.json),
+        None => single(&setup, out, args.out.as_deref(), args.json),
+    }
+}
+
+/// One run: the trajectory to `--out`, the summary (or the JSON) on stdout.
+fn single(
+    s: &Setup,
+    out: Option<OutFormat>,
+    path: Option<&std::path::Path>,
+    json: bool,
+) -> anyhow::Result<()> {
+    let bar = progress::Progress::new(progress::PER_MILLE, "simulate");
+    let tracked = progress::Tracked {
+        system: &s.family.nominal,
+        progress: &bar,
+        t0: s.opts.t0,
+        tf: s.opts.tf,
+        last: Cell::new(0),
+    };
+    let mut input = s.input.clone();
+    let traj = simulate(&tracked, &mut input, &s.x0, &s.opts).map_err(sim_error);
+    bar.finish();
+    let traj = traj?;
+    if let (Some(format), Some(path)) = (out, path) {
+        let text = match format {
+            OutFormat::Csv => traj.to_csv(&s.states, &s.inputs),
+            OutFormat::Json => output::run_json(&traj, s, None).to_string(),
+        };
+        output::write(path, &text)?;
+    }
+    if json {
+        output::print(&format!("{}\n", output::run_json(&traj, s, None)))?;
+    } else {
+        output::print(&output::run_text(&traj, s))?;
+    }
+    if traj.status.is_success() {
+        Ok(())
+    } else {
+        let t = traj.last().map_or(s.opts.t0, |(t, _)| t);
+        Err(anyhow::anyhow!(
+            "the run ended with status `{}` at t = {t} s; the trajectory up to there is written",
+            traj.status
+        ))
+    }
+}
+
+/// A setup the simulator rejects: its options are user input, named by flag.
+fn sim_error(e: SimError) -> anyhow::Error {
+    match e {
+        SimError::Option(..) => BadInput(e.to_string()).into(),
+        _ => anyhow::anyhow!("{e}"),
+    }
+}
+
+/// The one number of the flag `--flag`.
+fn scalar(flag: &str, text: &str) -> Result<f64, BadInput> {
+    Ok(numbers(flag, text, &[flag.to_string()])?[0])
+}
+
+/// The number of `--flag`, which must be > 0.
+fn positive(flag: &str, text: &str, what: &str) -> Result<f64, BadInput> {
+    let v = scalar(flag, text)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(BadInput(format!("--{flag} {text}: {what} must be > 0")))
+    }
+}
+
+/// The time span, method and output from `--tf`, `--method`, `--rtol`, `--atol`,
+/// `--dt`.
+fn options(args: &SimulateArgs) -> Result<Options, BadInput> {
+    let tf = positive("tf", &args.tf, "the final time (the run starts at t = 0)")?;
+    let dt = args
+        .dt
+        .as_deref()
+        .map(|s| positive("dt", s, "the step"))
+        .transpose()?;
+    let tolerance = |flag: &str, given: &Option<String>| -> Result<f64, BadInput> {
+        match given {
+            None => Ok(DEFAULT_TOLERANCE),
+            Some(_) if args.method == MethodArg::Rk4 => Err(BadInput(format!(
+                "--{flag}: rk4 takes a fixed step (--dt) and no tolerance; use --method dopri5"
+            ))),
+            Some(s) => positive(flag, s, "the tolerance"),
+        }
+    };
+    let (rtol, atol) = (
+        tolerance("rtol", &args.rtol)?,
+        tolerance("atol", &args.atol)?,
+    );
+    Ok(match args.method {
+        MethodArg::Rk4 => {
+            let dt = dt.ok_or_else(|| {
+                BadInput("--dt: --method rk4 needs its step, e.g. --dt 0.01".to_string())
+            })?;
+            Options::new(0.0, tf, Method::Rk4 { dt })
+        }
+        MethodArg::Dopri5 => {
+            let o = Dopri5Options {
+                rtol,
+                atol,
+                ..Dopri5Options::default()
+            };
+            let opts = Options::new(0.0, tf, Method::Dopri5(o));
+            match dt {
+                Some(dt) => opts.with_output(Output::Every(dt)),
+                None => opts,
+            }
+        }
+    })
+}
+
+/// The input u(t, x) of `--u`: m expressions of `t`, the states and the parameters
+/// (at their nominal values), or u = 0 when absent. A parameter a batch varies may
+/// not appear (the expressions are compiled once, with the nominal values).
+fn input_signal(
+    given: Option<&str>,
+    inputs: &[String],
+    states: &[String],
+    model: &Model,
+    varied: &[String],
+) -> Result<Input, BadInput> {
+    let Some(text) = given else {
+        return Ok(Input::constant(&vec![0.0; inputs.len()]));
+    };
+    let exprs = expressions("u", text)?;
+    if exprs.len() != inputs.len() {
+        return Err(BadInput(format!(
+            "--u {text}: expected {} expression(s) ({}), got {}",
+            inputs.len(),
+            if inputs.is_empty() {
+                "the model has no inputs".to_string()
+            } else {
+                inputs.join(", ")
+            },
+            exprs.len()
+        )));
+    }
+    let params: Vec<(&str, f64)> = model
+        .parameters()
+        .iter()
+        .map(|p| (p.name.as_str(), p.value))
+        .collect();
+    for (i, e) in exprs.iter().enumerate() {
+        for sym in e.symbols() {
+            let name = sym.name();
+            if varied.iter().any(|v| **v == *name) {
+                return Err(BadInput(format!(
+                    "--vary {name}: the parameter appears in --u (entry {}); input \
+                     expressions take the parameters' nominal values, so a batch cannot \
+                     vary it",
+                    i + 1
+                )));
+            }
+            let known = sym == Symbol::new("t")
+                || states.iter().any(|s| **s == *name)
+                || params.iter().any(|(p, _)| *p == &*name);
+            if !known {
+                let param_names: Vec<&str> = params.iter().map(|(p, _)| *p).collect();
+                return Err(BadInput(format!(
+                    "--u: entry {} `{e}` has the unknown name `{name}`; the inputs may use \
+                     t, the states ({}) and the parameters ({})",
+                    i + 1,
+                    states.join(", "),
+                    if param_names.is_empty() {
+                        "none".to_string()
+                    } else {
+                        param_names.join(", ")
+                    }
+                )));
+            }
+        }
+    }
+    let e =
+        ExpressionInput::new(&exprs, states, &params).map_err(|e| BadInput(format!("--u: {e}")))?;
+    Ok(Input::Expression(e))
+}
