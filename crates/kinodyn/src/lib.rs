@@ -7,6 +7,7 @@
 pub use kinodyn_sym as sym;
 pub mod analysis;
 pub mod compiled;
+pub mod constrained_dynamics;
 pub mod constraints;
 pub mod lie;
 pub mod mechanics;

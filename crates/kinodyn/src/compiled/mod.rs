@@ -6,6 +6,9 @@
 //!   τ = M q̈ + b; the Jacobians ∂ẋ/∂x and ∂ẋ/∂u; the energy T + V.
 //! - [`CompiledKinematics`]: q̇ = G(q)v and its Jacobians.
 //! - [`DynamicSystem`], [`KinematicSystem`]: both as [`crate::sim::System`]s.
+//! - [`ReducedSystem`], [`PseudoAccelerationSystem`], [`MultiplierSystem`]: a
+//!   nonholonomic dynamic model reduced (q̇ = Gv, M v̇ + b = B u), in
+//!   pseudo-accelerations, or in multiplier form (K q̈ + n = Aλ + S u, Baumgarte).
 //!
 //! Parameters are folded in as exact constants, or kept as tape inputs. No call
 //! allocates; a mass matrix that is not positive definite is reported as
@@ -15,9 +18,14 @@ pub mod cholesky;
 mod constants;
 mod dynamics;
 mod kinematics;
+pub mod lu;
+mod multipliers;
+mod reduced;
 mod system;
 
 pub use cholesky::NotPositiveDefinite;
 pub use dynamics::CompiledDynamics;
 pub use kinematics::CompiledKinematics;
+pub use multipliers::{Baumgarte, MultiplierSystem};
+pub use reduced::{PseudoAccelerationSystem, ReducedSystem};
 pub use system::{DynamicSystem, KinematicSystem, dynamic_state_names};
