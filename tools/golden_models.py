@@ -628,6 +628,8 @@ def nonholonomic_model(md):
             "vdot": vdot,
             "K": values(K, at),
             "S": values(S, at),
+            "n": col(values(n_minus_f, at)),
+            "A": values(At.T, at),
             "G": values(G, at),
             "AtG": values(At * G, at),
             "M": values(Mr, at),

@@ -23,8 +23,12 @@ pub struct Derived {
 /// Derives the report of `m`; with `jacobians`, also ∂ẋ/∂x and ∂ẋ/∂u.
 pub fn derive(m: &LoadedModel, jacobians: bool) -> anyhow::Result<Derived> {
     let model = &m.model;
+    if model.kind() == ModelKind::NonholonomicDynamic {
+        let (report, accelerations) = crate::constrained::report(model, jacobians)?;
+        return Ok(with_overrides(m, report, accelerations));
+    }
     let accelerations = acceleration_names(model);
-    let mut report = match model.kind() {
+    let report = match model.kind() {
         ModelKind::Kinematic => kinematic::report(model, jacobians)?,
         kind => {
             let mut state: Vec<String> = model
@@ -40,14 +44,27 @@ pub fn derive(m: &LoadedModel, jacobians: bool) -> anyhow::Result<Derived> {
             r
         }
     };
+    Ok(with_overrides(m, report, accelerations))
+}
+
+/// The report with the `--param` values substituted, and the names of the parameters
+/// left symbolic.
+fn with_overrides(
+    m: &LoadedModel,
+    mut report: Report<Expr>,
+    accelerations: Vec<String>,
+) -> Derived {
+    let model = &m.model;
     let map = m.override_map();
     if !map.is_empty() {
-        report = report.try_map(|e| {
+        let substituted = report.try_map(|e| {
             Ok::<_, std::convert::Infallible>(Some(
                 e.value
                     .try_map(|x| Ok::<_, std::convert::Infallible>(subs(x, &map)))?,
             ))
-        })?;
+        });
+        let Ok(substituted) = substituted;
+        report = substituted;
     }
     let parameters = model
         .parameters()
@@ -55,9 +72,9 @@ pub fn derive(m: &LoadedModel, jacobians: bool) -> anyhow::Result<Derived> {
         .filter(|p| !map.contains_key(&p.symbol))
         .map(|p| p.name.clone())
         .collect();
-    Ok(Derived {
+    Derived {
         report,
         parameters,
         accelerations,
-    })
+    }
 }

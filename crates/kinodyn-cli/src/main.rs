@@ -12,6 +12,7 @@
 
 mod args;
 mod cmd;
+mod constrained;
 mod derivation;
 mod dynamic;
 mod input;

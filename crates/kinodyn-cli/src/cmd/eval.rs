@@ -54,6 +54,18 @@ pub struct EvalArgs {
 /// Runs `kinodyn eval`.
 pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let loaded = args.model.load()?;
+    if loaded.model.kind() == ModelKind::NonholonomicDynamic {
+        let p = crate::constrained::Point {
+            q: &args.q,
+            qdot: args.qdot.as_deref(),
+            v: args.v.as_deref(),
+            u: args.u.as_deref(),
+            qddot: args.qddot.as_deref(),
+            jacobians: args.jacobians,
+            json: args.json,
+        };
+        return crate::constrained::eval(&loaded, &p);
+    }
     let m = &loaded.model;
     let kind = m.kind();
     let names = |v: Vec<&str>| v.into_iter().map(str::to_string).collect::<Vec<_>>();

@@ -3,8 +3,9 @@
 //! rendered as text for a person, LaTeX, JSON, or Rust and C functions.
 //!
 //! The keys are those of `kinodyn eval`: `M`, `b`, `B`, `C`, `gravity`, `f`, `g`, `G`,
-//! `xdot`, `tau` (`K` and `lambda` are not derived yet), with `A` (the Pfaffian
-//! constraints A(q), n × k) after `G`, and, with `--jacobians`, `dfdx` and `dfdu` last.
+//! `xdot`, `K`, `lambda`, `tau`, with `A` (the Pfaffian constraints A(q), n × k)
+//! after `G`, `n` and `S` (of K q̈ + n = Aλ + S u) after `K`, and, with
+//! `--jacobians`, `dfdx` and `dfdu` last.
 
 mod code;
 mod json;
@@ -41,8 +42,14 @@ pub enum Key {
     Pfaffian,
     /// ẋ = f(x) + g(x)u.
     StateDerivative,
-    // `K` (the unreduced mass matrix of a nonholonomic dynamic model) and `lambda`
-    // (the constraint multipliers) take their places here when they are derived.
+    /// K(q), the unreduced mass matrix of a nonholonomic dynamic model (n × n).
+    ConstrainedMass,
+    /// n(q, q̇) − f_ext of K q̈ + n = Aλ + S u, at q̇ = G(q)v (n).
+    ConstrainedBias,
+    /// S(q), the unreduced input matrix (n × p).
+    ConstrainedInputMatrix,
+    /// λ(q, v, u), the constraint multipliers (k).
+    Multipliers,
     /// τ = M q̈ + b, the inverse dynamics.
     InverseDynamics,
     /// ∂ẋ/∂x.
@@ -75,6 +82,10 @@ impl Key {
             Key::InputFields => "g",
             Key::Kinematics => "G",
             Key::StateDerivative => "xdot",
+            Key::ConstrainedMass => "K",
+            Key::ConstrainedBias => "n",
+            Key::ConstrainedInputMatrix => "S",
+            Key::Multipliers => "lambda",
             Key::InverseDynamics => "tau",
             Key::Pfaffian => "A",
             Key::StateJacobian => "dfdx",
@@ -94,6 +105,10 @@ impl Key {
             Key::InputFields => "g(x)",
             Key::Kinematics => "G(q)",
             Key::StateDerivative => "xdot(x, u)",
+            Key::ConstrainedMass => "K(q)",
+            Key::ConstrainedBias => "n(q, q_dot)",
+            Key::ConstrainedInputMatrix => "S(q)",
+            Key::Multipliers => "lambda(x, u)",
             Key::InverseDynamics => "tau(q, q_dot, q_ddot)",
             Key::Pfaffian => "A(q)",
             Key::StateJacobian => "dfdx(x, u)",
@@ -113,6 +128,10 @@ impl Key {
             Key::InputFields => "g(x)",
             Key::Kinematics => "G(q)",
             Key::StateDerivative => r"\dot{x}",
+            Key::ConstrainedMass => "K(q)",
+            Key::ConstrainedBias => r"n(q, \dot{q})",
+            Key::ConstrainedInputMatrix => "S(q)",
+            Key::Multipliers => r"\lambda",
             Key::InverseDynamics => r"\tau",
             Key::Pfaffian => "A(q)",
             Key::StateJacobian => r"\frac{\partial \dot{x}}{\partial x}",
@@ -132,6 +151,10 @@ impl Key {
             Key::InputFields => "g",
             Key::Kinematics => "kinematics_g",
             Key::StateDerivative => "xdot",
+            Key::ConstrainedMass => "constrained_mass_matrix",
+            Key::ConstrainedBias => "constrained_bias",
+            Key::ConstrainedInputMatrix => "constrained_input_matrix",
+            Key::Multipliers => "multipliers",
             Key::InverseDynamics => "tau",
             Key::Pfaffian => "pfaffian",
             Key::StateJacobian => "dfdx",
@@ -142,7 +165,9 @@ impl Key {
     /// What the value depends on besides the state.
     pub fn depends(self) -> Depends {
         match self {
-            Key::StateDerivative | Key::StateJacobian | Key::InputJacobian => Depends::Inputs,
+            Key::StateDerivative | Key::StateJacobian | Key::InputJacobian | Key::Multipliers => {
+                Depends::Inputs
+            }
             Key::InverseDynamics => Depends::Accelerations,
             _ => Depends::State,
         }
