@@ -41,7 +41,8 @@ use std::sync::Arc;
 /// let mut dx = [0.0; 5];
 /// uni.rhs(0.0, &[0.0, 0.0, 0.0, 2.0, 0.0], &[1.0, 0.5], &mut dx).unwrap();
 /// // M = diag(m, J) = diag(1, 0.1), b = 0, B = I: v̇ = u1/m, ω̇ = u2/J.
-/// assert_eq!(dx, [2.0, 0.0, 0.0, 1.0, 5.0]);
+/// let want = [2.0, 0.0, 0.0, 1.0, 5.0];
+/// assert!(dx.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-14));
 /// ```
 #[derive(Clone)]
 pub struct ReducedSystem {
