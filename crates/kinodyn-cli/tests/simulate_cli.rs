@@ -470,27 +470,214 @@ fn bad_input_names_the_flag() {
     }
 }
 
+/// The last sample of a trajectory's column `name`.
+fn last(j: &Value, name: &str) -> f64 {
+    let states: Vec<&str> = j["states"]
+        .as_array()
+        .expect("states")
+        .iter()
+        .map(|s| s.as_str().expect("name"))
+        .collect();
+    let i = states.iter().position(|s| *s == name).expect("a state");
+    *matrix(&j["x"])
+        .last()
+        .expect("samples")
+        .get(i)
+        .expect("entry")
+}
+
 #[test]
-fn constrained_dynamic_models_say_which_form_is_missing() {
-    for (form, name) in [(None, "reduced"), (Some("multipliers"), "multipliers")] {
-        let mut args = vec![
+fn reduced_unicycle_accelerates_as_its_closed_form() {
+    // M = diag(m, J), b = 0, B = I: v = v0 + u1 t/m, ω = ω0 + u2 t/J,
+    // θ = ω0 t + u2 t²/(2J).
+    let (m, jz, u1, u2, v0, w0, tf) = (2.0, 0.5, 0.4, 0.1, 1.0, 0.2, 3.0);
+    let j = json(&[
+        "simulate",
+        "unicycle_dynamic",
+        "--param",
+        "m=2",
+        "--param",
+        "J=0.5",
+        "--x0",
+        "0,0,0,1,0.2",
+        "--u",
+        "0.4, 0.1",
+        "--tf",
+        "3",
+    ]);
+    assert_eq!(j["status"], "finished");
+    assert_eq!(
+        j["states"],
+        serde_json::json!(["x", "y", "theta", "v", "omega"])
+    );
+    close(&[last(&j, "v")], &[v0 + u1 * tf / m], 1e-9);
+    close(&[last(&j, "omega")], &[w0 + u2 * tf / jz], 1e-9);
+    close(
+        &[last(&j, "theta")],
+        &[w0 * tf + u2 * tf * tf / (2.0 * jz)],
+        1e-9,
+    );
+    let r = numbers(&j["constraint_residual"]);
+    assert!(r.iter().all(|r| r.abs() < 1e-12), "{r:?}");
+}
+
+#[test]
+fn multiplier_form_follows_the_reduced_form() {
+    let common = [
+        "simulate",
+        "unicycle_dynamic",
+        "--u",
+        "0.3, -0.2",
+        "--tf",
+        "4",
+    ];
+    let reduced = json(&[&common[..], &["--x0", "0.5,-1,0.3,1.2,0.4"]].concat());
+    // The same start in the full coordinates: q̇ = G(q)v.
+    let (th, v, w) = (0.3f64, 1.2, 0.4);
+    let x0 = format!("0.5,-1,0.3,{},{},{w}", v * th.cos(), v * th.sin());
+    let mult = json(&[&common[..], &["--form", "multipliers", "--x0", &x0]].concat());
+    assert_eq!(mult["status"], "finished");
+    for name in ["x", "y", "theta"] {
+        close(&[last(&mult, name)], &[last(&reduced, name)], 1e-6);
+    }
+    let th = last(&reduced, "theta");
+    close(
+        &[last(&mult, "x_dot"), last(&mult, "y_dot")],
+        &[
+            last(&reduced, "v") * th.cos(),
+            last(&reduced, "v") * th.sin(),
+        ],
+        1e-6,
+    );
+    let r = numbers(&mult["constraint_residual"]);
+    assert!(r.iter().all(|r| r.abs() < 1e-7), "{r:?}");
+}
+
+#[test]
+fn baumgarte_removes_a_side_slip_that_persists_without_it() {
+    // At θ = 0 the constraint is ẏ = 0; start with a slip ẏ = 1e-3 m/s.
+    let run = |gains: &str| {
+        json(&[
             "simulate",
             "unicycle_dynamic",
+            "--form",
+            "multipliers",
+            "--baumgarte",
+            gains,
             "--x0",
-            "0,0,0,0,0,0",
+            "0,0,0,1,0.001,0",
             "--tf",
-            "1",
-        ];
-        if let Some(f) = form {
-            args.extend(["--form", f]);
-        }
-        let (code, stderr) = failure(&args);
-        assert_eq!(code, 1);
-        assert!(
-            stderr.contains("constrained dynamic model")
-                && stderr.contains(&format!("`{name}` form")),
-            "{stderr}"
-        );
+            "2",
+        ])
+    };
+    let off = numbers(&run("0")["constraint_residual"]);
+    let on = numbers(&run("10")["constraint_residual"]);
+    close(&off[..1], &[1e-3], 1e-12);
+    assert!(*off.last().unwrap() > 0.9e-3, "{off:?}");
+    // ė = −2αe: e(2) = 1e-3·e^{−40}, far below the integrator's tolerance.
+    assert!(*on.last().unwrap() < 1e-8, "{on:?}");
+}
+
+#[test]
+fn constrained_batch_recompiles_each_drawn_mass() {
+    let out = temp("constrained_batch.json");
+    let code = kinodyn(&[
+        "simulate",
+        "unicycle_dynamic",
+        "--x0",
+        "0,0,0,0,0",
+        "--u",
+        "1, 0",
+        "--tf",
+        "2",
+        "--batch",
+        "4",
+        "--seed",
+        "3",
+        "--vary",
+        "m=1..3",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .status
+    .code();
+    assert_eq!(code, Some(0));
+    let runs: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    std::fs::remove_file(&out).ok();
+    let runs = runs.as_array().expect("an array of runs");
+    assert_eq!(runs.len(), 4);
+    for run in runs {
+        let m = run["params"]["m"].as_f64().expect("the drawn m");
+        assert!((1.0..=3.0).contains(&m));
+        // v(2) = u1·2/m
+        close(&[last(run, "v")], &[2.0 / m], 1e-9);
+    }
+}
+
+#[test]
+fn baumgarte_gains_are_checked() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &[
+                "simulate",
+                "pendulum",
+                "--x0",
+                "1,0",
+                "--tf",
+                "1",
+                "--baumgarte",
+                "5",
+            ],
+            "--baumgarte: MODEL `pendulum` is an unconstrained dynamic model",
+        ),
+        (
+            &[
+                "simulate",
+                "unicycle_dynamic",
+                "--x0",
+                "0,0,0,0,0",
+                "--tf",
+                "1",
+                "--baumgarte",
+                "5",
+            ],
+            "--baumgarte: the reduced form keeps the constraints",
+        ),
+        (
+            &[
+                "simulate",
+                "unicycle_dynamic",
+                "--form",
+                "multipliers",
+                "--x0",
+                "0,0,0,0,0,0",
+                "--tf",
+                "1",
+                "--baumgarte",
+                "-1",
+            ],
+            "--baumgarte -1: `-1` is not a gain",
+        ),
+        (
+            &[
+                "simulate",
+                "unicycle_dynamic",
+                "--form",
+                "multipliers",
+                "--x0",
+                "0,0,0,0,0,0",
+                "--tf",
+                "1",
+                "--baumgarte",
+                "1,2,3",
+            ],
+            "--baumgarte 1,2,3: give ALPHA or ALPHA,BETA",
+        ),
+    ];
+    for (args, message) in cases {
+        let (code, stderr) = failure(args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
 }
 

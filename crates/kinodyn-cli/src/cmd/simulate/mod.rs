@@ -23,6 +23,7 @@ mod system;
 use crate::args::{ModelArgs, expressions, numbers};
 use crate::input::BadInput;
 use clap::{Args, ValueEnum};
+use kinodyn::compiled::Baumgarte;
 use kinodyn::model::Model;
 use kinodyn::sim::{
     Dopri5Options, ExpressionInput, Input, Method, Options, Output, SimError, System, simulate,
@@ -87,6 +88,10 @@ pub struct SimulateArgs {
     /// How a constrained dynamic model is simulated (default reduced).
     #[arg(long, value_enum)]
     form: Option<Form>,
+    /// The Baumgarte gains of --form multipliers, `ALPHA` or `ALPHA,BETA` (s⁻¹;
+    /// default 10,10; 0 switches the stabilisation off).
+    #[arg(long, value_name = "ALPHA[,BETA]", allow_hyphen_values = true)]
+    baumgarte: Option<String>,
     /// Write the trajectory to FILE: CSV for `.csv`, JSON for `.json`.
     #[arg(long, value_name = "FILE.csv|FILE.json")]
     out: Option<PathBuf>,
@@ -128,7 +133,14 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         .as_ref()
         .map(|s| batch::varied_parameters(s, &model))
         .unwrap_or_default();
-    let family = system::build(&model, &args.model.model, args.form, !varied.is_empty())?;
+    let baumgarte = args.baumgarte.as_deref().map(baumgarte_gains).transpose()?;
+    let family = system::build(
+        &model,
+        &args.model.model,
+        args.form,
+        baumgarte,
+        !varied.is_empty(),
+    )?;
     let states = family.nominal.state_names();
     let inputs = family.nominal.input_names();
     let x0 = numbers("x0", &args.x0, &states)?;
@@ -323,4 +335,28 @@ fn input_signal(
     let e =
         ExpressionInput::new(&exprs, states, &params).map_err(|e| BadInput(format!("--u: {e}")))?;
     Ok(Input::Expression(e))
+}
+
+/// `--baumgarte ALPHA[,BETA]`: α and β (s⁻¹), finite and ≥ 0; β defaults to α.
+fn baumgarte_gains(text: &str) -> Result<Baumgarte, BadInput> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let gain = |s: &str| -> Result<f64, BadInput> {
+        match s.parse::<f64>() {
+            Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+            _ => Err(BadInput(format!(
+                "--baumgarte {text}: `{s}` is not a gain; give ALPHA or ALPHA,BETA, \
+                 numbers >= 0 (1/s)"
+            ))),
+        }
+    };
+    match parts.as_slice() {
+        [a] => Ok(Baumgarte::critical(gain(a)?)),
+        [a, b] => Ok(Baumgarte {
+            alpha: gain(a)?,
+            beta: gain(b)?,
+        }),
+        _ => Err(BadInput(format!(
+            "--baumgarte {text}: give ALPHA or ALPHA,BETA (1/s)"
+        ))),
+    }
 }

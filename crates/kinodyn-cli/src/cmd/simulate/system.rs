@@ -5,8 +5,11 @@
 //!   ([`KinematicSystem`]).
 //! - An unconstrained dynamic model is ẋ = (q̇, M(q)⁻¹(B(q)u − b(q, q̇))) with
 //!   x = (q, q̇) and the energy T + V as diagnostic ([`DynamicSystem`]).
-//! - A constrained dynamic model is simulated in a `--form` (its reduced model, or
-//!   with the multipliers λ); [`build`] says which forms this build offers.
+//! - A constrained dynamic model is simulated in a `--form`: its reduced model
+//!   q̇ = G(q)v, M v̇ + b = B u in the state (q, v) ([`ReducedSystem`], the default),
+//!   or the multiplier form K q̈ + n = Aλ + S u with Baumgarte-stabilised
+//!   constraints in the state (q, q̇) ([`MultiplierSystem`]); both report the
+//!   constraint residual max |Aᵀq̇|.
 //!
 //! Where a batch varies parameters, every parameter stays an input of the compiled
 //! tapes, so that each run sets its draw without compiling again.
@@ -14,10 +17,16 @@
 use super::parametric::ParametricKinematics;
 use crate::input::BadInput;
 use clap::ValueEnum;
-use kinodyn::compiled::{CompiledDynamics, DynamicSystem, KinematicSystem};
+use kinodyn::compiled::{
+    Baumgarte, CompiledDynamics, DynamicSystem, KinematicSystem, MultiplierSystem, ReducedSystem,
+    dynamic_state_names,
+};
+use kinodyn::constrained_dynamics::ConstrainedDynamics;
 use kinodyn::mechanics::equations_of_motion;
 use kinodyn::model::{Model, ModelKind};
 use kinodyn::sim::{System, SystemError};
+use kinodyn_sym::Symbol;
+use std::sync::Arc;
 
 /// How a constrained dynamic model is simulated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -47,6 +56,40 @@ pub enum SimSystem {
     Kinematic(KinematicSystem),
     /// q̇ = G(q)v with the parameters as tape inputs.
     KinematicWithParameters(ParametricKinematics),
+    /// The reduced model of a constrained dynamic model, state (q, v).
+    Reduced(ReducedSystem),
+    /// The multiplier form of a constrained dynamic model, state (q, q̇).
+    Multipliers(MultiplierSystem),
+    /// A batch draw whose parameter values the model cannot be compiled with (a
+    /// value making an expression non-finite): every evaluation fails with the
+    /// reason, so that the run ends with status `non_finite`.
+    Invalid(InvalidDraw),
+}
+
+/// A system that cannot be evaluated, with the names of the system it stands for.
+#[derive(Debug, Clone)]
+pub struct InvalidDraw {
+    reason: String,
+    states: Vec<String>,
+    inputs: Vec<String>,
+}
+
+impl System for InvalidDraw {
+    fn dim(&self) -> usize {
+        self.states.len()
+    }
+    fn n_inputs(&self) -> usize {
+        self.inputs.len()
+    }
+    fn rhs(&self, _t: f64, _x: &[f64], _u: &[f64], _dx: &mut [f64]) -> Result<(), SystemError> {
+        Err(SystemError::NonFinite(self.reason.clone()))
+    }
+    fn state_names(&self) -> Vec<String> {
+        self.states.clone()
+    }
+    fn input_names(&self) -> Vec<String> {
+        self.inputs.clone()
+    }
 }
 
 impl SimSystem {
@@ -55,6 +98,9 @@ impl SimSystem {
             SimSystem::Dynamic(s) => s,
             SimSystem::Kinematic(s) => s,
             SimSystem::KinematicWithParameters(s) => s,
+            SimSystem::Reduced(s) => s,
+            SimSystem::Multipliers(s) => s,
+            SimSystem::Invalid(s) => s,
         }
     }
 }
@@ -92,6 +138,42 @@ pub struct Family {
     pub nominal: SimSystem,
     /// The parameters kept as tape inputs, with their nominal values, in tape order.
     pub parameters: Vec<(String, f64)>,
+    /// For a constrained model whose parameters a batch varies: its symbolic model,
+    /// compiled again at each draw.
+    pub constrained: Option<Arc<ConstrainedFamily>>,
+}
+
+/// A constrained dynamic model in a form, with the symbols of its parameters.
+#[derive(Debug)]
+pub struct ConstrainedFamily {
+    dynamics: ConstrainedDynamics,
+    form: Form,
+    baumgarte: Baumgarte,
+    symbols: Vec<Symbol>,
+    state_names: Vec<String>,
+}
+
+impl ConstrainedFamily {
+    /// The system at the parameter values `values` (one per symbol).
+    fn compile(&self, values: &[f64]) -> Result<SimSystem, String> {
+        let values: Vec<(Symbol, f64)> = self
+            .symbols
+            .iter()
+            .copied()
+            .zip(values.iter().copied())
+            .collect();
+        let built = match self.form {
+            Form::Reduced => ReducedSystem::new(&self.dynamics, &values).map(SimSystem::Reduced),
+            Form::Multipliers => MultiplierSystem::new(
+                &self.dynamics,
+                &values,
+                self.baumgarte,
+                self.state_names.clone(),
+            )
+            .map(SimSystem::Multipliers),
+        };
+        built.map_err(|e| e.to_string())
+    }
 }
 
 impl Family {
@@ -124,7 +206,17 @@ impl Family {
                 k.set_parameters(&values);
                 SimSystem::KinematicWithParameters(k)
             }
-            SimSystem::Kinematic(_) => self.nominal.clone(),
+            SimSystem::Reduced(_) | SimSystem::Multipliers(_) => match &self.constrained {
+                Some(c) => c.compile(&values).unwrap_or_else(|reason| {
+                    SimSystem::Invalid(InvalidDraw {
+                        reason: format!("the parameters drawn: {reason}"),
+                        states: self.nominal.state_names(),
+                        inputs: self.nominal.input_names(),
+                    })
+                }),
+                None => self.nominal.clone(),
+            },
+            SimSystem::Kinematic(_) | SimSystem::Invalid(_) => self.nominal.clone(),
         }
     }
 }
@@ -133,15 +225,23 @@ impl Family {
 /// with `parametric`, the parameters stay tape inputs (for a batch that varies
 /// them).
 ///
-/// `--form` on an unconstrained model is a [`BadInput`]; a form this build does
-/// not offer is a failure that says so.
+/// `--form` (and `--baumgarte`) on an unconstrained model is a [`BadInput`].
 pub fn build(
     m: &Model,
     model_arg: &str,
     form: Option<Form>,
+    baumgarte: Option<Baumgarte>,
     parametric: bool,
 ) -> anyhow::Result<Family> {
     let kind = m.kind();
+    if baumgarte.is_some() && kind != ModelKind::NonholonomicDynamic {
+        return Err(BadInput(format!(
+            "--baumgarte: MODEL `{model_arg}` is an unconstrained {} model; the gains \
+             stabilise the constraints of --form multipliers",
+            kind.as_str()
+        ))
+        .into());
+    }
     match (kind, form) {
         (ModelKind::Kinematic | ModelKind::Dynamic, Some(f)) => Err(BadInput(format!(
             "--form {}: MODEL `{model_arg}` is an unconstrained {} model; --form chooses \
@@ -153,16 +253,43 @@ pub fn build(
         (ModelKind::Kinematic, None) => kinematic(m, model_arg, parametric),
         (ModelKind::Dynamic, None) => dynamic(m, parametric),
         (ModelKind::NonholonomicDynamic, form) => {
-            let form = form.unwrap_or(Form::Reduced);
-            Err(anyhow::anyhow!(
-                "MODEL `{model_arg}` is a constrained dynamic model (K q_ddot + n = A lambda \
-                 + S u with constraints); simulating it in the `{}` form (--form {}) is not \
-                 available in this build",
-                form.name(),
-                form.name()
-            ))
+            constrained(m, form.unwrap_or(Form::Reduced), baumgarte, parametric)
         }
     }
+}
+
+fn constrained(
+    m: &Model,
+    form: Form,
+    baumgarte: Option<Baumgarte>,
+    parametric: bool,
+) -> anyhow::Result<Family> {
+    if baumgarte.is_some() && form == Form::Reduced {
+        return Err(BadInput(
+            "--baumgarte: the reduced form keeps the constraints by construction; the gains \
+             apply to --form multipliers"
+                .to_string(),
+        )
+        .into());
+    }
+    let family = ConstrainedFamily {
+        dynamics: ConstrainedDynamics::from_model(m)?,
+        form,
+        baumgarte: baumgarte.unwrap_or_default(),
+        symbols: m.parameters().iter().map(|p| p.symbol).collect(),
+        state_names: dynamic_state_names(m),
+    };
+    let values: Vec<f64> = m.parameters().iter().map(|p| p.value).collect();
+    let nominal = family.compile(&values).map_err(anyhow::Error::msg)?;
+    Ok(Family {
+        nominal,
+        parameters: if parametric {
+            parameter_values(m)
+        } else {
+            Vec::new()
+        },
+        constrained: parametric.then(|| Arc::new(family)),
+    })
 }
 
 /// The parameters of `m` with their values, in file order.
@@ -185,11 +312,13 @@ fn kinematic(m: &Model, model_arg: &str, parametric: bool) -> anyhow::Result<Fam
         return Ok(Family {
             nominal: SimSystem::KinematicWithParameters(k),
             parameters: parameter_values(m),
+            constrained: None,
         });
     }
     Ok(Family {
         nominal: SimSystem::Kinematic(KinematicSystem::from_model(m)?),
         parameters: Vec::new(),
+        constrained: None,
     })
 }
 
@@ -198,19 +327,17 @@ fn dynamic(m: &Model, parametric: bool) -> anyhow::Result<Family> {
         return Ok(Family {
             nominal: SimSystem::Dynamic(DynamicSystem::from_model(m)?),
             parameters: Vec::new(),
+            constrained: None,
         });
     }
     let eom = equations_of_motion(m)?;
     let symbols: Vec<_> = m.parameters().iter().map(|p| p.symbol).collect();
     let values: Vec<f64> = m.parameters().iter().map(|p| p.value).collect();
     let dynamics = CompiledDynamics::with_parameter_inputs(&eom, &symbols, &values)?;
-    let system = DynamicSystem::new(
-        dynamics,
-        kinodyn::compiled::dynamic_state_names(m),
-        m.inputs().to_vec(),
-    );
+    let system = DynamicSystem::new(dynamics, dynamic_state_names(m), m.inputs().to_vec());
     Ok(Family {
         nominal: SimSystem::Dynamic(system),
         parameters: parameter_values(m),
+        constrained: None,
     })
 }
