@@ -18,6 +18,7 @@ mod dynamic;
 mod input;
 mod kinematic;
 mod report;
+mod stdout;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -78,7 +78,7 @@ pub fn run(args: ExprArgs) -> anyhow::Result<()> {
                 None,
                 Value::from(r.to_string()),
                 &r.to_string(),
-            );
+            )?;
         }
         Op::Diff(a) => {
             let (e, bs) = read(&a.expr, &a.bindings)?;
@@ -92,7 +92,7 @@ pub fn run(args: ExprArgs) -> anyhow::Result<()> {
                 Some(&a.var),
                 Value::from(text.clone()),
                 &text,
-            );
+            )?;
         }
         Op::Latex(a) => {
             let (e, bs) = read(&a.expr, &a.bindings)?;
@@ -104,7 +104,7 @@ pub fn run(args: ExprArgs) -> anyhow::Result<()> {
                 None,
                 Value::from(text.clone()),
                 &text,
-            );
+            )?;
         }
         Op::Eval(a) => {
             let (e, bs) = read(&a.expr, &a.bindings)?;
@@ -128,7 +128,7 @@ pub fn run(args: ExprArgs) -> anyhow::Result<()> {
                 None,
                 Value::from(v),
                 &v.to_string(),
-            );
+            )?;
         }
     }
     Ok(())
@@ -163,14 +163,21 @@ fn to_latex(e: &Expr) -> String {
 }
 
 /// Prints the result: the plain `text` alone on a line, or one JSON object.
-fn emit(as_json: bool, input: &str, bindings: Value, var: Option<&str>, result: Value, text: &str) {
+fn emit(
+    as_json: bool,
+    input: &str,
+    bindings: Value,
+    var: Option<&str>,
+    result: Value,
+    text: &str,
+) -> anyhow::Result<()> {
     if as_json {
         let mut obj = json!({ "input": input, "bindings": bindings, "result": result });
         if let Some(v) = var {
             obj["var"] = Value::from(v);
         }
-        println!("{obj}");
+        crate::stdout::println(&obj.to_string())
     } else {
-        println!("{text}");
+        crate::stdout::println(text)
     }
 }

@@ -22,12 +22,14 @@ pub fn run(args: ModelsArgs) -> anyhow::Result<()> {
             let kind = Model::load(name)?.kind().as_str();
             models.push(json!({ "name": name, "title": title, "kind": kind }));
         }
-        println!("{}", json!({ "models": models }));
+        crate::stdout::println(&json!({ "models": models }).to_string())?;
     } else {
         let width = list.iter().map(|(n, _)| n.len()).max().unwrap_or(0);
+        let mut text = String::new();
         for (name, title) in &list {
-            println!("{name:<width$}  {title}");
+            text += &format!("{name:<width$}  {title}\n");
         }
+        crate::stdout::print(&text)?;
     }
     Ok(())
 }

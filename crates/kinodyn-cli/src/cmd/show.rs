@@ -25,9 +25,9 @@ pub fn run(args: ShowArgs) -> anyhow::Result<()> {
     let loaded = args.model.load()?;
     let m = &loaded.model;
     if args.json {
-        println!("{}", as_json(m));
-        return Ok(());
+        return crate::stdout::println(&as_json(m).to_string());
     }
+    let mut text = String::new();
     if let Some(v) = m.variant() {
         let doc = m
             .variants()
@@ -35,21 +35,22 @@ pub fn run(args: ShowArgs) -> anyhow::Result<()> {
             .find(|(n, _)| n == v)
             .and_then(|(_, d)| d.as_deref())
             .map_or(String::new(), |d| format!(": {d}"));
-        println!("# variant `{v}` applied{doc}; its keys replace those of the file below");
+        text +=
+            &format!("# variant `{v}` applied{doc}; its keys replace those of the file below\n");
     }
     for b in &loaded.overrides {
         if let Some(p) = m.parameters().iter().find(|p| p.symbol == b.name) {
-            println!(
-                "# parameter {} = {} (--param {}={})",
+            text += &format!(
+                "# parameter {} = {} (--param {}={})\n",
                 p.name, p.value, p.name, b.value
             );
         }
     }
-    print!("{}", m.text());
+    text += m.text();
     if !m.text().ends_with('\n') {
-        println!();
+        text.push('\n');
     }
-    Ok(())
+    crate::stdout::print(&text)
 }
 
 /// The inputs a user gives the model: pseudo-velocities of a kinematic model, else

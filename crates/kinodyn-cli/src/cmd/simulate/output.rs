@@ -129,18 +129,4 @@ pub fn run_text(traj: &Trajectory, s: &Setup) -> String {
     out
 }
 
-/// Prints `text` on stdout; a reader that has gone (a closed pipe, `| head`) ends
-/// the output quietly instead of failing.
-pub fn print(text: &str) -> anyhow::Result<()> {
-    use std::io::Write;
-    let mut stdout = std::io::stdout().lock();
-    match stdout
-        .write_all(text.as_bytes())
-        .and_then(|()| stdout.flush())
-    {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-            Err(anyhow::anyhow!("writing to stdout: {e}"))
-        }
-        _ => Ok(()),
-    }
-}
+pub use crate::stdout::print;

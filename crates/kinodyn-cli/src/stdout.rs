@@ -1,0 +1,27 @@
+//! Writing results on stdout.
+//!
+//! Every command prints through [`print`], so that a reader that has gone (a closed
+//! pipe, `kinodyn models | head -1`) ends the output quietly instead of making the
+//! program panic, as `println!` would.
+
+use std::io::Write;
+
+/// Prints `text` on stdout as it is; a closed pipe ends the output quietly, any
+/// other write failure is an error.
+pub fn print(text: &str) -> anyhow::Result<()> {
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(anyhow::anyhow!("writing to stdout: {e}"))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Prints `text` and a line break.
+pub fn println(text: &str) -> anyhow::Result<()> {
+    print(&format!("{text}\n"))
+}
