@@ -11,7 +11,9 @@ What it computes, each by SymPy's own routes:
 - growth vectors: exact ranks of the bracket filtration at a random rational point;
 - potentials h with grad h = a (sympy.integrate, one coordinate at a time);
 - the linearisation A, B of the 2-link arm actuated at joint 1, upright, derived from
-  the Lagrangian L = 1/2 qd^T M qd - V with the lecture's M and V.
+  the Lagrangian L = 1/2 qd^T M qd - V with the lecture's M and V;
+- the accessibility growth vectors of the vehicles' dynamic extensions
+  x = (q, v), x_dot = (G(q) v, 0) + (0, I) a, at a random rational point with v != 0.
 """
 
 import json
@@ -58,6 +60,44 @@ def growth_vector(fields, q, point):
     return ranks
 
 
+def growth_vector_mp(fields, q, point, digits=60):
+    """As growth_vector, with ranks from singular values in `digits`-digit arithmetic
+    (relative threshold 10^-(digits/2)): exact ranks of matrices whose entries are
+    transcendental numbers, where nsimplify would round and break exact dependencies."""
+    import mpmath
+
+    mpmath.mp.dps = digits
+    n = len(q)
+    subs = dict(zip(q, point))
+
+    def rank(vectors):
+        rows = [[mpmath.mpf(str(sp.N(sp.sympify(x).subs(subs), digits))) for x in v] for v in vectors]
+        sv = mpmath.svd_r(mpmath.matrix(rows), compute_uv=False)
+        big = max(abs(x) for x in sv)
+        return sum(1 for x in sv if abs(x) > big * mpmath.mpf(10) ** (-digits // 2))
+
+    kept, level, ranks, r = [], [], [], 0
+    gens = [list(map(sp.sympify, f)) for f in fields]
+    for k in range(1, n + 1):
+        cands = gens if k == 1 else [bracket(g, y, q) for g in gens for y in level]
+        new = []
+        for c in cands:
+            if all(sp.simplify(x) == 0 for x in c):
+                continue
+            rr_ = rank(kept + [c])
+            if rr_ > r:
+                r = rr_
+                kept.append(c)
+                new.append(c)
+        if not new:
+            break
+        ranks.append(r)
+        level = new
+        if r == n:
+            break
+    return ranks
+
+
 def rational_point(q, seed):
     rnd = random.Random(seed)
     return [sp.Rational(Fraction(rnd.randint(-90, 90), 73)) for _ in q]
@@ -99,6 +139,7 @@ data = {
     "null_spaces": [],
     "potentials": [],
     "linearization": None,
+    "extensions": [],
 }
 
 for name, (q, fields, params) in vehicles.items():
@@ -187,6 +228,31 @@ data["linearization"] = {
     "B": [[float(B_num[i, 0])] for i in range(4)],
     "kalman_rank": int(K.rank()),
 }
+
+# Dynamic extensions of the built-in vehicles: generators f = (G v, 0), g_j = e_{n+j}.
+rr, bb = sp.symbols("r b", positive=True)
+extended = {
+    "unicycle": (vehicles["unicycle"][0], vehicles["unicycle"][1], {}),
+    "car_rwd": vehicles["car_rwd"],
+    "car_fwd": vehicles["car_fwd"],
+    "differential_drive": (
+        [x, y, theta],
+        [[rr / 2 * sp.cos(theta), rr / 2 * sp.sin(theta), rr / bb], [rr / 2 * sp.cos(theta), rr / 2 * sp.sin(theta), -rr / bb]],
+        {"r": 0.05, "b": 0.3},
+    ),
+}
+for name, (q, cols, params) in extended.items():
+    m = len(cols)
+    v = list(sp.symbols(" ".join(f"v{j + 1}" for j in range(m))))
+    state = list(q) + v
+    numeric = {sp.Symbol(k, positive=True): sp.nsimplify(val) for k, val in params.items()}
+    Gv = [sum(sp.sympify(cols[j][i]) * v[j] for j in range(m)) for i in range(len(q))]
+    f = [sp.sympify(e).subs(numeric) for e in Gv] + [0] * m
+    gens = [f] + [[0] * len(q) + [1 if k == j else 0 for k in range(m)] for j in range(m)]
+    pt = rational_point(state, 2)
+    data["extensions"].append(
+        {"model": name, "state": [str(s_) for s_ in state], "growth_vector": growth_vector_mp(gens, state, pt)}
+    )
 
 with open(OUT, "w") as f:
     json.dump(data, f, indent=1, sort_keys=False)

@@ -129,7 +129,10 @@ class Model:
         self.g_raw = kin.get("G")
         has_dyn = self.dynamics is not None or bool(self.bodies)
         constrained = bool(self.pfaffian_raw) or bool(self.holonomic_raw) or self.g_raw is not None
-        if not has_dyn:
+        if raw.get("extension") == "dynamic":
+            assert not has_dyn and self.g_raw is not None, f"{self.name}: extension needs G"
+            self.kind = "dynamic_extension"
+        elif not has_dyn:
             self.kind = "kinematic"
         elif constrained:
             self.kind = "nonholonomic_dynamic"
@@ -137,6 +140,8 @@ class Model:
             self.kind = "dynamic"
         m = len(self.g_raw[0]) if self.g_raw else 0
         self.pseudo = list(kin.get("inputs", [f"v{j + 1}" for j in range(m)]))
+        if self.kind == "dynamic_extension":
+            self.inputs = [v + "_dot" for v in self.pseudo]
         self.names = dict(zip(self.coords, self.q))
         self.names.update({c + "_dot": s for c, s in zip(self.coords, self.qd)})
         self.names.update(self.psyms)
@@ -584,6 +589,47 @@ def kinematic_model(md):
     return cases, {"G": strings(G)}
 
 
+def extension_model(md):
+    """The dynamic extension of q_dot = G(q) v: x = (q, v), input a = v_dot,
+    x_dot = (G v, a), written out directly (f = (G v, 0), g = (0, I))."""
+    G, At = constraint_pieces(md)
+    n, m = G.shape
+    v = [sp.Symbol(name, real=True) for name in md.pseudo]
+    a = [sp.Symbol(name, real=True) for name in md.inputs]
+    x = md.q + v
+    f = sp.Matrix.vstack(G * sp.Matrix(v), sp.zeros(m, 1))
+    g = sp.Matrix.vstack(sp.zeros(n, m), sp.eye(m))
+    F = f + g * sp.Matrix(a)
+    assert F[n:, 0] == sp.Matrix(a), f"{md.label}: v_dot = a"
+    rng = rng_for(md.name, md.variant)
+    states = [
+        ("generic", draw(rng, n, -2, 2), draw(rng, m, -2, 2)),
+        ("wide", draw(rng, n, -3.1, 3.1), draw(rng, m, -5, 5)),
+        ("rest", draw(rng, n, -2, 2), [sp.Integer(0)] * m),
+    ]
+    cases = []
+    for label, qv, vval in states:
+        u = draw(rng, m, -2, 2)
+        at = dict(md.pvals)
+        at.update(zip(md.q, qv))
+        at.update(zip(v, vval))
+        at.update(zip(a, u))
+        cases.append({
+            "label": label,
+            "q": qv,
+            "v": vval,
+            "u": u,
+            "G": values(G, at),
+            "AtG": values(At * G, at) if At.rows else [],
+            "f": col(values(f, at)),
+            "g": values(g, at),
+            "xdot": col(values(F, at)),
+            "dfdx": values(F.jacobian(x), at),
+            "dfdu": values(F.jacobian(a), at),
+        })
+    return cases, {"G": strings(G)}
+
+
 def nonholonomic_model(md):
     lag = Lagrangian(md)
     G, At = constraint_pieces(md)
@@ -731,6 +777,9 @@ def golden(raw, variant):
     elif md.kind == "kinematic":
         cases, symbolic = kinematic_model(md)
         inputs = md.pseudo
+    elif md.kind == "dynamic_extension":
+        cases, symbolic = extension_model(md)
+        inputs = md.inputs
     else:
         cases, symbolic = nonholonomic_model(md)
         inputs = md.inputs

@@ -4,6 +4,7 @@
 
 use crate::args::LoadedModel;
 use crate::dynamic::{acceleration_names, dynamic_entries};
+use crate::extension;
 use crate::kinematic;
 use crate::report::Report;
 use kinodyn::model::ModelKind;
@@ -26,6 +27,7 @@ pub fn derive(m: &LoadedModel, jacobians: bool) -> anyhow::Result<Derived> {
     let accelerations = acceleration_names(model);
     let mut report = match model.kind() {
         ModelKind::Kinematic => kinematic::report(model, jacobians)?,
+        ModelKind::DynamicExtension => extension::report(model, jacobians)?,
         kind => {
             let mut state: Vec<String> = model
                 .coordinate_names()

@@ -14,6 +14,7 @@ mod args;
 mod cmd;
 mod derivation;
 mod dynamic;
+mod extension;
 mod input;
 mod kinematic;
 mod report;

@@ -237,22 +237,30 @@ potential = "0"
 input_matrix = [["1"], ["0"], ["0"], ["0"]]
 "#;
 
+/// ẋ = (q̇, 0) + (0, e₁)F: g = (0, e₁), [f, g] = −(∂f/∂x)g = (−e₁, 0), and every other
+/// bracket vanishes, so the algebra is span{f, g, [f, g]}: growth (2, 3) of 8, not
+/// accessible. The linearisation is the double integrator: A = [[0, I], [0, 0]],
+/// B = (0, e₁), Kalman rank 2.
 #[test]
-fn accessibility_beyond_three_coordinates_is_reported_as_not_computed() {
+fn accessibility_beyond_three_coordinates_is_computed_by_elimination() {
     let path =
         std::env::temp_dir().join(format!("kinodyn_four_masses_{}.toml", std::process::id()));
     std::fs::write(&path, FOUR_MASSES).expect("a temporary model file");
     let file = path.to_str().expect("a UTF-8 path");
     let j = json(&["analyze", file]);
-    assert_eq!(j["accessible"], Value::Null);
-    let note = j["accessibility"].as_str().expect("a note");
-    assert!(
-        note.starts_with("not computed") && note.contains("n = 4"),
-        "{note}"
-    );
-    assert_eq!(j["constraints"].as_array().map(Vec::len), Some(0));
-    let (code, err) = failure(&["analyze", file, "--at", "x1=1"]);
+    let l = json(&["analyze", file, "--at", "x1=1,x2_dot=0.5"]);
     let _ = std::fs::remove_file(&path);
-    assert_eq!(code, 2);
-    assert!(err.contains("--at"), "{err}");
+    assert_eq!(j["accessible"], false);
+    assert_eq!(j["accessibility_growth_vector"], serde_json::json!([2, 3]));
+    assert_eq!(j["accessibility_method"]["fields"], "gaussian_elimination");
+    assert_eq!(j["accessibility_method"]["rank"], "numeric");
+    assert_eq!(j["constraints"].as_array().map(Vec::len), Some(0));
+    let a = matrix(&l["linearization"]["A"]);
+    for (i, row) in a.iter().enumerate() {
+        let want: Vec<f64> = (0..8).map(|k| f64::from(u8::from(k == i + 4))).collect();
+        close(row, &want, 1e-15);
+    }
+    let b: Vec<f64> = matrix(&l["linearization"]["B"]).concat();
+    close(&b, &[0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0], 1e-15);
+    assert_eq!(l["linearization"]["rank"], 2);
 }

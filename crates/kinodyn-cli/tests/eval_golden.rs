@@ -1,5 +1,5 @@
-//! `kinodyn eval --json` of every dynamic built-in model against the values of an
-//! independent route: SymPy's LagrangesMethod, by `tools/golden_models.py`, stored in
+//! `kinodyn eval --json` of every dynamic built-in model, and of every dynamic
+//! extension (`--variant dynamic`), against the values of an independent route: SymPy's LagrangesMethod, by `tools/golden_models.py`, stored in
 //! `crates/kinodyn/tests/data/golden/`.
 
 use serde_json::Value;
@@ -83,4 +83,47 @@ fn eval_of_every_dynamic_model_matches_sympy() {
         }
     }
     assert!(checked >= 18, "only {checked} cases checked");
+}
+
+#[test]
+fn eval_of_every_dynamic_extension_matches_sympy() {
+    let mut checked = 0;
+    for entry in std::fs::read_dir(golden_dir()).expect("golden data") {
+        let path = entry.expect("a file").path();
+        let golden: Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).expect("readable")).expect("JSON");
+        if golden["kind"] != "dynamic_extension" {
+            continue;
+        }
+        let model = golden["model"].as_str().expect("a model name");
+        let variant = golden["variant"].as_str().expect("a variant");
+        for case in golden["cases"].as_array().expect("cases") {
+            let args = vec![
+                "eval".to_string(),
+                model.to_string(),
+                format!("--variant={variant}"),
+                format!("--q={}", list(&case["q"])),
+                format!("--v={}", list(&case["v"])),
+                format!("--u={}", list(&case["u"])),
+                "--jacobians".to_string(),
+                "--json".to_string(),
+            ];
+            let out = Command::new(env!("CARGO_BIN_EXE_kinodyn"))
+                .args(&args)
+                .output()
+                .expect("runs");
+            assert!(
+                out.status.success(),
+                "{args:?}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let got: Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+            for key in ["G", "f", "g", "xdot", "dfdx", "dfdu"] {
+                assert_close(&format!("{} {key}", path.display()), &got[key], &case[key]);
+            }
+            checked += 1;
+        }
+    }
+    // unicycle, differential_drive, car_rwd, car_fwd: 4 files × 3 cases
+    assert_eq!(checked, 12);
 }

@@ -14,7 +14,8 @@
 //! - **With drift**: accessibility (rank of the accessibility algebra of {f, gⱼ} = n at
 //!   generic points) and, at `at`, the linearisation with its Kalman rank. A
 //!   nonholonomic dynamic model is analysed in its pseudo-acceleration form
-//!   ẋ = (G(q)v, 0) + (0, I)a, x = (q, v). A dynamic model (Euler-Lagrange, no
+//!   ẋ = (G(q)v, 0) + (0, I)a, x = (q, v), and so is the dynamic extension of a
+//!   kinematic model (`extension = "dynamic"`), which is that form. A dynamic model (Euler-Lagrange, no
 //!   constraints) needs its control form ẋ = f(x) + g(x)u from the mechanics:
 //!   [`analyze_with`].
 //!
@@ -216,7 +217,9 @@ pub fn analyze_with(
     };
     let drift_system = match (model.kind(), control, &g) {
         (_, Some(c), _) => Some(c.clone()),
-        (ModelKind::NonholonomicDynamic, None, Some(g)) => Some(dynamic_extension(g, &q, &v)),
+        (ModelKind::NonholonomicDynamic | ModelKind::DynamicExtension, None, Some(g)) => {
+            Some(dynamic_extension(g, &q, &v))
+        }
         (ModelKind::Dynamic, None, _) => return Err(AnalysisError::ControlFormNeeded),
         _ => None,
     };

@@ -8,6 +8,8 @@ pub use kinodyn_sym as sym;
 pub mod analysis;
 pub mod compiled;
 pub mod constraints;
+pub mod dynamic_extension;
+pub mod gaussian_control_form;
 pub mod lie;
 pub mod mechanics;
 pub mod model;

@@ -189,3 +189,28 @@ fn arm_linearization_matches_sympy_lagrangian() {
     }
     assert_eq!(lin.rank as u64, lin_ref["kalman_rank"].as_u64().unwrap());
 }
+
+#[test]
+fn dynamic_extensions_growth_vectors_match_sympy() {
+    let r = reference();
+    let ext = r["extensions"].as_array().unwrap();
+    assert_eq!(ext.len(), 4);
+    for e in ext {
+        let name = e["model"].as_str().unwrap();
+        let model = kinodyn::model::Model::load(name)
+            .unwrap()
+            .with_variant("dynamic")
+            .unwrap();
+        let a = kinodyn::analysis::analyze(&model, None).unwrap();
+        let d = a.drift.unwrap();
+        let want: Vec<usize> = e["growth_vector"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap() as usize)
+            .collect();
+        assert_eq!(d.accessibility.growth_vector, want, "{name}");
+        assert_eq!(d.system.state.len(), e["state"].as_array().unwrap().len());
+        assert!(d.accessible, "{name}: accessible at generic points (v ≠ 0)");
+    }
+}

@@ -187,8 +187,9 @@ fn kinematics_match() {
             checked += 1;
         }
     }
-    // unicycle, differential_drive, car_rwd, car_fwd, unicycle_dynamic
-    assert_eq!(checked, 15);
+    // unicycle, differential_drive, car_rwd, car_fwd (each also as its dynamic
+    // extension), unicycle_dynamic
+    assert_eq!(checked, 27);
 }
 
 /// Each case holds the keys of its kind (tools/README.md), sized for the model's state.
@@ -205,6 +206,10 @@ fn cases_hold_the_keys_of_their_kind() {
         (
             "kinematic",
             &["q", "v", "G", "xdot", "AtG", "f", "g", "dfdx", "dfdu"],
+        ),
+        (
+            "dynamic_extension",
+            &["q", "v", "u", "G", "AtG", "f", "g", "xdot", "dfdx", "dfdu"],
         ),
         (
             "nonholonomic_dynamic",

@@ -444,7 +444,7 @@ fn unknown_variant() {
             .contains("unknown variant `joint2_only`; it has: joint1_only"),
         "{e}"
     );
-    let e = Model::load("unicycle")
+    let e = Model::load("acrobot")
         .unwrap()
         .with_variant("x")
         .unwrap_err();

@@ -5,14 +5,18 @@
 //! `--at`, the linearisation δẋ = A δx + B δu with its Kalman rank.
 //!
 //! The mathematics is `kinodyn::analysis`; a dynamic model's control form comes from
-//! `kinodyn::mechanics` (x = (q, q̇), with M⁻¹ written out, n ≤ 3).
+//! `kinodyn::mechanics` (x = (q, q̇)): with M⁻¹ written out for n ≤ 3, and applied by
+//! Gaussian elimination on expressions beyond (`kinodyn::gaussian_control_form`); the
+//! JSON's `accessibility_method` says which, and how ranks are decided.
 
 use crate::args::{ModelArgs, split_list};
 use crate::input::{self, BadInput};
 use clap::Args;
 use kinodyn::analysis::{Analysis, AnalysisError, analyze_with};
 use kinodyn::constraints::pfaffian::ConstraintSource;
+use kinodyn::gaussian_control_form::{self, RANK_TOLERANCE};
 use kinodyn::lie::ControlSystem;
+use kinodyn::lie::generic_rank::SAMPLE_COUNT;
 use kinodyn::mechanics::{MechanicsError, control_form, equations_of_motion};
 use kinodyn::model::{Model, ModelKind};
 use kinodyn_sym::{Expr, Symbol};
@@ -33,63 +37,41 @@ pub struct AnalyzeArgs {
     json: bool,
 }
 
-/// A dynamic model whose control form has no explicit f, g here.
-#[derive(Debug, Clone, thiserror::Error)]
-#[error(
-    "`{model}` is a dynamic model with n = {n} coordinates, and the control form x_dot = f(x) + g(x) u needs M(q)^-1 written out, which is built for n <= 3 only"
-)]
-pub struct AccessibilityNotComputed {
-    /// The model's name.
-    pub model: String,
-    /// Its number of coordinates.
-    pub n: usize,
-}
-
 /// Runs `kinodyn analyze`.
 pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
     let loaded = args.model.load()?;
     let model = &loaded.model;
     let at = point(&args.at)?;
-    let (analysis, note) = match control_system(model) {
-        Ok(control) => {
-            let a = analyze_with(model, control.as_ref(), at.as_deref()).map_err(|e| match e {
-                AnalysisError::UnknownPointSymbol { .. } | AnalysisError::NonFinite { .. } => {
-                    anyhow::Error::new(BadInput(e.to_string()))
-                }
-                _ => anyhow::Error::new(e),
-            })?;
-            (a, None)
-        }
-        Err(ControlFormError::NotComputed(n)) => {
-            if !args.at.is_empty() {
-                return Err(BadInput(format!("--at: {n}; no point can be analysed")).into());
+    let control = control_system(model)?;
+    let analysis = analyze_with(model, control.as_ref().map(|c| &c.0), at.as_deref()).map_err(
+        |e| match e {
+            AnalysisError::UnknownPointSymbol { .. } | AnalysisError::NonFinite { .. } => {
+                anyhow::Error::new(BadInput(e.to_string()))
             }
-            (Analysis::empty(model), Some(n))
-        }
-        Err(ControlFormError::Other(e)) => return Err(e),
-    };
+            _ => anyhow::Error::new(e),
+        },
+    )?;
+    let method = control.map_or("explicit", |c| c.1);
     if args.json {
         let mut j = to_json(&analysis);
-        if let Some(n) = &note {
-            j["accessible"] = Json::Null;
-            j["accessibility"] = Json::from(format!("not computed: {n}"));
+        if analysis.drift.is_some() {
+            j["accessibility_method"] = json!({
+                "fields": method,
+                "rank": "numeric",
+                "points": SAMPLE_COUNT,
+                "rank_tolerance": RANK_TOLERANCE,
+            });
         }
         println!("{j}");
     } else {
         print!("{}", to_text(model, &analysis));
-        if let Some(n) = &note {
-            println!("accessibility: not computed: {n}");
+        if analysis.drift.is_some() && method == gaussian_control_form::METHOD {
+            println!(
+                "  (f and g with M^-1 applied by Gaussian elimination, n > 3; ranks numeric at {SAMPLE_COUNT} random points)"
+            );
         }
     }
     Ok(())
-}
-
-/// Why a dynamic model has no control form here.
-enum ControlFormError {
-    /// n > 3: no explicit M⁻¹.
-    NotComputed(AccessibilityNotComputed),
-    /// Any other failure of the mechanics.
-    Other(anyhow::Error),
 }
 
 /// The bindings of `--at`, every list split; each value a constant expression.
@@ -112,28 +94,27 @@ fn point(at: &[String]) -> Result<Option<Vec<(Symbol, f64)>>, BadInput> {
         .map(Some)
 }
 
-/// The control form ẋ = f(x) + g(x)u of a dynamic model (x = (q, q̇)); `None` for the
-/// other kinds, which `analyze_with` handles itself.
-fn control_system(model: &Model) -> Result<Option<ControlSystem>, ControlFormError> {
+/// The control form ẋ = f(x) + g(x)u of a dynamic model (x = (q, q̇)), with how its
+/// fields were built: "explicit_inverse" (M⁻¹ = adj M / det M in normal form, n ≤ 3)
+/// or "gaussian_elimination" (M⁻¹ applied by elimination on expressions, any n; see
+/// `kinodyn::gaussian_control_form`). `None` for the other kinds, which
+/// `analyze_with` handles itself.
+fn control_system(model: &Model) -> anyhow::Result<Option<(ControlSystem, &'static str)>> {
     if model.kind() != ModelKind::Dynamic {
         return Ok(None);
     }
-    let eom = equations_of_motion(model).map_err(|e| ControlFormError::Other(e.into()))?;
-    let explicit = control_form(&eom).explicit().map_err(|e| match e {
-        MechanicsError::InverseTooLarge { n } => {
-            ControlFormError::NotComputed(AccessibilityNotComputed {
-                model: model.name().to_string(),
-                n,
-            })
-        }
-        e => ControlFormError::Other(e.into()),
-    })?;
-    Ok(Some(ControlSystem::new(
-        explicit.state,
-        explicit.inputs,
-        explicit.f,
-        explicit.g,
-    )))
+    let eom = equations_of_motion(model)?;
+    match control_form(&eom).explicit() {
+        Ok(explicit) => Ok(Some((
+            ControlSystem::new(explicit.state, explicit.inputs, explicit.f, explicit.g),
+            "explicit_inverse",
+        ))),
+        Err(MechanicsError::InverseTooLarge { .. }) => Ok(Some((
+            gaussian_control_form::control_system(&eom),
+            gaussian_control_form::METHOD,
+        ))),
+        Err(e) => Err(e.into()),
+    }
 }
 
 /// Where a constraint row comes from, as a person reads it (rows from 1).

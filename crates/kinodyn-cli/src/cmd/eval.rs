@@ -7,6 +7,8 @@
 //!   `xdot` = G(q)u.
 //! - A dynamic model's state is (q, q̇); `--qdot` absent means q̇ = 0; `--qddot` adds
 //!   `tau` = M q̈ + b.
+//! - A dynamic extension's state is (q, v) (`--v` absent means v = 0) and `--u` gives
+//!   its accelerations v̇.
 //! - Entries that need the inputs (`xdot`, `dfdx`, `dfdu`) appear only with `--u`.
 //!
 //! The text output names the point; `--json` prints the entries alone.
@@ -77,6 +79,14 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             }
         }
     }
+    if kind == ModelKind::DynamicExtension {
+        let why = "its state is (q, v) (give v with --v, the accelerations v_dot with --u)";
+        for (flag, given) in [("qdot", &args.qdot), ("qddot", &args.qddot)] {
+            if given.is_some() {
+                return Err(not_for(flag, why).into());
+            }
+        }
+    }
     if kind == ModelKind::Dynamic && args.v.is_some() {
         return Err(not_for(
             "v",
@@ -88,7 +98,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let mut point: HashMap<Symbol, f64> = m.parameter_values();
     let mut notes = Vec::new();
     bind(&mut point, &mut notes, "q", &args.q, &coords)?;
-    if kind != ModelKind::Kinematic {
+    if matches!(kind, ModelKind::Dynamic | ModelKind::NonholonomicDynamic) {
         match &args.qdot {
             Some(s) => bind(&mut point, &mut notes, "qdot", s, &velocities)?,
             None => {
@@ -98,11 +108,17 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             }
         }
     }
-    if let Some(s) = &args.v {
-        let v_names = m
-            .kinematics_inputs()
-            .map_or_else(Vec::new, <[String]>::to_vec);
-        bind(&mut point, &mut notes, "v", s, &v_names)?;
+    let v_names = m
+        .kinematics_inputs()
+        .map_or_else(Vec::new, <[String]>::to_vec);
+    match &args.v {
+        Some(s) => bind(&mut point, &mut notes, "v", s, &v_names)?,
+        None if kind == ModelKind::DynamicExtension => {
+            for v in &v_names {
+                point.insert(Symbol::new(v), 0.0);
+            }
+        }
+        None => {}
     }
     if let Some(s) = &args.u {
         bind(&mut point, &mut notes, "u", s, &inputs)?;

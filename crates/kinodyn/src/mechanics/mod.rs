@@ -117,9 +117,13 @@ pub struct EquationsOfMotion {
 
 /// The Euler-Lagrange equations of a dynamic or nonholonomic dynamic model.
 ///
-/// Fails with [`MechanicsError::NoDynamics`] for a kinematic model.
+/// Fails with [`MechanicsError::NoDynamics`] for a kinematic model (or its dynamic
+/// extension, which has no Euler-Lagrange dynamics).
 pub fn equations_of_motion(model: &Model) -> Result<EquationsOfMotion, MechanicsError> {
-    if model.kind() == ModelKind::Kinematic {
+    if matches!(
+        model.kind(),
+        ModelKind::Kinematic | ModelKind::DynamicExtension
+    ) {
         return Err(MechanicsError::NoDynamics(model.name().to_string()));
     }
     let q = model.coordinate_symbols();

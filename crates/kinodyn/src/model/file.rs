@@ -207,6 +207,7 @@ pub(crate) struct RawKinematics {
 pub(crate) struct RawVariant {
     pub doc: Option<String>,
     pub title: Option<Spanned<String>>,
+    pub extension: Option<Spanned<String>>,
     pub coordinates: Option<OrderedMap<RawCoord>>,
     pub parameters: Option<OrderedMap<RawParam>>,
     pub inputs: Option<RawInputs>,
@@ -224,6 +225,7 @@ pub(crate) struct RawModel {
     pub name: Option<Spanned<String>>,
     pub title: Option<Spanned<String>>,
     pub source: Option<Spanned<String>>,
+    pub extension: Option<Spanned<String>>,
     pub coordinates: Option<OrderedMap<RawCoord>>,
     pub parameters: Option<OrderedMap<RawParam>>,
     pub inputs: Option<RawInputs>,

@@ -9,11 +9,12 @@ use super::error::{ErrorKind, ModelError};
 use super::expression::{Ctx, Dim, matrix, vector};
 use super::file::{RawKind, RawModel};
 use super::scope::{Allowed, Role, Scope};
-use super::types::{Coordinate, CoordinateKind, Parameter};
+use super::types::{Coordinate, CoordinateKind, Extension, Parameter};
 use super::{Model, variant};
 use kinodyn_sym::Symbol;
 use std::ops::Range;
 use std::sync::Arc;
+use toml::Spanned;
 
 /// Parses `text` (named `origin`), merges `variant` if given, and validates.
 pub(crate) fn build(
@@ -169,6 +170,22 @@ pub(crate) fn build(
         return Err(ctx.err(ErrorKind::Structure, None, "the model has no dynamics (dynamics.mass_matrix or [[bodies]]), no kinematics.G and no constraint: it says nothing to derive"));
     }
 
+    let (extension, inputs) =
+        match extension(&ctx, &raw, dynamics.is_some(), kinematics_g.is_some())? {
+            Some(e) => {
+                let v = kinematics_inputs.as_deref().unwrap_or_default();
+                let span = raw.extension.as_ref().map_or(0..0, Spanned::span);
+                let mut a = Vec::with_capacity(v.len());
+                for name in v {
+                    let rate = format!("{name}_dot");
+                    scope.declare(&ctx, &rate, span.clone(), Role::Input)?;
+                    a.push(rate);
+                }
+                (Some(e), a)
+            }
+            None => (None, inputs),
+        };
+
     let name = raw.name.map_or_else(|| stem(origin), |s| s.into_inner());
     Ok(Model {
         title: raw.title.map_or_else(|| name.clone(), |s| s.into_inner()),
@@ -187,7 +204,42 @@ pub(crate) fn build(
         holonomic,
         kinematics_inputs,
         kinematics_g,
+        extension,
     })
+}
+
+/// The `extension` key: "dynamic" (the dynamic extension v̇ = a of q̇ = G(q)v), which
+/// needs a kinematic model that gives G.
+fn extension(
+    ctx: &Ctx,
+    raw: &RawModel,
+    has_dynamics: bool,
+    has_g: bool,
+) -> Result<Option<Extension>, ModelError> {
+    let Some(e) = &raw.extension else {
+        return Ok(None);
+    };
+    if e.get_ref() != "dynamic" {
+        return Err(ctx.err(
+            ErrorKind::Value,
+            Some(e.span()),
+            format!(
+                "extension = \"{}\" is not known; the one extension is \"dynamic\" (v_dot = a, the dynamic extension of q_dot = G(q) v)",
+                e.get_ref()
+            ),
+        ));
+    }
+    if has_dynamics {
+        return Err(ctx.err(ErrorKind::Structure, Some(e.span()), "extension = \"dynamic\" extends a kinematic model q_dot = G(q) v, and this model has [dynamics]; a nonholonomic dynamic model has its pseudo-acceleration form already"));
+    }
+    if !has_g {
+        return Err(ctx.err(
+            ErrorKind::Structure,
+            Some(e.span()),
+            "extension = \"dynamic\" needs kinematics.G: the extension is x_dot = (G(q) v, a)",
+        ));
+    }
+    Ok(Some(Extension::Dynamic))
 }
 
 fn coordinates(

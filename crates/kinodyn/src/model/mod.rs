@@ -40,6 +40,10 @@
 //!   `source`) plus `doc = "…"`; a variant replaces each key it gives and leaves the
 //!   others (see `variant.rs`). Variants do not stack: [`Model::with_variant`] starts
 //!   from the file.
+//! - **Extension** `extension = "dynamic"` (at the top of the file, or in a variant)
+//!   turns a kinematic model q̇ = G(q)v into its dynamic extension v̇ = a: state
+//!   x = (q, v), inputs the pseudo-accelerations `<v>_dot` ([`ModelKind::DynamicExtension`]).
+//!   It needs `kinematics.G` and no dynamics. See docs/model-format-extensions.md.
 //! - **Built-in names** win over files in [`Model::load`].
 //!
 //! Nothing is derived here: Euler-Lagrange and the constraint analyses work on top.
@@ -68,7 +72,7 @@ mod types;
 mod variant;
 
 pub use error::{ErrorKind, ModelError};
-pub use types::{Body, Coordinate, CoordinateKind, ModelKind, Parameter};
+pub use types::{Body, Coordinate, CoordinateKind, Extension, ModelKind, Parameter};
 
 use kinodyn_sym::{Expr, Symbol};
 use std::collections::HashMap;
@@ -110,6 +114,7 @@ pub struct Model {
     pub(crate) holonomic: Vec<Expr>,
     pub(crate) kinematics_inputs: Option<Vec<String>>,
     pub(crate) kinematics_g: Option<Vec<Vec<Expr>>>,
+    pub(crate) extension: Option<Extension>,
 }
 
 impl Model {
@@ -220,8 +225,12 @@ impl Model {
         &self.variants
     }
 
-    /// Kinematic, dynamic, or nonholonomic dynamic (see [`ModelKind`]).
+    /// Kinematic, dynamic, nonholonomic dynamic, or the dynamic extension of a
+    /// kinematic model (see [`ModelKind`]).
     pub fn kind(&self) -> ModelKind {
+        if self.extension == Some(Extension::Dynamic) {
+            return ModelKind::DynamicExtension;
+        }
         match (
             &self.dynamics,
             !self.pfaffian.is_empty() || !self.holonomic.is_empty() || self.kinematics_g.is_some(),
@@ -261,9 +270,15 @@ impl Model {
             .collect()
     }
 
-    /// The m input names u of a dynamic model (`[inputs] names`); empty for a kinematic one.
+    /// The m input names u of a dynamic model (`[inputs] names`); empty for a kinematic
+    /// one; for a dynamic extension, the pseudo-accelerations `<v>_dot`.
     pub fn inputs(&self) -> &[String] {
         &self.inputs
+    }
+
+    /// The extension the file (or its variant) asks for (`extension = "dynamic"`).
+    pub fn extension(&self) -> Option<Extension> {
+        self.extension
     }
 
     /// M(q) (n × n, symmetric), when given as `mass_matrix`; for a nonholonomic

@@ -69,7 +69,8 @@ impl Body {
     }
 }
 
-/// The three kinds of model.
+/// The kinds of model: the three of the model-file contract, and the dynamic
+/// extension of a kinematic model (`extension = "dynamic"`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ModelKind {
     /// No dynamics: q̇ = G(q)v, state q, inputs the pseudo-velocities v.
@@ -79,15 +80,28 @@ pub enum ModelKind {
     /// Dynamics and constraints (or a given G): K(q)q̈ + n = Aλ + S(q)u with
     /// Aᵀq̇ = 0, reduced to state (q, v).
     NonholonomicDynamic,
+    /// A kinematic model q̇ = G(q)v extended with v̇ = a (`extension = "dynamic"`):
+    /// state x = (q, v), inputs the pseudo-accelerations a, ẋ = (G(q)v, 0) + (0, I)a.
+    DynamicExtension,
+}
+
+/// A transformation of the model the file describes (`extension = "…"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Extension {
+    /// `extension = "dynamic"`: the dynamic extension of q̇ = G(q)v, with the
+    /// pseudo-velocities v as states and their rates a = v̇ (named `<v>_dot`) as inputs.
+    Dynamic,
 }
 
 impl ModelKind {
-    /// The name used in JSON output: "kinematic", "dynamic", "nonholonomic_dynamic".
+    /// The name used in JSON output: "kinematic", "dynamic", "nonholonomic_dynamic",
+    /// "dynamic_extension".
     pub fn as_str(self) -> &'static str {
         match self {
             ModelKind::Kinematic => "kinematic",
             ModelKind::Dynamic => "dynamic",
             ModelKind::NonholonomicDynamic => "nonholonomic_dynamic",
+            ModelKind::DynamicExtension => "dynamic_extension",
         }
     }
 }

@@ -5,7 +5,7 @@
 //! model's key of that name and leaves the others: `dynamics.input_matrix = …`
 //! replaces the input matrix only. In `[parameters]` and `[coordinates]` each entry
 //! is a key (a new one is appended at the end). A value — an expression, a matrix, the
-//! `[[bodies]]` array — is replaced whole.
+//! `[[bodies]]` array, `extension` — is replaced whole.
 
 use super::file::{OrderedMap, RawModel, RawVariant};
 
@@ -13,6 +13,9 @@ use super::file::{OrderedMap, RawModel, RawVariant};
 pub(crate) fn apply(base: &mut RawModel, v: RawVariant) {
     if v.title.is_some() {
         base.title = v.title;
+    }
+    if v.extension.is_some() {
+        base.extension = v.extension;
     }
     merge_map(&mut base.coordinates, v.coordinates);
     merge_map(&mut base.parameters, v.parameters);
