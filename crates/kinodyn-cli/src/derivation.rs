@@ -3,10 +3,11 @@
 //! parameters given by `--param` substituted by their values.
 
 use crate::args::LoadedModel;
-use crate::dynamic::{acceleration_names, dynamic_entries};
+use crate::dynamic::{acceleration_names, dynamic_entries_and_equations};
 use crate::extension;
 use crate::kinematic;
 use crate::report::Report;
+use kinodyn::mechanics::EquationsOfMotion;
 use kinodyn::model::ModelKind;
 use kinodyn_sym::{Expr, subs};
 
@@ -19,12 +20,16 @@ pub struct Derived {
     pub parameters: Vec<String>,
     /// The names of the accelerations q̈ (`<coordinate>_ddot`).
     pub accelerations: Vec<String>,
+    /// The equations of motion of a dynamic model (before `--param` substitution),
+    /// derived once for the report and for whoever compiles them.
+    pub equations: Option<EquationsOfMotion>,
 }
 
 /// Derives the report of `m`; with `jacobians`, also ∂ẋ/∂x and ∂ẋ/∂u.
 pub fn derive(m: &LoadedModel, jacobians: bool) -> anyhow::Result<Derived> {
     let model = &m.model;
     let accelerations = acceleration_names(model);
+    let mut equations = None;
     let mut report = match model.kind() {
         ModelKind::Kinematic => kinematic::report(model, jacobians)?,
         ModelKind::DynamicExtension => extension::report(model, jacobians)?,
@@ -36,9 +41,11 @@ pub fn derive(m: &LoadedModel, jacobians: bool) -> anyhow::Result<Derived> {
                 .collect();
             state.extend(model.velocity_symbols().iter().map(|s| s.to_string()));
             let mut r = Report::new(model.name(), kind.as_str(), state, model.inputs().to_vec());
-            for e in dynamic_entries(model)? {
+            let (entries, eom) = dynamic_entries_and_equations(model)?;
+            for e in entries {
                 r.insert(e);
             }
+            equations = Some(eom);
             r
         }
     };
@@ -61,5 +68,6 @@ pub fn derive(m: &LoadedModel, jacobians: bool) -> anyhow::Result<Derived> {
         report,
         parameters,
         accelerations,
+        equations,
     })
 }

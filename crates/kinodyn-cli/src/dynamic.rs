@@ -3,6 +3,7 @@
 //! `mechanics` module).
 
 use crate::report::{Entry, Key, Value};
+use kinodyn::mechanics::EquationsOfMotion;
 use kinodyn::model::{Model, ModelKind};
 use kinodyn_sym::{Expr, Symbol};
 
@@ -17,7 +18,16 @@ pub struct ReducedModelUnavailable(pub String);
 ///
 /// The derivation is `kinodyn::mechanics::equations_of_motion`, passed through
 /// [`equation_entries`].
+#[cfg(test)]
 pub fn dynamic_entries(model: &Model) -> anyhow::Result<Vec<Entry<Expr>>> {
+    Ok(dynamic_entries_and_equations(model)?.0)
+}
+
+/// As [`dynamic_entries`], with the equations of motion they were taken from (so that
+/// a caller compiles them without deriving them again).
+pub fn dynamic_entries_and_equations(
+    model: &Model,
+) -> anyhow::Result<(Vec<Entry<Expr>>, EquationsOfMotion)> {
     if model.kind() == ModelKind::NonholonomicDynamic {
         return Err(ReducedModelUnavailable(model.name().to_string()).into());
     }
@@ -29,7 +39,8 @@ pub fn dynamic_entries(model: &Model) -> anyhow::Result<Vec<Entry<Expr>>> {
         gravity: &e.gravity,
         input_matrix: &e.input_matrix,
     };
-    Ok(equation_entries(parts, &acceleration_names(model)))
+    let entries = equation_entries(parts, &acceleration_names(model));
+    Ok((entries, e))
 }
 
 /// The pieces of M(q)q̈ + b(q, q̇) = B(q)u, as `kinodyn::mechanics::EquationsOfMotion`

@@ -151,8 +151,16 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             .map_err(|u| anyhow::anyhow!("`{}` has no value for `{}`", e.key.json(), u.0))
     })?;
     values.notes = notes;
-    if kind == ModelKind::Dynamic {
-        control_form_values(m, &point, args.u.is_some(), args.jacobians, &mut values)?;
+    if let (ModelKind::Dynamic, Some(eom)) = (kind, &d.equations) {
+        let dynamics = CompiledDynamics::new(eom, &parameter_values(m))?;
+        control_form_values(
+            m,
+            &dynamics,
+            &point,
+            args.u.is_some(),
+            args.jacobians,
+            &mut values,
+        )?;
     }
     if args.json {
         println!("{}", report::json(&values, false));
@@ -163,16 +171,17 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
 }
 
 /// f(x) = (q̇, −M⁻¹b), g(x) = (0, M⁻¹B) and, with inputs, ẋ = f + g u (and with
-/// `jacobians` ∂ẋ/∂x, ∂ẋ/∂u), evaluated by the compiled dynamics: M is factored
+/// `jacobians` ∂ẋ/∂x, ∂ẋ/∂u), evaluated by the compiled dynamics (compiled from the
+/// equations of motion the report was derived from, not derived again): M is factored
 /// numerically (Cholesky), never inverted symbolically.
 fn control_form_values(
     m: &kinodyn::model::Model,
+    dynamics: &CompiledDynamics,
     point: &HashMap<Symbol, f64>,
     with_inputs: bool,
     jacobians: bool,
     values: &mut report::Report<f64>,
 ) -> anyhow::Result<()> {
-    let dynamics = CompiledDynamics::from_model(m)?;
     let (n, k) = (dynamics.n_coordinates(), dynamics.n_inputs());
     let value = |s: &Symbol| point.get(s).copied().unwrap_or(0.0);
     let x: Vec<f64> = m
@@ -241,6 +250,11 @@ fn control_form_values(
         });
     }
     Ok(())
+}
+
+/// The model's parameters at their current values, to fold into compiled code.
+fn parameter_values(m: &kinodyn::model::Model) -> Vec<(Symbol, f64)> {
+    m.parameters().iter().map(|p| (p.symbol, p.value)).collect()
 }
 
 /// Parses the vector flag `--flag`, one value per name, into `point`; a note for the
