@@ -3,9 +3,14 @@
 //! block, JSON (with `kind`, `state` and `inputs`; values are expression strings), or
 //! Rust or C functions. Parameters given with `--param` are substituted; the others
 //! stay symbols (in code, they are read from `x` after the state and inputs).
+//!
+//! A dynamic model's f and g are printed factored, f = (q̇, −M⁻¹b), g = (0, M⁻¹B)
+//! (see [`crate::factored`]); `--explicit-inverse` writes M⁻¹ out (n ≤ 3). Its code
+//! adds the derivatives of M, b and B that ∂ẋ/∂x needs ([`crate::dynamic_code`]).
 
 use crate::args::ModelArgs;
 use crate::derivation::derive;
+use crate::factored;
 use crate::report::{self, Language};
 use clap::{Args, ValueEnum};
 
@@ -38,19 +43,30 @@ pub struct DeriveArgs {
     /// The same as `--format json`.
     #[arg(long)]
     json: bool,
+    /// Dynamic models with n <= 3: also f and g (and xdot, with `--jacobians` dfdx and
+    /// dfdu) with M(q)^-1 written out symbolically, adj(M)/det(M) in normal form.
+    #[arg(long)]
+    explicit_inverse: bool,
 }
 
 /// Runs `kinodyn derive`.
 pub fn run(args: DeriveArgs) -> anyhow::Result<()> {
     let loaded = args.model.load()?;
-    let d = derive(&loaded, args.jacobians)?;
+    let mut d = derive(&loaded, args.jacobians)?;
     let format = if args.json { Format::Json } else { args.format };
+    let dynamic = factored::prepare(&mut d, &loaded, args.explicit_inverse, args.jacobians)?;
     let out = match format {
-        Format::Text => report::text(&d.report),
-        Format::Latex => report::latex(&d.report),
-        Format::Json => format!("{}\n", report::json(&d.report, true)),
-        Format::Rust => report::code(&d.report, Language::Rust, &d.parameters, &d.accelerations)?,
-        Format::C => report::code(&d.report, Language::C, &d.parameters, &d.accelerations)?,
+        Format::Text => report::text(&d.report) + &dynamic.text(),
+        Format::Latex => report::latex(&d.report) + &dynamic.latex(),
+        Format::Json => format!("{}\n", dynamic.json(report::json(&d.report, true))),
+        Format::Rust => {
+            report::code(&d.report, Language::Rust, &d.parameters, &d.accelerations)?
+                + &dynamic.code(&d, true)?
+        }
+        Format::C => {
+            report::code(&d.report, Language::C, &d.parameters, &d.accelerations)?
+                + &dynamic.code(&d, false)?
+        }
     };
     print!("{out}");
     Ok(())
