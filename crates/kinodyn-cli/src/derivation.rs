@@ -3,9 +3,11 @@
 //! parameters given by `--param` substituted by their values.
 
 use crate::args::LoadedModel;
-use crate::dynamic::{acceleration_names, dynamic_entries};
+use crate::dynamic::{acceleration_names, dynamic_entries_and_equations};
+use crate::extension;
 use crate::kinematic;
 use crate::report::Report;
+use kinodyn::mechanics::EquationsOfMotion;
 use kinodyn::model::ModelKind;
 use kinodyn_sym::{Expr, subs};
 
@@ -18,6 +20,9 @@ pub struct Derived {
     pub parameters: Vec<String>,
     /// The names of the accelerations q̈ (`<coordinate>_ddot`).
     pub accelerations: Vec<String>,
+    /// The equations of motion of a dynamic model (before `--param` substitution),
+    /// derived once for the report and for whoever compiles them.
+    pub equations: Option<EquationsOfMotion>,
 }
 
 /// Derives the report of `m`; with `jacobians`, also ∂ẋ/∂x and ∂ẋ/∂u.
@@ -25,11 +30,13 @@ pub fn derive(m: &LoadedModel, jacobians: bool) -> anyhow::Result<Derived> {
     let model = &m.model;
     if model.kind() == ModelKind::NonholonomicDynamic {
         let (report, accelerations) = crate::constrained::report(model, jacobians)?;
-        return Ok(with_overrides(m, report, accelerations));
+        return Ok(with_overrides(m, report, accelerations, None));
     }
     let accelerations = acceleration_names(model);
+    let mut equations = None;
     let report = match model.kind() {
         ModelKind::Kinematic => kinematic::report(model, jacobians)?,
+        ModelKind::DynamicExtension => extension::report(model, jacobians)?,
         kind => {
             let mut state: Vec<String> = model
                 .coordinate_names()
@@ -38,13 +45,15 @@ pub fn derive(m: &LoadedModel, jacobians: bool) -> anyhow::Result<Derived> {
                 .collect();
             state.extend(model.velocity_symbols().iter().map(|s| s.to_string()));
             let mut r = Report::new(model.name(), kind.as_str(), state, model.inputs().to_vec());
-            for e in dynamic_entries(model)? {
+            let (entries, eom) = dynamic_entries_and_equations(model)?;
+            for e in entries {
                 r.insert(e);
             }
+            equations = Some(eom);
             r
         }
     };
-    Ok(with_overrides(m, report, accelerations))
+    Ok(with_overrides(m, report, accelerations, equations))
 }
 
 /// The report with the `--param` values substituted, and the names of the parameters
@@ -53,6 +62,7 @@ fn with_overrides(
     m: &LoadedModel,
     mut report: Report<Expr>,
     accelerations: Vec<String>,
+    equations: Option<EquationsOfMotion>,
 ) -> Derived {
     let model = &m.model;
     let map = m.override_map();
@@ -76,5 +86,6 @@ fn with_overrides(
         report,
         parameters,
         accelerations,
+        equations,
     }
 }

@@ -615,6 +615,63 @@ fn constrained_batch_recompiles_each_drawn_mass() {
 }
 
 #[test]
+fn dynamic_extension_of_the_car_integrates_its_accelerations() {
+    // v̇ = 1, ω̇ = 0.1 from rest: v = t, ω = 0.1 t, φ = 0.05 t².
+    let j = json(&[
+        "simulate",
+        "car_rwd",
+        "--variant",
+        "dynamic",
+        "--x0",
+        "0,0,0,0,0,0",
+        "--u",
+        "1, 0.1",
+        "--tf",
+        "2",
+    ]);
+    assert_eq!(j["status"], "finished");
+    assert_eq!(j["inputs"], serde_json::json!(["v_dot", "omega_dot"]));
+    close(
+        &[last(&j, "v"), last(&j, "omega"), last(&j, "phi")],
+        &[2.0, 0.2, 0.2],
+        1e-9,
+    );
+}
+
+#[test]
+fn dynamic_extension_batch_sets_the_wheelbase_of_each_run() {
+    // φ = 0.3 held, v = t: θ̇ = v tan φ / l, θ(2) = 2 tan(0.3) / l.
+    let out = temp("extension_batch.json");
+    let code = kinodyn(&[
+        "simulate",
+        "car_rwd",
+        "--variant",
+        "dynamic",
+        "--x0",
+        "0,0,0,0.3,0,0",
+        "--u",
+        "1, 0",
+        "--tf",
+        "2",
+        "--batch",
+        "3",
+        "--vary",
+        "l=1..3",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .status
+    .code();
+    assert_eq!(code, Some(0));
+    let runs: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    std::fs::remove_file(&out).ok();
+    for run in runs.as_array().expect("runs") {
+        let l = run["params"]["l"].as_f64().expect("the drawn l");
+        close(&[last(run, "theta")], &[2.0 * 0.3f64.tan() / l], 1e-9);
+    }
+}
+
+#[test]
 fn baumgarte_gains_are_checked() {
     let cases: &[(&[&str], &str)] = &[
         (

@@ -9,6 +9,8 @@ pub mod analysis;
 pub mod compiled;
 pub mod constrained_dynamics;
 pub mod constraints;
+pub mod dynamic_extension;
+pub mod gaussian_control_form;
 pub mod lie;
 pub mod mechanics;
 pub mod model;

@@ -7,6 +7,8 @@
 //!   `xdot` = G(q)u.
 //! - A dynamic model's state is (q, q̇); `--qdot` absent means q̇ = 0; `--qddot` adds
 //!   `tau` = M q̈ + b.
+//! - A dynamic extension's state is (q, v) (`--v` absent means v = 0) and `--u` gives
+//!   its accelerations v̇.
 //! - Entries that need the inputs (`xdot`, `dfdx`, `dfdu`) appear only with `--u`.
 //!
 //! The text output names the point; `--json` prints the entries alone.
@@ -89,6 +91,14 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             }
         }
     }
+    if kind == ModelKind::DynamicExtension {
+        let why = "its state is (q, v) (give v with --v, the accelerations v_dot with --u)";
+        for (flag, given) in [("qdot", &args.qdot), ("qddot", &args.qddot)] {
+            if given.is_some() {
+                return Err(not_for(flag, why).into());
+            }
+        }
+    }
     if kind == ModelKind::Dynamic && args.v.is_some() {
         return Err(not_for(
             "v",
@@ -100,7 +110,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let mut point: HashMap<Symbol, f64> = m.parameter_values();
     let mut notes = Vec::new();
     bind(&mut point, &mut notes, "q", &args.q, &coords)?;
-    if kind != ModelKind::Kinematic {
+    if matches!(kind, ModelKind::Dynamic | ModelKind::NonholonomicDynamic) {
         match &args.qdot {
             Some(s) => bind(&mut point, &mut notes, "qdot", s, &velocities)?,
             None => {
@@ -110,11 +120,17 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             }
         }
     }
-    if let Some(s) = &args.v {
-        let v_names = m
-            .kinematics_inputs()
-            .map_or_else(Vec::new, <[String]>::to_vec);
-        bind(&mut point, &mut notes, "v", s, &v_names)?;
+    let v_names = m
+        .kinematics_inputs()
+        .map_or_else(Vec::new, <[String]>::to_vec);
+    match &args.v {
+        Some(s) => bind(&mut point, &mut notes, "v", s, &v_names)?,
+        None if kind == ModelKind::DynamicExtension => {
+            for v in &v_names {
+                point.insert(Symbol::new(v), 0.0);
+            }
+        }
+        None => {}
     }
     if let Some(s) = &args.u {
         bind(&mut point, &mut notes, "u", s, &inputs)?;
@@ -147,8 +163,16 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             .map_err(|u| anyhow::anyhow!("`{}` has no value for `{}`", e.key.json(), u.0))
     })?;
     values.notes = notes;
-    if kind == ModelKind::Dynamic {
-        control_form_values(m, &point, args.u.is_some(), args.jacobians, &mut values)?;
+    if let (ModelKind::Dynamic, Some(eom)) = (kind, &d.equations) {
+        let dynamics = CompiledDynamics::new(eom, &parameter_values(m))?;
+        control_form_values(
+            m,
+            &dynamics,
+            &point,
+            args.u.is_some(),
+            args.jacobians,
+            &mut values,
+        )?;
     }
     if args.json {
         println!("{}", report::json(&values, false));
@@ -159,16 +183,17 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
 }
 
 /// f(x) = (q̇, −M⁻¹b), g(x) = (0, M⁻¹B) and, with inputs, ẋ = f + g u (and with
-/// `jacobians` ∂ẋ/∂x, ∂ẋ/∂u), evaluated by the compiled dynamics: M is factored
+/// `jacobians` ∂ẋ/∂x, ∂ẋ/∂u), evaluated by the compiled dynamics (compiled from the
+/// equations of motion the report was derived from, not derived again): M is factored
 /// numerically (Cholesky), never inverted symbolically.
 fn control_form_values(
     m: &kinodyn::model::Model,
+    dynamics: &CompiledDynamics,
     point: &HashMap<Symbol, f64>,
     with_inputs: bool,
     jacobians: bool,
     values: &mut report::Report<f64>,
 ) -> anyhow::Result<()> {
-    let dynamics = CompiledDynamics::from_model(m)?;
     let (n, k) = (dynamics.n_coordinates(), dynamics.n_inputs());
     let value = |s: &Symbol| point.get(s).copied().unwrap_or(0.0);
     let x: Vec<f64> = m
@@ -237,6 +262,11 @@ fn control_form_values(
         });
     }
     Ok(())
+}
+
+/// The model's parameters at their current values, to fold into compiled code.
+fn parameter_values(m: &kinodyn::model::Model) -> Vec<(Symbol, f64)> {
+    m.parameters().iter().map(|p| (p.symbol, p.value)).collect()
 }
 
 /// Parses the vector flag `--flag`, one value per name, into `point`; a note for the

@@ -5,6 +5,8 @@
 //!   ([`KinematicSystem`]).
 //! - An unconstrained dynamic model is ẋ = (q̇, M(q)⁻¹(B(q)u − b(q, q̇))) with
 //!   x = (q, q̇) and the energy T + V as diagnostic ([`DynamicSystem`]).
+//! - The dynamic extension of a kinematic model is q̇ = G(q)v, v̇ = a in the state
+//!   (q, v), the accelerations a being its inputs ([`ExtendedSystem`]).
 //! - A constrained dynamic model is simulated in a `--form`: its reduced model
 //!   q̇ = G(q)v, M v̇ + b = B u in the state (q, v) ([`ReducedSystem`], the default),
 //!   or the multiplier form K q̈ + n = Aλ + S u with Baumgarte-stabilised
@@ -22,6 +24,7 @@ use kinodyn::compiled::{
     dynamic_state_names,
 };
 use kinodyn::constrained_dynamics::ConstrainedDynamics;
+use kinodyn::dynamic_extension::ExtendedSystem;
 use kinodyn::mechanics::equations_of_motion;
 use kinodyn::model::{Model, ModelKind};
 use kinodyn::sim::{System, SystemError};
@@ -60,6 +63,8 @@ pub enum SimSystem {
     Reduced(ReducedSystem),
     /// The multiplier form of a constrained dynamic model, state (q, q̇).
     Multipliers(MultiplierSystem),
+    /// The dynamic extension q̇ = G(q)v, v̇ = a of a kinematic model, state (q, v).
+    Extended(ExtendedSystem),
     /// A batch draw whose parameter values the model cannot be compiled with (a
     /// value making an expression non-finite): every evaluation fails with the
     /// reason, so that the run ends with status `non_finite`.
@@ -100,6 +105,7 @@ impl SimSystem {
             SimSystem::KinematicWithParameters(s) => s,
             SimSystem::Reduced(s) => s,
             SimSystem::Multipliers(s) => s,
+            SimSystem::Extended(s) => s,
             SimSystem::Invalid(s) => s,
         }
     }
@@ -138,9 +144,39 @@ pub struct Family {
     pub nominal: SimSystem,
     /// The parameters kept as tape inputs, with their nominal values, in tape order.
     pub parameters: Vec<(String, f64)>,
-    /// For a constrained model whose parameters a batch varies: its symbolic model,
-    /// compiled again at each draw.
-    pub constrained: Option<Arc<ConstrainedFamily>>,
+    /// For a model whose parameters a batch varies but whose compiled form keeps
+    /// them folded in: what is compiled again at each draw.
+    pub recompile: Option<Arc<Recompile>>,
+}
+
+/// What a batch compiles again at each parameter draw.
+#[derive(Debug)]
+pub enum Recompile {
+    /// A constrained dynamic model's symbolic model, in a form.
+    Constrained(Box<ConstrainedFamily>),
+    /// A kinematic model's dynamic extension: the model file itself.
+    Extension(Box<Model>),
+}
+
+impl Recompile {
+    /// The system at the parameter values `values` (by name, every parameter in
+    /// file order).
+    fn compile(&self, values: &[(String, f64)]) -> Result<SimSystem, String> {
+        match self {
+            Recompile::Constrained(c) => {
+                let v: Vec<f64> = values.iter().map(|(_, v)| *v).collect();
+                c.compile(&v)
+            }
+            Recompile::Extension(m) => {
+                let named: Vec<(&str, f64)> =
+                    values.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+                let m = m.with_params(&named).map_err(|e| e.to_string())?;
+                ExtendedSystem::from_model(&m)
+                    .map(SimSystem::Extended)
+                    .map_err(|e| e.to_string())
+            }
+        }
+    }
 }
 
 /// A constrained dynamic model in a form, with the symbols of its parameters.
@@ -206,16 +242,24 @@ impl Family {
                 k.set_parameters(&values);
                 SimSystem::KinematicWithParameters(k)
             }
-            SimSystem::Reduced(_) | SimSystem::Multipliers(_) => match &self.constrained {
-                Some(c) => c.compile(&values).unwrap_or_else(|reason| {
-                    SimSystem::Invalid(InvalidDraw {
-                        reason: format!("the parameters drawn: {reason}"),
-                        states: self.nominal.state_names(),
-                        inputs: self.nominal.input_names(),
-                    })
-                }),
-                None => self.nominal.clone(),
-            },
+            SimSystem::Reduced(_) | SimSystem::Multipliers(_) | SimSystem::Extended(_) => {
+                let named: Vec<(String, f64)> = self
+                    .parameters
+                    .iter()
+                    .map(|(n, _)| n.clone())
+                    .zip(values.iter().copied())
+                    .collect();
+                match &self.recompile {
+                    Some(r) => r.compile(&named).unwrap_or_else(|reason| {
+                        SimSystem::Invalid(InvalidDraw {
+                            reason: format!("the parameters drawn: {reason}"),
+                            states: self.nominal.state_names(),
+                            inputs: self.nominal.input_names(),
+                        })
+                    }),
+                    None => self.nominal.clone(),
+                }
+            }
             SimSystem::Kinematic(_) | SimSystem::Invalid(_) => self.nominal.clone(),
         }
     }
@@ -234,7 +278,8 @@ pub fn build(
     parametric: bool,
 ) -> anyhow::Result<Family> {
     let kind = m.kind();
-    if baumgarte.is_some() && kind != ModelKind::NonholonomicDynamic {
+    let unconstrained = kind != ModelKind::NonholonomicDynamic;
+    if baumgarte.is_some() && unconstrained {
         return Err(BadInput(format!(
             "--baumgarte: MODEL `{model_arg}` is an unconstrained {} model; the gains \
              stabilise the constraints of --form multipliers",
@@ -243,15 +288,24 @@ pub fn build(
         .into());
     }
     match (kind, form) {
-        (ModelKind::Kinematic | ModelKind::Dynamic, Some(f)) => Err(BadInput(format!(
+        (_, Some(f)) if unconstrained => Err(BadInput(format!(
             "--form {}: MODEL `{model_arg}` is an unconstrained {} model; --form chooses \
              how a constrained dynamic model is simulated",
             f.name(),
             kind.as_str()
         ))
         .into()),
-        (ModelKind::Kinematic, None) => kinematic(m, model_arg, parametric),
-        (ModelKind::Dynamic, None) => dynamic(m, parametric),
+        (ModelKind::Kinematic, _) => kinematic(m, model_arg, parametric),
+        (ModelKind::Dynamic, _) => dynamic(m, parametric),
+        (ModelKind::DynamicExtension, _) => Ok(Family {
+            nominal: SimSystem::Extended(ExtendedSystem::from_model(m)?),
+            parameters: if parametric {
+                parameter_values(m)
+            } else {
+                Vec::new()
+            },
+            recompile: parametric.then(|| Arc::new(Recompile::Extension(Box::new(m.clone())))),
+        }),
         (ModelKind::NonholonomicDynamic, form) => {
             constrained(m, form.unwrap_or(Form::Reduced), baumgarte, parametric)
         }
@@ -288,7 +342,7 @@ fn constrained(
         } else {
             Vec::new()
         },
-        constrained: parametric.then(|| Arc::new(family)),
+        recompile: parametric.then(|| Arc::new(Recompile::Constrained(Box::new(family)))),
     })
 }
 
@@ -312,13 +366,13 @@ fn kinematic(m: &Model, model_arg: &str, parametric: bool) -> anyhow::Result<Fam
         return Ok(Family {
             nominal: SimSystem::KinematicWithParameters(k),
             parameters: parameter_values(m),
-            constrained: None,
+            recompile: None,
         });
     }
     Ok(Family {
         nominal: SimSystem::Kinematic(KinematicSystem::from_model(m)?),
         parameters: Vec::new(),
-        constrained: None,
+        recompile: None,
     })
 }
 
@@ -327,7 +381,7 @@ fn dynamic(m: &Model, parametric: bool) -> anyhow::Result<Family> {
         return Ok(Family {
             nominal: SimSystem::Dynamic(DynamicSystem::from_model(m)?),
             parameters: Vec::new(),
-            constrained: None,
+            recompile: None,
         });
     }
     let eom = equations_of_motion(m)?;
@@ -338,6 +392,6 @@ fn dynamic(m: &Model, parametric: bool) -> anyhow::Result<Family> {
     Ok(Family {
         nominal: SimSystem::Dynamic(system),
         parameters: parameter_values(m),
-        constrained: None,
+        recompile: None,
     })
 }
