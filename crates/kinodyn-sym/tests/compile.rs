@@ -213,8 +213,10 @@ fn shared_subtrees_are_computed_once() {
     let code = tape.instructions();
     assert_eq!(count(code, |i| matches!(i, Instr::Sin(..))), 1, "{tape}");
     assert_eq!(count(code, |i| matches!(i, Instr::Add(..))), 2, "{tape}");
-    // x·y shared between the two products: 3 multiplications, plus 3·sin.
-    assert_eq!(count(code, |i| matches!(i, Instr::Mul(..))), 4, "{tape}");
+    // x·y shared between the two products: 3 multiplications, plus 3·sin, plus
+    // sin² + sin factored as sin·(sin + 1).
+    assert_eq!(count(code, |i| matches!(i, Instr::Mul(..))), 5, "{tape}");
+    assert_eq!(code.len(), 8, "{tape}");
     let v = [0.3, 0.5, 2.0, 3.0];
     let out = tape.eval_vec(&v);
     let s = 0.8f64.sin();
@@ -228,10 +230,10 @@ fn shared_subtrees_are_computed_once() {
 fn powers_by_squaring_share_intermediates() {
     let tape = compile(&[p("x^2 + x^3 + x^4 + x^8")], &syms(&["x"])).unwrap();
     let code = tape.instructions();
-    // x², x⁴, x⁸ by squaring, x³ = x²·x fused with one of the three additions.
-    assert_eq!(count(code, |i| matches!(i, Instr::Square(..))), 3, "{tape}");
-    assert_eq!(count(code, |i| matches!(i, Instr::MulAdd(..))), 1, "{tape}");
-    assert_eq!(count(code, |i| matches!(i, Instr::Add(..))), 2, "{tape}");
+    // Horner: x²·(x·(x·(x⁴ + 1) + 1) + 1), x² and x⁴ by squaring.
+    assert_eq!(count(code, |i| matches!(i, Instr::Square(..))), 2, "{tape}");
+    assert_eq!(count(code, |i| matches!(i, Instr::MulAdd(..))), 2, "{tape}");
+    assert_eq!(count(code, |i| matches!(i, Instr::Add(..))), 1, "{tape}");
     assert_eq!(code.len(), 6, "{tape}");
     let x = 1.3f64;
     assert!(close(

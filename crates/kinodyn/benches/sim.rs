@@ -6,8 +6,11 @@
 //!   rtol = atol = 1e-9 (SciPy RK45: 184 ms, 9014 evaluations, energy drift 1.8e-7 J);
 //! - the same arm with RK4 at dt = 1e-4 over 10 s (hand-written C: 20–23 ms).
 //!
-//! Right-hand sides are hand-written Rust (`common/two_link.rs`). Before timing,
-//! each case prints its RHS evaluations and its error or energy drift. Run with
+//! Each case runs twice on the same integrator: with a hand-written Rust right-hand
+//! side (`common/two_link.rs`, `hand/…`) and with the model derived and compiled by
+//! kinodyn (`compiled/…`: `KinematicSystem` of `unicycle`, `DynamicSystem` of
+//! `planar_2link`, whose parameters are the same rods). Before timing, each case
+//! prints its RHS evaluations and its error or energy drift. Run with
 //! `cargo bench -p kinodyn --bench sim`.
 
 // `criterion_group!` defines an undocumented public function.
@@ -17,6 +20,8 @@
 mod two_link;
 
 use criterion::{Criterion, black_box, criterion_group, criterion_main};
+use kinodyn::compiled::{DynamicSystem, KinematicSystem};
+use kinodyn::model::Model;
 use kinodyn::sim::{Dopri5Options, FnSystem, Input, Method, Options, System, Trajectory, simulate};
 use std::f64::consts::FRAC_PI_4;
 use std::time::Duration;
@@ -46,88 +51,128 @@ fn dopri5_1e9() -> Method {
     })
 }
 
-fn run_unicycle() -> Trajectory {
-    let opts = Options::new(0.0, 100.0, dopri5_1e9());
-    simulate(
-        &unicycle(),
-        &mut Input::constant(&[1.0, 0.5]),
-        &[0.0; 3],
-        &opts,
-    )
-    .unwrap()
+fn compiled_unicycle() -> KinematicSystem {
+    KinematicSystem::from_model(&Model::load("unicycle").unwrap()).unwrap()
 }
 
-fn run_arm(method: Method) -> Trajectory {
+fn compiled_arm() -> DynamicSystem {
+    DynamicSystem::from_model(&Model::load("planar_2link").unwrap()).unwrap()
+}
+
+fn run_unicycle(sys: &dyn System) -> Trajectory {
+    let opts = Options::new(0.0, 100.0, dopri5_1e9());
+    simulate(sys, &mut Input::constant(&[1.0, 0.5]), &[0.0; 3], &opts).unwrap()
+}
+
+fn run_arm(sys: &dyn System, method: Method) -> Trajectory {
     let opts = Options::new(0.0, 10.0, method);
     let x0 = [FRAC_PI_4, 0.0, 0.0, 0.0];
-    simulate(&arm(), &mut Input::constant(&[0.0, 0.0]), &x0, &opts).unwrap()
+    simulate(sys, &mut Input::constant(&[0.0, 0.0]), &x0, &opts).unwrap()
+}
+
+/// The bare RK4 loop, 100,000 steps of 1e-4 s from q0 = (π/4, 0) at rest, keeping
+/// only the final state.
+fn rk4_final_state(rhs: impl Fn(&[f64], &mut [f64])) -> [f64; 4] {
+    let mut rk = kinodyn::sim::Rk4::new(4);
+    let mut x = [FRAC_PI_4, 0.0, 0.0, 0.0];
+    let mut y = [0.0; 4];
+    for k in 0..100_000 {
+        rk.step(
+            |_t, x: &[f64], dx: &mut [f64]| {
+                rhs(x, dx);
+                Ok::<(), ()>(())
+            },
+            k as f64 * 1e-4,
+            &x,
+            1e-4,
+            &mut y,
+        )
+        .unwrap();
+        x = y;
+    }
+    x
 }
 
 fn report() {
-    let tr = run_unicycle();
-    let (t, x) = tr.last().unwrap();
-    let exact = [
-        2.0 * (0.5 * t).sin(),
-        2.0 * (1.0 - (0.5 * t).cos()),
-        0.5 * t,
-    ];
-    let err = (0..3).map(|i| (x[i] - exact[i]).abs()).fold(0.0, f64::max);
-    println!(
-        "unicycle 100 s, DOPRI5 1e-9: {} RHS evaluations ({} accepted, {} rejected), final error {err:.2e} (SciPy: 1892, 1.5e-9)",
-        tr.stats.rhs_evaluations, tr.stats.accepted_steps, tr.stats.rejected_steps
-    );
-    for (name, method) in [
-        ("DOPRI5 1e-9", dopri5_1e9()),
-        ("RK4 dt=1e-4", Method::Rk4 { dt: 1e-4 }),
+    for (label, sys) in [
+        ("hand", &unicycle() as &dyn System),
+        ("compiled", &compiled_unicycle()),
     ] {
-        let tr = run_arm(method);
-        let e = tr.energy.as_ref().unwrap();
-        let drift = e.iter().map(|v| (v - e[0]).abs()).fold(0.0, f64::max);
+        let tr = run_unicycle(sys);
+        let (t, x) = tr.last().unwrap();
+        let exact = [
+            2.0 * (0.5 * t).sin(),
+            2.0 * (1.0 - (0.5 * t).cos()),
+            0.5 * t,
+        ];
+        let err = (0..3).map(|i| (x[i] - exact[i]).abs()).fold(0.0, f64::max);
         println!(
-            "2-link 10 s, {name}: {} RHS evaluations ({} accepted, {} rejected), energy drift {drift:.2e} J ({:.2e} relative) (SciPy RK45 1e-9: 9014, 1.8e-7 J)",
-            tr.stats.rhs_evaluations,
-            tr.stats.accepted_steps,
-            tr.stats.rejected_steps,
-            drift / e[0].abs()
+            "{label}: unicycle 100 s, DOPRI5 1e-9: {} RHS evaluations ({} accepted, {} rejected), final error {err:.2e} (SciPy: 1892, 1.5e-9)",
+            tr.stats.rhs_evaluations, tr.stats.accepted_steps, tr.stats.rejected_steps
         );
     }
+    for (label, sys) in [
+        ("hand", &arm() as &dyn System),
+        ("compiled", &compiled_arm()),
+    ] {
+        for (name, method) in [
+            ("DOPRI5 1e-9", dopri5_1e9()),
+            ("RK4 dt=1e-4", Method::Rk4 { dt: 1e-4 }),
+        ] {
+            let tr = run_arm(sys, method);
+            let e = tr.energy.as_ref().unwrap();
+            let drift = e.iter().map(|v| (v - e[0]).abs()).fold(0.0, f64::max);
+            println!(
+                "{label}: 2-link 10 s, {name}: {} RHS evaluations ({} accepted, {} rejected), energy drift {drift:.2e} J ({:.2e} relative) (SciPy RK45 1e-9: 9014, 1.8e-7 J)",
+                tr.stats.rhs_evaluations,
+                tr.stats.accepted_steps,
+                tr.stats.rejected_steps,
+                drift / e[0].abs()
+            );
+        }
+    }
+    let arm = compiled_arm();
+    let (hand, compiled) = (
+        rk4_final_state(|x, dx| RODS.rhs(x, &[0.0, 0.0], dx)),
+        rk4_final_state(|x, dx| arm.dynamics().xdot(x, &[0.0, 0.0], dx).unwrap()),
+    );
+    let diff = (0..4)
+        .map(|i| (hand[i] - compiled[i]).abs())
+        .fold(0.0, f64::max);
+    println!("RK4 final states, hand-written vs compiled: max difference {diff:.2e}");
 }
 
 fn bench(c: &mut Criterion) {
     report();
+    let (uni, arm_hand, arm_compiled) = (unicycle(), arm(), compiled_arm());
+    let compiled_uni = compiled_unicycle();
     let mut g = c.benchmark_group("simulate");
     g.sample_size(20).measurement_time(Duration::from_secs(5));
-    g.bench_function("unicycle_100s_dopri5_1e-9", |b| {
-        b.iter(|| black_box(run_unicycle()))
+    for (label, u, a) in [
+        ("hand", &uni as &dyn System, &arm_hand as &dyn System),
+        ("compiled", &compiled_uni, &arm_compiled),
+    ] {
+        g.bench_function(format!("{label}/unicycle_100s_dopri5_1e-9"), |b| {
+            b.iter(|| black_box(run_unicycle(u)))
+        });
+        g.bench_function(format!("{label}/two_link_10s_dopri5_1e-9"), |b| {
+            b.iter(|| black_box(run_arm(a, dopri5_1e9())))
+        });
+        // every step recorded, with its energy
+        g.bench_function(format!("{label}/two_link_10s_rk4_dt1e-4"), |b| {
+            b.iter(|| black_box(run_arm(a, Method::Rk4 { dt: 1e-4 })))
+        });
+    }
+    // the bare RK4 step loop keeping only the final state
+    g.bench_function("hand/two_link_10s_rk4_dt1e-4_final_state", |b| {
+        b.iter(|| black_box(rk4_final_state(|x, dx| RODS.rhs(x, &[0.0, 0.0], dx))))
     });
-    g.bench_function("two_link_10s_dopri5_1e-9", |b| {
-        b.iter(|| black_box(run_arm(dopri5_1e9())))
-    });
-    g.bench_function("two_link_10s_rk4_dt1e-4", |b| {
-        b.iter(|| black_box(run_arm(Method::Rk4 { dt: 1e-4 })))
-    });
-    // the bare RK4 step loop without recording, for the cost of the recorder
-    g.bench_function("two_link_10s_rk4_dt1e-4_no_output", |b| {
+    let dynamics = arm_compiled.dynamics();
+    g.bench_function("compiled/two_link_10s_rk4_dt1e-4_final_state", |b| {
         b.iter(|| {
-            let mut rk = kinodyn::sim::Rk4::new(4);
-            let mut x = [FRAC_PI_4, 0.0, 0.0, 0.0];
-            let mut y = [0.0; 4];
-            let u = [0.0, 0.0];
-            for k in 0..100_000 {
-                rk.step(
-                    |_t, x: &[f64], dx: &mut [f64]| {
-                        RODS.rhs(x, &u, dx);
-                        Ok::<(), ()>(())
-                    },
-                    k as f64 * 1e-4,
-                    &x,
-                    1e-4,
-                    &mut y,
-                )
-                .unwrap();
-                x = y;
-            }
-            black_box(x)
+            black_box(rk4_final_state(|x, dx| {
+                dynamics.xdot(x, &[0.0, 0.0], dx).unwrap()
+            }))
         })
     });
     g.finish();

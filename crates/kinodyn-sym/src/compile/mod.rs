@@ -52,6 +52,7 @@
 //! assert!((out[1] - 2.0 * 0.5f64.cos()).abs() < 1e-15);
 //! ```
 
+mod factor;
 mod fuse;
 mod instr;
 mod lower;
@@ -91,7 +92,12 @@ pub enum CompileError {
 /// them first ([`crate::subs()`]), which lets the compiler fold them.
 pub fn compile(exprs: &[Expr], inputs: &[Symbol]) -> Result<Tape, CompileError> {
     let mut memo = rustc_hash::FxHashMap::default();
-    let rewritten: Vec<Expr> = exprs
+    let factored: Vec<Expr> = exprs
+        .iter()
+        .map(|e| factor::factor_sums(e, &mut memo))
+        .collect();
+    let mut memo = rustc_hash::FxHashMap::default();
+    let rewritten: Vec<Expr> = factored
         .iter()
         .map(|e| rewrite::distribute_coefficients(e, &mut memo))
         .collect();
@@ -99,6 +105,7 @@ pub fn compile(exprs: &[Expr], inputs: &[Symbol]) -> Result<Tape, CompileError> 
     fuse::fuse_products(&mut ssa);
     let alloc = regalloc::allocate(&ssa);
     Ok(Tape {
+        id: tape::next_id(),
         n_inputs: ssa.n_inputs,
         consts: ssa.consts,
         code: alloc.code,

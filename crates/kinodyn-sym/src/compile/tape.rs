@@ -13,8 +13,11 @@ use std::fmt;
 ///
 /// Built by [`compile`](super::compile). Register layout: inputs `0..n_inputs`, then
 /// the constants, then temporaries.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Tape {
+    /// Identity of this compilation (shared by clones): the workspace that last held
+    /// this tape's constants knows it and skips reloading them.
+    pub(super) id: u64,
     pub(super) n_inputs: usize,
     pub(super) consts: Vec<f64>,
     pub(super) code: Vec<Instr>,
@@ -22,13 +25,35 @@ pub struct Tape {
     pub(super) n_registers: usize,
 }
 
+impl PartialEq for Tape {
+    /// Equal code, constants and layout (whatever the compilation).
+    fn eq(&self, other: &Tape) -> bool {
+        self.n_inputs == other.n_inputs
+            && self.consts == other.consts
+            && self.code == other.code
+            && self.outputs == other.outputs
+            && self.n_registers == other.n_registers
+    }
+}
+
+/// A fresh tape identity (never 0, the "no tape" of an empty workspace).
+pub(super) fn next_id() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
 /// Scratch registers for evaluating a [`Tape`]: per-call state, owned by the caller.
 ///
 /// Make one with [`Tape::workspace`]; a workspace that is too small for a tape is
 /// grown on first use (one allocation), so one workspace may serve several tapes.
+/// The constants of the tape evaluated last stay in their registers (the
+/// instructions never write there), so evaluating the same tape again does not
+/// reload them.
 #[derive(Clone, Debug, Default)]
 pub struct Workspace<S = f64> {
     registers: Vec<S>,
+    /// The tape whose constants the registers hold (0: none).
+    loaded: u64,
 }
 
 impl<S: Scalar> Workspace<S> {
@@ -36,6 +61,7 @@ impl<S: Scalar> Workspace<S> {
     pub fn new() -> Self {
         Workspace {
             registers: Vec::new(),
+            loaded: 0,
         }
     }
 
@@ -80,6 +106,7 @@ impl Tape {
     pub fn workspace<S: Scalar>(&self) -> Workspace<S> {
         Workspace {
             registers: vec![S::from_f64(0.0); self.n_registers],
+            loaded: 0,
         }
     }
 
@@ -113,8 +140,11 @@ impl Tape {
         let (fixed, _) = r.split_at_mut(self.n_inputs + self.consts.len());
         let (ins, cs) = fixed.split_at_mut(self.n_inputs);
         ins.copy_from_slice(x);
-        for (slot, &c) in cs.iter_mut().zip(&self.consts) {
-            *slot = S::from_f64(c);
+        if ws.loaded != self.id {
+            for (slot, &c) in cs.iter_mut().zip(&self.consts) {
+                *slot = S::from_f64(c);
+            }
+            ws.loaded = self.id;
         }
         run(&self.code, r);
         for (o, &k) in out.iter_mut().zip(&self.outputs) {

@@ -1,6 +1,7 @@
 //! Numeric evaluation of M(q)q̈ + b(q, q̇) = B(q)u and of its control form.
 
 use super::cholesky::{self, NotPositiveDefinite};
+use super::cholesky_fixed;
 use super::constants::fold;
 use crate::mechanics::{EquationsOfMotion, MechanicsError, equations_of_motion};
 use crate::model::Model;
@@ -41,7 +42,10 @@ pub struct CompiledDynamics {
 #[derive(Clone)]
 struct Scratch {
     input: Vec<f64>,
+    /// Registers of the values tape (its constants stay loaded).
     ws: Workspace,
+    /// Registers of the Jacobian and energy tapes.
+    ws_other: Workspace,
     vals: Vec<f64>,
     jac: Vec<f64>,
     factor: Vec<f64>,
@@ -119,7 +123,8 @@ impl CompiledDynamics {
         input.extend_from_slice(values);
         let scratch = Scratch {
             input,
-            ws: Workspace::new(),
+            ws: values_tape.workspace(),
+            ws_other: Workspace::new(),
             vals: vec![0.0; values_tape.n_outputs()],
             jac: vec![0.0; jacobian.n_outputs()],
             factor: vec![0.0; n * n],
@@ -136,6 +141,12 @@ impl CompiledDynamics {
             energy: Arc::new(energy_tape),
             scratch: RefCell::new(scratch),
         })
+    }
+
+    /// The tape computing [M(q) row-major, b(q, q̇), B(q) row-major] from
+    /// (q, q̇, parameter inputs).
+    pub fn values_tape(&self) -> &Tape {
+        &self.values
     }
 
     /// n, the number of coordinates (the state has 2n entries).
@@ -187,6 +198,9 @@ impl CompiledDynamics {
 
     /// q̈ solving M(q) q̈ = B(q)u − b(q, q̇) by Cholesky, into `qddot` (n).
     ///
+    /// For n ≤ 8 the factorisation runs on the stack at a size fixed at compile time
+    /// (unrolled); larger n use the run-time sized [`cholesky`] routines.
+    ///
     /// Fails when M(q) is not positive definite.
     pub fn acceleration(
         &self,
@@ -194,12 +208,36 @@ impl CompiledDynamics {
         u: &[f64],
         qddot: &mut [f64],
     ) -> Result<(), NotPositiveDefinite> {
+        let (n, m) = (self.n, self.m);
+        assert_eq!(u.len(), m, "u has m = {m} entries");
+        assert_eq!(qddot.len(), n, "q_ddot has n = {n} entries");
         let s = &mut *self.scratch.borrow_mut();
         self.eval_values(s, x);
-        let vals = std::mem::take(&mut s.vals);
-        let r = self.solve_acceleration(&vals, Some(u), &mut s.factor, qddot);
-        s.vals = vals;
-        r
+        let (mass, rest) = s.vals.split_at(n * n);
+        let (b, bm) = rest.split_at(n);
+        for i in 0..n {
+            let mut r = -b[i];
+            for l in 0..m {
+                r += bm[i * m + l] * u[l];
+            }
+            qddot[i] = r;
+        }
+        match n {
+            1 => cholesky_fixed::solve::<1>(mass, qddot),
+            2 => cholesky_fixed::solve::<2>(mass, qddot),
+            3 => cholesky_fixed::solve::<3>(mass, qddot),
+            4 => cholesky_fixed::solve::<4>(mass, qddot),
+            5 => cholesky_fixed::solve::<5>(mass, qddot),
+            6 => cholesky_fixed::solve::<6>(mass, qddot),
+            7 => cholesky_fixed::solve::<7>(mass, qddot),
+            8 => cholesky_fixed::solve::<8>(mass, qddot),
+            _ => {
+                s.factor.copy_from_slice(mass);
+                cholesky::factor(&mut s.factor, n)?;
+                cholesky::solve(&s.factor, n, qddot);
+                Ok(())
+            }
+        }
     }
 
     /// From values [M, b, B] (as laid out by the tapes): factor M into `factor`,
@@ -302,7 +340,7 @@ impl CompiledDynamics {
         assert_eq!(x.len(), w, "state x = (q, q_dot) has 2n entries");
         let s = &mut *self.scratch.borrow_mut();
         s.input[..w].copy_from_slice(x);
-        self.jacobian.eval(&s.input, &mut s.jac, &mut s.ws);
+        self.jacobian.eval(&s.input, &mut s.jac, &mut s.ws_other);
         let n_vals = n * n + n + n * m;
         let (vals, d) = s.jac.split_at(n_vals);
         self.solve_acceleration(vals, Some(u), &mut s.factor, &mut s.qdd)?;
@@ -346,7 +384,7 @@ impl CompiledDynamics {
         let s = &mut *self.scratch.borrow_mut();
         assert_eq!(x.len(), 2 * self.n, "state x = (q, q_dot) has 2n entries");
         s.input[..2 * self.n].copy_from_slice(x);
-        self.energy.eval(&s.input, &mut s.energy, &mut s.ws);
+        self.energy.eval(&s.input, &mut s.energy, &mut s.ws_other);
         (s.energy[0], s.energy[1])
     }
 

@@ -12,6 +12,7 @@
 //! [`NotPositiveDefinite`], never a panic.
 
 pub mod cholesky;
+mod cholesky_fixed;
 mod constants;
 mod dynamics;
 mod kinematics;
