@@ -6,6 +6,9 @@
 //! (the compiler does not take a normal form first: hand it the cheapest equivalent
 //! form you have, e.g. a factored one), with these passes:
 //!
+//! 0. **Horner factoring** (`factor.rs`): in every sum, the factor common to the
+//!    most terms is taken out, recursively (Σ c·sin(…)·q̇ⱼ·q̇ₖ becomes
+//!    Σⱼ q̇ⱼ·(Σₖ q̇ₖ·(Σ c·sin(…)))): a multiply-add per term.
 //! 1. **Rewriting** (`rewrite.rs`): a numeric coefficient of a product is moved into
 //!    a sum factor whose terms all carry coefficients, where it folds
 //!    (`2·(3x + 4y + 1) → 6x + 8y + 2`). With angle addition (below) this is the
@@ -17,14 +20,14 @@
 //!    by squaring; one `sin_cos` where sin and cos (or tan) of the same argument occur,
 //!    and sin(a + b) by angle addition where the sines and cosines of a and b are
 //!    computed anyway (`trig.rs`).
-//! 3. **Fusion** (`fuse.rs`): a product read only by a sum or difference joins it
-//!    (`a·b + c` is one instruction).
+//! 3. **Fusion** (`fuse.rs`): a product read by a sum or difference joins it
+//!    (`a·b + c` is one instruction); a product no longer read is dropped.
 //! 4. **Register allocation** (`regalloc.rs`): unread results dropped, then linear
 //!    scan by liveness, so that registers are reused and the working set stays in
 //!    cache.
 //!
-//! Otherwise the operation count is that of the given form with shared subtrees
-//! computed once. The value equals the tree's ([`crate::eval()`]) up to rounding: sums
+//! Otherwise the operation count is that of the given (factored) form with shared
+//! subtrees computed once. The value equals the tree's ([`crate::eval()`]) up to rounding: sums
 //! and products are associated differently, and angle addition is accurate to a few
 //! ulps of 1 in absolute terms, not relative to a sine near its zero.
 //!
