@@ -49,6 +49,9 @@ enum Command {
     /// Steer a vehicle from one pose to another: the plan's segments, the pose it
     /// reaches and the error.
     Steer(cmd::steer::SteerArgs),
+    /// Draw a saved trajectory (CSV) as SVG: the path in the plane, the configuration
+    /// space (x, y, theta) in 3-D, and time series.
+    Plot(cmd::plot::PlotArgs),
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -60,6 +63,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Analyze(args) => cmd::analyze::run(args),
         Command::Expr(args) => cmd::expr::run(args),
         Command::Steer(args) => cmd::steer::run(args),
+        Command::Plot(args) => cmd::plot::run(args),
     }
 }
 

@@ -248,9 +248,19 @@ fn json_has_the_contract_keys_and_text_one_line_per_segment() {
     assert_eq!(
         keys,
         [
-            "method", "word", "length", "segments", "goal", "reached", "phi", "error"
+            "method",
+            "word",
+            "length",
+            "segments",
+            "goal",
+            "reached",
+            "phi",
+            "error",
+            "simulation"
         ]
     );
+    assert_eq!(j["simulation"]["method"], "dopri5");
+    assert_eq!(j["simulation"]["status"], "finished");
     let n = j["segments"].as_array().unwrap().len();
     let text = stdout(&["steer", "car_rwd", "--from", "0,0,0", "--to", "3,4,1"]);
     assert_eq!(text.lines().count(), n + 3, "{text}");

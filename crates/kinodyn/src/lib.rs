@@ -13,4 +13,5 @@ pub mod mechanics;
 pub mod model;
 pub mod nonholonomic_reduction;
 pub mod plan;
+pub mod plot;
 pub mod sim;

@@ -5,5 +5,7 @@ pub mod derive;
 pub mod eval;
 pub mod expr;
 pub mod models;
+pub mod plot;
 pub mod show;
 pub mod steer;
+mod steer_sim;

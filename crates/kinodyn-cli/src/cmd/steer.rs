@@ -1,6 +1,8 @@
-//! `kinodyn steer MODEL --from x,y,theta --to x,y,theta [--method …] [--json]`: an
-//! open-loop plan from one pose to another, made by a planner of [`kinodyn::plan`] and
-//! integrated through the vehicle's kinematics to report the pose it reaches.
+//! `kinodyn steer MODEL --from x,y,theta --to x,y,theta [--method …] [--plot FILE.svg]
+//! [--json]`: an open-loop plan from one pose to another, made by a planner of
+//! [`kinodyn::plan`] and run through the model's own simulation (q̇ = G(q)v from its
+//! file, Dormand–Prince 5(4) at rtol = atol = 10⁻¹², segment by segment) to report the
+//! pose it reaches.
 //!
 //! - `unicycle`: rotate-drive-rotate (default) or sinusoids;
 //! - `car_rwd`: Reeds–Shepp (default), Dubins or sinusoids; `car_fwd`: Reeds–Shepp
@@ -8,24 +10,24 @@
 //!   wheelbase and largest steering angle are the model's parameters `l` and `phi_max`.
 //!
 //! The JSON keys: `method`, for car paths `word` and `length`, `segments`, `goal`,
-//! `reached` (x, y, θ wrapped to (−π, π] at the end of the integrated plan), for cars `phi` (the steering
-//! angle there), and `error` = max(|Δx|, |Δy|, |wrap(Δθ)|).
+//! `reached` (x, y, θ wrapped to (−π, π] at the end of the simulated plan), for cars
+//! `phi` (the steering angle there), `error` = max(|Δx|, |Δy|, |wrap(Δθ)|),
+//! `simulation` (`method`, `rtol`, `atol`, `status`, `samples`), and with `--plot`
+//! `plot` (`file`, `pictures`).
 
 use crate::args::{ModelArgs, numbers};
 use crate::cmd::show::input_names;
+use crate::cmd::steer_sim;
 use crate::input::BadInput;
 use crate::report::Element;
 use clap::{Args, ValueEnum};
 use kinodyn::model::{Model, ModelKind};
 use kinodyn::plan::{
-    self, CarDrive, CarLimits, CurvaturePath, Kinematics, Plan, PlanError, Pose, SegmentInputs,
+    self, CarDrive, CarLimits, CurvaturePath, Plan, PlanError, Pose, SegmentInputs,
     SinusoidOptions, UnicycleBounds,
 };
 use kinodyn_sym::Symbol;
 use serde_json::{Value, json};
-
-/// The largest step (s) of RK4 on the segments that have no closed form.
-const MAX_STEP: f64 = 1e-3;
 
 /// The planners `steer` offers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -73,6 +75,10 @@ pub struct SteerArgs {
     /// default 1).
     #[arg(long = "omega-max", value_name = "OMEGA", allow_hyphen_values = true)]
     omega_max: Option<String>,
+    /// Draw the simulated plan (path with the vehicle, configuration space, states
+    /// and inputs over time) into this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<String>,
     /// Print one JSON object instead of plain text.
     #[arg(long)]
     json: bool,
@@ -90,7 +96,6 @@ struct Steered {
     method: Method,
     plan: Plan,
     path: Option<CurvaturePath>,
-    kinematics: Kinematics,
     start: Vec<f64>,
 }
 
@@ -132,12 +137,29 @@ pub fn run(args: SteerArgs) -> anyhow::Result<()> {
             steer_car(args.method, drive, &limits, &from, &to)?
         }
     };
-    let reached = plan::integrate(&steered.plan, &steered.kinematics, &steered.start, MAX_STEP)
-        .map_err(|e| anyhow::anyhow!("integrating the plan: {e}"))?;
+    let sim = steer_sim::simulate(m, &steered.plan, &steered.start)?;
+    let (_, reached) = sim
+        .trajectory
+        .last()
+        .ok_or_else(|| anyhow::anyhow!("simulating the plan: no samples"))?;
     // θ is an angle coordinate: reported wrapped to (−π, π].
     let reached_pose = [reached[0], reached[1], plan::wrap_angle(reached[2])];
     let error = plan::pose_error(&reached_pose, &to);
     let phi = reached.get(3).copied();
+    let drawing = match &args.plot {
+        Some(file) => {
+            let wheelbase = match vehicle {
+                Vehicle::Car(_) => m.parameter_values().get(&Symbol::new("l")).copied(),
+                Vehicle::Unicycle => None,
+            };
+            let mut title = format!("{}, {}", m.name(), steered.method.name());
+            if let Some(p) = &steered.path {
+                title += &format!(": {}", p.word(true));
+            }
+            Some(steer_sim::plot(file, m, &sim, &to, wheelbase, title)?)
+        }
+        None => None,
+    };
 
     if args.json {
         let mut o = serde_json::Map::new();
@@ -156,6 +178,19 @@ pub fn run(args: SteerArgs) -> anyhow::Result<()> {
             o.insert("phi".into(), json!(phi));
         }
         o.insert("error".into(), json!(error));
+        o.insert(
+            "simulation".into(),
+            json!({
+                "method": "dopri5",
+                "rtol": sim.how.tolerance,
+                "atol": sim.how.tolerance,
+                "status": sim.trajectory.status.as_str(),
+                "samples": sim.trajectory.len(),
+            }),
+        );
+        if let (Some(file), Some(d)) = (&args.plot, &drawing) {
+            o.insert("plot".into(), json!({"file": file, "pictures": d.pictures}));
+        }
         println!("{}", Value::Object(o));
     } else {
         let inputs = input_names(m);
@@ -163,6 +198,9 @@ pub fn run(args: SteerArgs) -> anyhow::Result<()> {
             "{}",
             text(m.name(), &steered, &inputs, &reached_pose, phi, error)
         );
+        if let (Some(file), Some(d)) = (&args.plot, &drawing) {
+            println!("{}", crate::cmd::plot::summary(file, &d.pictures));
+        }
     }
     Ok(())
 }
@@ -242,7 +280,6 @@ fn steer_unicycle(
         method,
         plan,
         path: None,
-        kinematics: Kinematics::Unicycle,
         start: from.to_vec(),
     })
 }
@@ -257,17 +294,9 @@ fn steer_car(
 ) -> anyhow::Result<Steered> {
     let method = method.unwrap_or(Method::ReedsShepp);
     let wheelbase = limits.wheelbase;
-    let (vehicle, offered, kinematics) = match drive {
-        CarDrive::Rear => (
-            "rear-wheel-drive car",
-            "reeds-shepp, dubins and sinusoids",
-            Kinematics::CarRearDrive { wheelbase },
-        ),
-        CarDrive::Front => (
-            "front-wheel-drive car",
-            "reeds-shepp and dubins",
-            Kinematics::CarFrontDrive { wheelbase },
-        ),
+    let (vehicle, offered) = match drive {
+        CarDrive::Rear => ("rear-wheel-drive car", "reeds-shepp, dubins and sinusoids"),
+        CarDrive::Front => ("front-wheel-drive car", "reeds-shepp and dubins"),
     };
     let err = |e| plan_error(method, e);
     limits.validate().map_err(|e| {
@@ -298,7 +327,6 @@ fn steer_car(
         method,
         plan,
         path,
-        kinematics,
         start: vec![from[0], from[1], from[2], 0.0],
     })
 }

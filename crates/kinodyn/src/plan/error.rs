@@ -83,4 +83,7 @@ pub enum PlanError {
         /// The planner.
         method: &'static str,
     },
+    /// The simulation of a plan could not start (its options or sizes).
+    #[error("simulating the plan: {0}")]
+    Simulation(crate::sim::SimError),
 }

@@ -4,6 +4,8 @@
 //! (constants, or expressions in the segment's own time `t`). [`integrate()`] runs a plan
 //! through the kinematics of the vehicle it was made for ([`Kinematics`]): in closed
 //! form (circular arcs) where the inputs are constant, by RK4 where they vary.
+//! [`simulate_plan()`] runs it through a model's own [`crate::sim::System`] instead
+//! (the independent route `kinodyn steer` reports).
 //!
 //! The planners, one file each:
 //! - [`rotate_drive_rotate`](mod@rotate_drive_rotate): the unicycle's turn–drive–turn strategy (the lecture's
@@ -27,6 +29,7 @@ pub mod path;
 pub mod reeds_shepp;
 pub mod rotate_drive_rotate;
 pub mod segment;
+pub mod simulate_plan;
 pub mod sinusoids;
 
 pub use car_plan::{CarDrive, CarLimits, car_plan};
@@ -37,6 +40,7 @@ pub use path::{CurvaturePath, PathSegment, Steer};
 pub use reeds_shepp::reeds_shepp;
 pub use rotate_drive_rotate::{UnicycleBounds, rotate_drive_rotate};
 pub use segment::{Plan, Segment, SegmentInputs};
+pub use simulate_plan::{PlanSimulation, simulate_plan};
 pub use sinusoids::{SinusoidOptions, sinusoids_car, sinusoids_chained, sinusoids_unicycle};
 
 /// A planar pose `[x, y, θ]`: position (m) and heading (rad, counterclockwise from

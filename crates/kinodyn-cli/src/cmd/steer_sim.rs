@@ -1,0 +1,72 @@
+//! The plan of `kinodyn steer` run through the model's own simulation (its
+//! [`KinematicSystem`], q̇ = G(q)v compiled from the model file), and drawn.
+
+use kinodyn::compiled::KinematicSystem;
+use kinodyn::model::Model;
+use kinodyn::plan::{Plan, PlanSimulation, Pose, simulate_plan};
+use kinodyn::plot::{self, Data, Drawing, TrajectoryOptions, Vehicle};
+use kinodyn::sim::{System, Trajectory};
+
+/// A simulated plan with the names of its states and inputs.
+pub struct Simulated {
+    /// The samples, from the start to the end of the plan.
+    pub trajectory: Trajectory,
+    /// The model's coordinates.
+    pub states: Vec<String>,
+    /// The model's pseudo-velocities.
+    pub inputs: Vec<String>,
+    /// How it was integrated.
+    pub how: PlanSimulation,
+}
+
+/// Simulates `plan` from `start` through the model's kinematics at rtol = atol =
+/// 10⁻¹².
+pub fn simulate(model: &Model, plan: &Plan, start: &[f64]) -> anyhow::Result<Simulated> {
+    let system = KinematicSystem::from_model(model)
+        .map_err(|e| anyhow::anyhow!("compiling the model's kinematics: {e}"))?;
+    let how = PlanSimulation::default();
+    let trajectory = simulate_plan(plan, &system, start, how)
+        .map_err(|e| anyhow::anyhow!("simulating the plan: {e}"))?;
+    if !trajectory.status.is_success() {
+        anyhow::bail!(
+            "simulating the plan: the run ended with status `{}`",
+            trajectory.status
+        );
+    }
+    Ok(Simulated {
+        trajectory,
+        states: system.state_names(),
+        inputs: system.input_names(),
+        how,
+    })
+}
+
+/// The pictures of the simulated plan written to `file`: the path with the vehicle
+/// (a car to scale of wheelbase `wheelbase`, or an arrow), the configuration space,
+/// the states and inputs over time.
+pub fn plot(
+    file: &str,
+    model: &Model,
+    sim: &Simulated,
+    goal: &Pose,
+    wheelbase: Option<f64>,
+    title: String,
+) -> anyhow::Result<Drawing> {
+    let mut data = Data::from_trajectory(&sim.trajectory, &sim.states, &sim.inputs);
+    for c in model.coordinates() {
+        if let Some(u) = &c.unit {
+            data = data.with_unit(&c.name, u);
+        }
+    }
+    let opts = TrajectoryOptions {
+        vehicle: Some(wheelbase.map_or(Vehicle::Arrow, |wheelbase| Vehicle::Car { wheelbase })),
+        goal: Some(*goal),
+        title: Some(title),
+        ..Default::default()
+    };
+    let drawing =
+        plot::trajectory_svg(&data, &opts).map_err(|e| anyhow::anyhow!("drawing the plan: {e}"))?;
+    std::fs::write(file, &drawing.svg)
+        .map_err(|e| anyhow::anyhow!("--plot {file}: cannot write: {e}"))?;
+    Ok(drawing)
+}
