@@ -83,9 +83,14 @@ fn test_command_is_the_one_ci_runs() {
 
 #[test]
 fn examples_of_the_command_line_run() {
+    // in order, in a fresh directory: the files one example writes, the next reads
+    let dir = std::env::temp_dir().join(format!("kinodyn-readme-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a scratch directory");
     for line in shell_lines().iter().filter(|l| l.starts_with("kinodyn ")) {
         let w = words(line);
         let out = Command::new(env!("CARGO_BIN_EXE_kinodyn"))
+            .current_dir(&dir)
             .args(&w[1..])
             .output()
             .expect("the kinodyn binary runs");

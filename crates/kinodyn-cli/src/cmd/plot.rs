@@ -84,7 +84,10 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
     if data.is_empty() {
         return Err(BadInput(format!("{}: no samples after the header row", args.file)).into());
     }
-    let mut opts = TrajectoryOptions::default();
+    let mut opts = TrajectoryOptions {
+        title: Some(args.file.clone()),
+        ..Default::default()
+    };
     if let Some(s) = &args.xy {
         let c = columns("xy", s, Some(2), &data, &args.file)?;
         opts.xy = Some([c[0].clone(), c[1].clone()]);

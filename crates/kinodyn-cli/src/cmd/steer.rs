@@ -1,5 +1,5 @@
 //! `kinodyn steer MODEL --from x,y,theta --to x,y,theta [--method …] [--plot FILE.svg]
-//! [--json]`: an open-loop plan from one pose to another, made by a planner of
+//! [--out FILE.csv] [--json]`: an open-loop plan from one pose to another, made by a planner of
 //! [`kinodyn::plan`] and run through the model's own simulation (q̇ = G(q)v from its
 //! file, Dormand–Prince 5(4) at rtol = atol = 10⁻¹², segment by segment) to report the
 //! pose it reaches.
@@ -79,6 +79,9 @@ pub struct SteerArgs {
     /// and inputs over time) into this SVG file.
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<String>,
+    /// Write the simulated plan (t, the coordinates, the inputs) as CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    out: Option<String>,
     /// Print one JSON object instead of plain text.
     #[arg(long)]
     json: bool,
@@ -146,6 +149,10 @@ pub fn run(args: SteerArgs) -> anyhow::Result<()> {
     let reached_pose = [reached[0], reached[1], plan::wrap_angle(reached[2])];
     let error = plan::pose_error(&reached_pose, &to);
     let phi = reached.get(3).copied();
+    if let Some(file) = &args.out {
+        std::fs::write(file, sim.trajectory.to_csv(&sim.states, &sim.inputs))
+            .map_err(|e| anyhow::anyhow!("--out {file}: cannot write: {e}"))?;
+    }
     let drawing = match &args.plot {
         Some(file) => {
             let wheelbase = match vehicle {

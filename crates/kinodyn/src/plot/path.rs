@@ -1,5 +1,5 @@
 //! The path in the plane: (x, y) at equal scale on both axes, the vehicle drawn at
-//! intervals along the way, the start and the goal marked.
+//! intervals along the way, the start, the end and the goal marked.
 //!
 //! The vehicle is drawn at `snapshots` poses spaced evenly in s + r·|Δθ| (arc length
 //! plus the vehicle's size r times the turned angle), so that a turn in place shows
@@ -234,9 +234,16 @@ pub(crate) fn path_panel(data: &Data, opts: &PathOptions) -> Result<Panel, PlotE
     if let Some(&(px, py)) = pts.iter().find(|(x, y)| x.is_finite() && y.is_finite()) {
         svg.circle(px, py, 4.5, Style::fill(PALETTE[2]));
     }
+    if let Some(&(px, py)) = pts
+        .iter()
+        .rev()
+        .find(|(x, y)| x.is_finite() && y.is_finite())
+    {
+        svg.circle(px, py, 3.5, Style::fill(PALETTE[1]));
+    }
     if let Some(g) = opts.goal {
         let (gx, gy) = page(g[0], g[1]);
-        svg.circle(gx, gy, 4.5, Style::stroke(PALETTE[1], 2.0));
+        svg.circle(gx, gy, 5.0, Style::stroke(PALETTE[1], 2.0));
     }
     svg.close_group();
     legend(&mut svg, opts.goal.is_some());
@@ -247,7 +254,8 @@ pub(crate) fn path_panel(data: &Data, opts: &PathOptions) -> Result<Panel, PlotE
     })
 }
 
-/// The legend in the top margin, right-aligned: start, and goal where there is one.
+/// The legend in the top margin, right-aligned: start, end, and the goal where there
+/// is one.
 fn legend(svg: &mut Svg, goal: bool) {
     svg.open_group("legend");
     let right = LEFT + AREA_W;
@@ -259,6 +267,10 @@ fn legend(svg: &mut Svg, goal: bool) {
         svg.circle(x, y, 4.5, Style::stroke(PALETTE[1], 2.0));
         x -= 22.0;
     }
+    svg.text(x, y + 4.0, "end", Anchor::End, axes::TICK_FONT);
+    x -= 28.0;
+    svg.circle(x, y, 3.5, Style::fill(PALETTE[1]));
+    x -= 20.0;
     svg.text(x, y + 4.0, "start", Anchor::End, axes::TICK_FONT);
     x -= 36.0;
     svg.circle(x, y, 4.5, Style::fill(PALETTE[2]));
@@ -268,7 +280,7 @@ fn legend(svg: &mut Svg, goal: bool) {
 /// The sample indices at which the vehicle is drawn: targets spaced evenly in
 /// s + r·|Δθ| from the first sample to the last (both included), at most `count` of
 /// them and at least 0.8 `body` apart (so that the vehicles do not pile up; never
-/// fewer than 3), repeats removed.
+/// fewer than 2), repeats removed.
 fn snapshots(xs: &[f64], ys: &[f64], th: &[f64], r: f64, body: f64, count: usize) -> Vec<usize> {
     let n = xs.len().min(ys.len()).min(th.len());
     if n == 0 || count == 0 {
@@ -280,7 +292,7 @@ fn snapshots(xs: &[f64], ys: &[f64], th: &[f64], r: f64, body: f64, count: usize
         along[k] = along[k - 1] + if d.is_finite() { d } else { 0.0 };
     }
     let total = along[n - 1];
-    let count = count.min(((total / (0.8 * body)).floor() as usize + 1).max(3));
+    let count = count.min(((total / (0.8 * body)).floor() as usize + 1).max(2));
     if count == 1 || total == 0.0 {
         return if total == 0.0 {
             vec![0]

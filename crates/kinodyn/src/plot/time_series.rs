@@ -55,6 +55,10 @@ pub(crate) fn time_series_panel(
     for (i, (name, col)) in series.iter().zip(&cols).enumerate() {
         let colour = PALETTE[i % PALETTE.len()];
         let (y0, y1) = axes::padded(axes::data_range(*col), 0.08);
+        // A small variation on a large value (an energy's drift) is shown relative
+        // to a round offset, so that the tick labels differ.
+        let offset = offset_of(y0, y1);
+        let (y0, y1) = (y0 - offset, y1 - offset);
         let area = Rect {
             x: LEFT,
             y: top + PANEL_TITLE,
@@ -69,7 +73,10 @@ pub(crate) fn time_series_panel(
         };
         let (yt, ystep) = axes::ticks(y0, y1, 3);
         let last = i + 1 == series.len();
-        let title = data.title(name);
+        let mut title = data.title(name);
+        if offset != 0.0 {
+            title += &format!(", relative to {}", offset_text(offset, y1 - y0));
+        }
         svg.open_group(&format!("series {name}"));
         svg.text_styled(
             LEFT,
@@ -99,7 +106,7 @@ pub(crate) fn time_series_panel(
         let pts: Vec<(f64, f64)> = t
             .iter()
             .zip(col.iter())
-            .map(|(&a, &b)| (sx.map(a), sy.map(b)))
+            .map(|(&a, &b)| (sx.map(a), sy.map(b - offset)))
             .collect();
         svg.curve(&pts, Style::stroke(colour, 1.8));
         svg.close_group();
@@ -110,4 +117,43 @@ pub(crate) fn time_series_panel(
         height: top - GAP + BOTTOM,
         body: svg.finish(),
     })
+}
+
+/// The offset a panel's values are shown relative to: 0 unless the span is below
+/// 10⁻³ of the magnitude; then the mid value rounded to the power of ten above the
+/// span.
+fn offset_of(lo: f64, hi: f64) -> f64 {
+    let span = hi - lo;
+    let mag = lo.abs().max(hi.abs());
+    if span.is_nan() || span <= 0.0 || span >= 1e-3 * mag {
+        return 0.0;
+    }
+    let p = 10f64.powf(span.log10().ceil());
+    ((lo + hi) / 2.0 / p).round() * p
+}
+
+/// The offset as text, with the decimals of the power of ten that rounded it.
+fn offset_text(offset: f64, span: f64) -> String {
+    let decimals = (-span.log10().ceil()).max(0.0) as usize;
+    let s = format!("{offset:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &s
+    };
+    s.replace('-', "\u{2212}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_drift_on_a_large_value_gets_an_offset() {
+        let o = offset_of(-19.620001, -19.619999);
+        assert!((o + 19.62).abs() < 1e-12, "{o}");
+        assert_eq!(offset_text(o, 2e-6), "\u{2212}19.62");
+        assert_eq!(offset_of(-1.0, 1.0), 0.0);
+        assert_eq!(offset_of(5.0, 5.1), 0.0);
+    }
 }
