@@ -11,6 +11,11 @@
 //! segment with that segment's inputs, the one at the start of the next with the
 //! next's), so that piecewise-constant inputs plot as steps, and samples about
 //! `samples` evenly spaced over the whole plan in between (dense output).
+//!
+//! At the default tolerance the reached pose of the plans of every planner, for the
+//! unicycle and for both cars, is within 10⁻⁶ of the goal (the tolerance `kinodyn
+//! steer` states; in practice about 10⁻¹²), checked from seeded random poses in
+//! `tests/steer_simulated.rs`, with the Pfaffian constraints holding along the path.
 
 use super::PlanError;
 use super::segment::{Plan, SegmentInputs};
