@@ -672,6 +672,80 @@ fn dynamic_extension_batch_sets_the_wheelbase_of_each_run() {
 }
 
 #[test]
+fn plot_draws_the_vehicle_path_and_the_time_series() {
+    let svg = temp("car.svg");
+    let j = json(&[
+        "simulate",
+        "car_rwd",
+        "--variant",
+        "dynamic",
+        "--x0",
+        "0,0,0,0,0,0",
+        "--u",
+        "1, 0.3*cos(t)",
+        "--tf",
+        "4",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg).expect("the SVG is written");
+    std::fs::remove_file(&svg).ok();
+    let kinds: Vec<&str> = j["plot"]["pictures"]
+        .as_array()
+        .expect("pictures")
+        .iter()
+        .map(|p| p["kind"].as_str().expect("kind"))
+        .collect();
+    assert_eq!(kinds, ["path", "configuration", "time_series"]);
+    assert!(
+        text.starts_with("<svg") || text.starts_with("<?xml"),
+        "{}",
+        &text[..40]
+    );
+    for label in [
+        "kinodyn simulate car_rwd",
+        "x (m)",
+        "θ (rad)",
+        "φ (rad)",
+        "t (s)",
+    ] {
+        assert!(text.contains(label), "no `{label}` in the SVG");
+    }
+}
+
+#[test]
+fn plot_of_an_arm_gives_angles_in_radians() {
+    let svg = temp("arm.svg");
+    let j = json(&[
+        "simulate",
+        "planar_2link",
+        "--x0",
+        "1,0,0,0",
+        "--tf",
+        "1",
+        "--dt",
+        "0.05",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg).expect("the SVG is written");
+    std::fs::remove_file(&svg).ok();
+    assert_eq!(j["plot"]["pictures"][0]["kind"], "time_series");
+    assert_eq!(j["plot"]["pictures"].as_array().map(Vec::len), Some(1));
+    for label in ["q1 (rad)", "q2_dot (rad/s)", "energy (J)"] {
+        assert!(text.contains(label), "no `{label}` in the SVG");
+    }
+    let (code, stderr) = failure(&[
+        "simulate", "pendulum", "--x0", "1,0", "--tf", "1", "--batch", "2", "--plot", "p.svg",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("--plot p.svg: draws a single run"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn baumgarte_gains_are_checked() {
     let cases: &[(&[&str], &str)] = &[
         (

@@ -52,12 +52,10 @@ pub fn plot(
     wheelbase: Option<f64>,
     title: String,
 ) -> anyhow::Result<Drawing> {
-    let mut data = Data::from_trajectory(&sim.trajectory, &sim.states, &sim.inputs);
-    for c in model.coordinates() {
-        if let Some(u) = &c.unit {
-            data = data.with_unit(&c.name, u);
-        }
-    }
+    let data = super::simulate::with_model_units(
+        Data::from_trajectory(&sim.trajectory, &sim.states, &sim.inputs),
+        model,
+    );
     let opts = TrajectoryOptions {
         vehicle: Some(wheelbase.map_or(Vehicle::Arrow, |wheelbase| Vehicle::Car { wheelbase })),
         goal: Some(*goal),

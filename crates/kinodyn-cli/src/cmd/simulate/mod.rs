@@ -17,6 +17,8 @@
 mod batch;
 mod output;
 mod parametric;
+mod picture;
+pub use picture::with_model_units;
 mod progress;
 mod system;
 
@@ -95,6 +97,11 @@ pub struct SimulateArgs {
     /// Write the trajectory to FILE: CSV for `.csv`, JSON for `.json`.
     #[arg(long, value_name = "FILE.csv|FILE.json")]
     out: Option<PathBuf>,
+    /// Draw the run into FILE.svg: the states and inputs over time, and for a
+    /// vehicle (states x, y, theta) its path in the plane and its motion in
+    /// configuration space.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
     /// Run N simulations, drawing the `--vary` ranges.
     #[arg(long, value_name = "N")]
     batch: Option<usize>,
@@ -129,6 +136,14 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let model = loaded.model;
     let out = args.out.as_deref().map(OutFormat::of).transpose()?;
     let spec = batch::spec(args.batch, args.seed, &args.vary)?;
+    if let (Some(plot), Some(_)) = (&args.plot, &spec) {
+        return Err(BadInput(format!(
+            "--plot {}: draws a single run; for a batch, write the runs with --out and \
+             draw one with `kinodyn plot`",
+            plot.display()
+        ))
+        .into());
+    }
     let varied = spec
         .as_ref()
         .map(|s| batch::varied_parameters(s, &model))
@@ -158,7 +173,13 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     };
     match spec {
         Some(spec) => batch::run(&setup, &spec, out, args.out.as_deref(), args.json),
-        None => single(&setup, out, args.out.as_deref(), args.json),
+        None => single(
+            &setup,
+            out,
+            args.out.as_deref(),
+            args.plot.as_deref(),
+            args.json,
+        ),
     }
 }
 
@@ -167,6 +188,7 @@ fn single(
     s: &Setup,
     out: Option<OutFormat>,
     path: Option<&std::path::Path>,
+    plot: Option<&std::path::Path>,
     json: bool,
 ) -> anyhow::Result<()> {
     let bar = progress::Progress::new(progress::PER_MILLE, "simulate");
@@ -188,8 +210,17 @@ fn single(
         };
         output::write(path, &text)?;
     }
+    let drawing = match plot {
+        Some(file) => Some(picture::draw(file, &s.model, &traj, &s.states, &s.inputs)?),
+        None => None,
+    };
     if json {
-        output::print(&format!("{}\n", output::run_json(&traj, s, None)))?;
+        let mut j = output::run_json(&traj, s, None);
+        if let (Some(file), Some(d)) = (plot, &drawing) {
+            j["plot"] =
+                serde_json::json!({"file": file.display().to_string(), "pictures": d.pictures});
+        }
+        output::print(&format!("{j}\n"))?;
     } else {
         output::print(&output::run_text(&traj, s))?;
     }
