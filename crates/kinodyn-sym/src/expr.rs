@@ -397,6 +397,24 @@ impl Expr {
         intern(Node::Mul(merged.into_boxed_slice()))
     }
 
+    /// The product node of `factors`, which the caller guarantees to be exactly what
+    /// [`Expr::mul_all`] would build from them: two or more, no product among them, at
+    /// most one number and first, distinct bases, sorted.
+    pub(crate) fn mul_canonical(factors: Vec<Expr>) -> Expr {
+        debug_assert!(factors.len() >= 2);
+        debug_assert!(factors[1..].is_sorted());
+        intern(Node::Mul(factors.into_boxed_slice()))
+    }
+
+    /// The sum node of `terms`, which the caller guarantees to be exactly what
+    /// [`Expr::add_all`] would build from them: two or more, no sum among them, at most
+    /// one number, no two alike up to a numeric coefficient, sorted.
+    pub(crate) fn add_canonical(terms: Vec<Expr>) -> Expr {
+        debug_assert!(terms.len() >= 2);
+        debug_assert!(terms.is_sorted());
+        intern(Node::Add(terms.into_boxed_slice()))
+    }
+
     /// base ^ exponent, with numeric powers folded when exact and small.
     pub fn pow(base: Expr, exponent: Expr) -> Expr {
         if exponent.is_zero() {

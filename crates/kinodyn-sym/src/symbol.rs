@@ -67,9 +67,23 @@ impl Ord for Symbol {
         if self.0 == other.0 {
             return Ordering::Equal;
         }
-        let t = table().read().expect("symbol table");
-        t.names[self.0 as usize].cmp(&t.names[other.0 as usize])
+        NAMES.with(|m| {
+            let (a, b) = (self.0 as usize, other.0 as usize);
+            let mut names = m.borrow_mut();
+            if a.max(b) >= names.len() {
+                let t = table().read().expect("symbol table");
+                let have = names.len();
+                names.extend_from_slice(&t.names[have..]);
+            }
+            names[a].cmp(&names[b])
+        })
     }
+}
+
+thread_local! {
+    /// A thread-local copy of the names, extended when a newer symbol is met: names
+    /// never change once created, so ordering takes no lock.
+    static NAMES: std::cell::RefCell<Vec<Arc<str>>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 impl fmt::Display for Symbol {

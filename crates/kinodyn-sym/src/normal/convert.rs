@@ -14,6 +14,7 @@
 //! chosen by that order.
 
 use super::frac::Frac;
+use super::output::ExprBuilder;
 use super::generator::{self, Gen};
 use super::monomial::MonoId;
 use super::poly::{Poly, Term};
@@ -268,17 +269,19 @@ fn exp_of(a: &Frac) -> Frac {
     acc
 }
 
-/// The expression of a normal form.
+/// The expression of a normal form (see [`ExprBuilder`] to convert many at once).
 pub fn to_expr(f: &Frac) -> Expr {
-    let n = poly_to_expr(&f.num);
-    if f.is_poly() {
-        return n;
-    }
-    Expr::mul_all([n, poly_to_expr(&f.den).recip()])
+    ExprBuilder::new().frac(f)
 }
 
 /// The expression of a polynomial.
 pub fn poly_to_expr(p: &Poly) -> Expr {
+    ExprBuilder::new().poly(p)
+}
+
+/// The expression of a polynomial through the general constructors: the reference
+/// that [`ExprBuilder`] reproduces, and its route for atoms.
+pub(super) fn poly_to_expr_general(p: &Poly) -> Expr {
     Expr::add_all(p.terms.iter().map(term_to_expr))
 }
 
@@ -290,21 +293,26 @@ fn term_to_expr(t: &Term) -> Expr {
         factors.push(generator::to_expr(g).powi(i64::from(e)));
     }
     if !t.trig.is_one() {
-        let mut arg = freq_expr(t.trig.freq());
-        if leading_negative(&arg) {
-            arg = -arg;
-            if t.trig.is_sin() {
-                coef = -coef;
-            }
+        let (trig, flip) = trig_expr(t.trig);
+        if flip && t.trig.is_sin() {
+            coef = -coef;
         }
-        factors.push(if t.trig.is_sin() {
-            arg.sin()
-        } else {
-            arg.cos()
-        });
+        factors.push(trig);
     }
     factors.push(Expr::num(coef));
     Expr::mul_all(factors)
+}
+
+/// cos(k·θ) or sin(k·θ) as an expression, and whether the argument was negated (so
+/// that its first term in structural order is positive; sin then changes sign).
+pub(super) fn trig_expr(trig: TrigId) -> (Expr, bool) {
+    let mut arg = freq_expr(trig.freq());
+    let flip = leading_negative(&arg);
+    if flip {
+        arg = -arg;
+    }
+    let e = if trig.is_sin() { arg.sin() } else { arg.cos() };
+    (e, flip)
 }
 
 fn freq_expr(freq: &[(u32, Rational)]) -> Expr {

@@ -23,6 +23,7 @@ pub mod generator;
 pub mod intern;
 pub mod laurent;
 pub mod monomial;
+pub mod output;
 pub mod poly;
 pub mod trig;
 

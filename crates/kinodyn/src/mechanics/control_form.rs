@@ -9,6 +9,7 @@
 use super::{EquationsOfMotion, MechanicsError};
 use kinodyn_sym::normal::Frac;
 use kinodyn_sym::normal::convert::{from_expr, to_expr};
+use kinodyn_sym::normal::output::ExprBuilder;
 use kinodyn_sym::{Expr, Rational, Symbol};
 
 /// ẋ = f(x) + g(x)u in factored form: f = (q̇, M⁻¹·drift_force),
@@ -51,7 +52,7 @@ pub fn control_form(eom: &EquationsOfMotion) -> ControlForm {
         inputs: eom.inputs.clone(),
         velocity: eom.qdot.iter().map(|&s| Expr::symbol(s)).collect(),
         mass_matrix: eom.mass_matrix.clone(),
-        drift_force: eom.b.iter().map(|b| to_expr(&from_expr(b).neg())).collect(),
+        drift_force: eom.minus_b(&mut ExprBuilder::new()),
         input_matrix: eom.input_matrix.clone(),
     }
 }

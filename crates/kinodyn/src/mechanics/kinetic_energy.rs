@@ -12,6 +12,7 @@ use super::derivative::derivative;
 use crate::model::Body;
 use kinodyn_sym::normal::Frac;
 use kinodyn_sym::normal::convert::{from_expr, to_expr};
+use kinodyn_sym::normal::output::ExprBuilder;
 use kinodyn_sym::normal::generator::sym_id;
 use kinodyn_sym::{Expr, Rational, Symbol};
 
@@ -26,7 +27,7 @@ use kinodyn_sym::{Expr, Rational, Symbol};
 /// assert!(equivalent(&mm[0][1], &parse("mp*lc*cos(theta)").unwrap()));
 /// ```
 pub fn mass_matrix_from_bodies(bodies: &[Body], q: &[Symbol]) -> Vec<Vec<Expr>> {
-    to_exprs(&bodies_mass_matrix(bodies, q))
+    symmetric_to_exprs(&bodies_mass_matrix(bodies, q), &mut ExprBuilder::new())
 }
 
 /// T = ½ q̇ᵀ M q̇ (J) for a mass matrix M (n × n) and velocities q̇, in normal form.
@@ -112,6 +113,22 @@ pub(crate) fn kinetic_energy_frac(m: &[Vec<Frac>], qdot: &[Symbol]) -> Frac {
 }
 
 /// A matrix of normal forms as expressions.
-pub(crate) fn to_exprs(m: &[Vec<Frac>]) -> Vec<Vec<Expr>> {
-    m.iter().map(|r| r.iter().map(to_expr).collect()).collect()
+pub(crate) fn to_exprs(m: &[Vec<Frac>], out: &mut ExprBuilder) -> Vec<Vec<Expr>> {
+    m.iter()
+        .map(|r| r.iter().map(|f| out.frac(f)).collect())
+        .collect()
+}
+
+/// A symmetric matrix of normal forms as expressions, each pair Mᵢⱼ = Mⱼᵢ converted once.
+pub(crate) fn symmetric_to_exprs(m: &[Vec<Frac>], out: &mut ExprBuilder) -> Vec<Vec<Expr>> {
+    let n = m.len();
+    let mut e = vec![vec![Expr::zero(); n]; n];
+    for i in 0..n {
+        for j in i..n {
+            let v = out.frac(&m[i][j]);
+            e[j][i] = v.clone();
+            e[i][j] = v;
+        }
+    }
+    e
 }

@@ -43,7 +43,8 @@ pub use potential::{gradient, gravity_potential};
 
 use crate::model::{Model, ModelKind};
 use kinodyn_sym::normal::Frac;
-use kinodyn_sym::normal::convert::{from_expr, to_expr};
+use kinodyn_sym::normal::convert::from_expr;
+use kinodyn_sym::normal::output::ExprBuilder;
 use kinodyn_sym::{Expr, Symbol};
 
 /// Why equations of motion could not be derived or used.
@@ -113,6 +114,30 @@ pub struct EquationsOfMotion {
     pub potential: Expr,
     /// T = ½ q̇ᵀ M q̇.
     pub kinetic_energy: Expr,
+    /// b as derived, in normal form, for [`control_form`] (used while `b` is unchanged).
+    normal_b: NormalBias,
+}
+
+/// The normal forms of b beside the expressions they were converted to.
+#[derive(Debug, Clone)]
+struct NormalBias {
+    exprs: Vec<Expr>,
+    forms: Vec<Frac>,
+}
+
+impl EquationsOfMotion {
+    /// −b in normal form, entry by entry: from the derivation's own normal forms while
+    /// `b` is the derived one, else by bringing `b` to normal form.
+    pub(crate) fn minus_b(&self, out: &mut ExprBuilder) -> Vec<Expr> {
+        self.b
+            .iter()
+            .enumerate()
+            .map(|(i, e)| match (self.normal_b.exprs.get(i), self.normal_b.forms.get(i)) {
+                (Some(d), Some(f)) if d == e => out.frac(&f.neg()),
+                _ => out.frac(&from_expr(e).neg()),
+            })
+            .collect()
+    }
 }
 
 /// The Euler-Lagrange equations of a dynamic or nonholonomic dynamic model.
@@ -147,20 +172,31 @@ pub fn equations_of_motion(model: &Model) -> Result<EquationsOfMotion, Mechanics
         .iter()
         .map(|r| r.iter().map(kinodyn_sym::normal).collect())
         .collect();
-    let vec_expr = |v: &[Frac]| v.iter().map(to_expr).collect::<Vec<Expr>>();
+    // One builder for every output: monomials and trigonometric factors are shared.
+    let mut out = ExprBuilder::new();
+    let mut vec_expr = |v: &[Frac]| v.iter().map(|f| out.frac(f)).collect::<Vec<Expr>>();
+    let b_expr = vec_expr(&b);
+    let gravity = vec_expr(&grad_v);
+    let external = vec_expr(&external);
+    let mass_matrix = kinetic_energy::symmetric_to_exprs(&m, &mut out);
+    let coriolis = kinetic_energy::to_exprs(&coriolis, &mut out);
     Ok(EquationsOfMotion {
         kind: model.kind(),
         q,
         qdot,
         inputs: model.inputs().iter().map(|s| Symbol::new(s)).collect(),
         parameters: model.parameters().iter().map(|p| p.symbol).collect(),
-        mass_matrix: kinetic_energy::to_exprs(&m),
-        b: vec_expr(&b),
-        coriolis: kinetic_energy::to_exprs(&coriolis),
-        gravity: vec_expr(&grad_v),
-        external: vec_expr(&external),
+        mass_matrix,
+        coriolis,
+        gravity,
+        external,
         input_matrix,
-        potential: to_expr(&v),
-        kinetic_energy: to_expr(&t),
+        potential: out.frac(&v),
+        kinetic_energy: out.frac(&t),
+        normal_b: NormalBias {
+            exprs: b_expr.clone(),
+            forms: b,
+        },
+        b: b_expr,
     })
 }
