@@ -1,6 +1,8 @@
 //! Derivation of M, b, f, g for the n-link planar chain given as bodies, with every
 //! parameter symbolic (masses mk, inertias Ik, lengths lk, lck, gravity g).
-//! Targets: n = 7 under 10 ms, n = 12 under 100 ms.
+//! Targets: n = 7 under 10 ms, n = 12 under 100 ms; n = 20 measured (its own group,
+//! fewer samples). `derive_chain_with_coriolis` also builds C(q, q̇), which the
+//! derivation leaves until it is asked for.
 
 // `criterion_group!` defines an undocumented public function.
 #![allow(missing_docs)]
@@ -14,14 +16,17 @@ use std::time::Duration;
 #[path = "../tests/mechanics_support/chain.rs"]
 mod chain;
 
+fn model(n: usize) -> Model {
+    Model::from_str(&chain::chain_toml(n), "chain.toml").unwrap()
+}
+
 fn derive(c: &mut Criterion) {
     let mut group = c.benchmark_group("derive_chain");
     group.sample_size(10);
     group.warm_up_time(Duration::from_millis(500));
     group.measurement_time(Duration::from_secs(2));
-    for n in (2..=12).chain([20]) {
-        let model = Model::from_str(&chain::chain_toml(n), "chain.toml").unwrap();
-        group.bench_with_input(BenchmarkId::from_parameter(n), &model, |b, model| {
+    for n in 2..=12 {
+        group.bench_with_input(BenchmarkId::from_parameter(n), &model(n), |b, model| {
             b.iter(|| {
                 let eom = equations_of_motion(black_box(model)).unwrap();
                 black_box(control_form(&eom))
@@ -31,5 +36,36 @@ fn derive(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, derive);
+fn derive_large(c: &mut Criterion) {
+    let mut group = c.benchmark_group("derive_chain_large");
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_millis(100));
+    group.measurement_time(Duration::from_secs(10));
+    group.bench_with_input(BenchmarkId::from_parameter(20), &model(20), |b, model| {
+        b.iter(|| {
+            let eom = equations_of_motion(black_box(model)).unwrap();
+            black_box(control_form(&eom))
+        })
+    });
+    group.finish();
+}
+
+fn derive_with_coriolis(c: &mut Criterion) {
+    let mut group = c.benchmark_group("derive_chain_with_coriolis");
+    group.sample_size(10);
+    group.warm_up_time(Duration::from_millis(500));
+    group.measurement_time(Duration::from_secs(2));
+    for n in [7, 12] {
+        group.bench_with_input(BenchmarkId::from_parameter(n), &model(n), |b, model| {
+            b.iter(|| {
+                let eom = equations_of_motion(black_box(model)).unwrap();
+                black_box(eom.coriolis.matrix().len());
+                black_box(control_form(&eom))
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, derive, derive_large, derive_with_coriolis);
 criterion_main!(benches);

@@ -14,9 +14,9 @@
 //! chosen by that order.
 
 use super::frac::Frac;
-use super::output::ExprBuilder;
 use super::generator::{self, Gen};
 use super::monomial::MonoId;
+use super::output::ExprBuilder;
 use super::poly::{Poly, Term};
 use super::trig::{Freq, TrigId};
 use crate::expr::{Expr, Func, Node};

@@ -37,6 +37,8 @@ pub struct ExprBuilder {
     monos: FxHashMap<MonoId, Option<Rc<[Expr]>>>,
     /// The trigonometric factor and whether its argument was negated.
     trigs: FxHashMap<TrigId, (Expr, bool)>,
+    /// The power g^e of a generator over a symbol or π, or `None` for an atom.
+    powers: FxHashMap<(u32, u32), Option<Expr>>,
     /// Numeric coefficients.
     nums: FxHashMap<Rational, Expr>,
 }
@@ -105,7 +107,7 @@ impl ExprBuilder {
         if count == 1 && coef.is_one() {
             return Some(trig.unwrap_or_else(|| mono[0].clone()));
         }
-        let mut factors = Vec::with_capacity(count + 1);
+        let mut factors = Vec::with_capacity(count + usize::from(!coef.is_one()));
         if !coef.is_one() {
             factors.push(self.num(coef));
         }
@@ -116,20 +118,39 @@ impl ExprBuilder {
 
     /// The factors x^e of a monomial over symbols and π, sorted.
     fn mono(&mut self, m: MonoId) -> Option<Rc<[Expr]>> {
-        self.monos
-            .entry(m)
-            .or_insert_with(|| {
-                let mut factors = Vec::with_capacity(m.factors().len());
-                for &(g, e) in m.factors() {
-                    let base = match generator::info(g).generator {
-                        Gen::Sym(s) => Expr::symbol(s),
-                        Gen::Pi => Expr::pi(),
-                        Gen::Unit | Gen::Atom(_) => return None,
-                    };
-                    factors.push(base.powi(i64::from(e)));
+        if let Some(f) = self.monos.get(&m) {
+            return f.clone();
+        }
+        let mut factors = Vec::with_capacity(m.factors().len());
+        let mut over_symbols = true;
+        for &(g, e) in m.factors() {
+            match self.power(g, e) {
+                Some(p) => factors.push(p),
+                None => {
+                    over_symbols = false;
+                    break;
                 }
-                factors.sort_unstable();
-                Some(factors.into())
+            }
+        }
+        let f: Option<Rc<[Expr]>> = over_symbols.then(|| {
+            factors.sort_unstable();
+            factors.into()
+        });
+        self.monos.insert(m, f.clone());
+        f
+    }
+
+    /// g^e for a generator over a symbol or π.
+    fn power(&mut self, g: u32, e: u32) -> Option<Expr> {
+        self.powers
+            .entry((g, e))
+            .or_insert_with(|| {
+                let base = match generator::info(g).generator {
+                    Gen::Sym(s) => Expr::symbol(s),
+                    Gen::Pi => Expr::pi(),
+                    Gen::Unit | Gen::Atom(_) => return None,
+                };
+                Some(base.powi(i64::from(e)))
             })
             .clone()
     }

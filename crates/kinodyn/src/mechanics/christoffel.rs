@@ -4,12 +4,63 @@
 //! C q̇ = Ṁq̇ − ½∇(q̇ᵀMq̇), and with this choice Ṁ − 2C is skew-symmetric
 //! (Ṁ − 2C = ∂M/∂q · q̇ − 2C has entries Σₖ (∂Mⱼₖ/∂qᵢ − ∂Mᵢₖ/∂qⱼ) q̇ₖ).
 
-use super::accumulate::{Sum, monomial1};
+use super::accumulate::{Sum, monomial1, monomial2};
 use super::euler_lagrange::{MassDerivatives, mass_derivatives};
 use kinodyn_sym::normal::Frac;
 use kinodyn_sym::normal::convert::{from_expr, to_expr};
 use kinodyn_sym::normal::generator::sym_id;
+use kinodyn_sym::normal::output::ExprBuilder;
 use kinodyn_sym::{Expr, Rational, Symbol};
+use std::sync::{Arc, OnceLock};
+
+/// C(q, q̇) of a derivation, built from ∂M/∂q on first use and kept.
+///
+/// Derefs to the n × n matrix of expressions in normal form, so `&eom.coriolis` reads as
+/// `&[Vec<Expr>]`. Deriving M and b does not need C (b comes from the Christoffel
+/// symbols directly, [`velocity_terms`]), and C is the largest output (n² entries, at
+/// n = 12 about twice the terms of b), so it is converted only when asked for.
+#[derive(Clone)]
+pub struct CoriolisMatrix {
+    dm: Arc<MassDerivatives>,
+    qdot: Vec<Symbol>,
+    matrix: OnceLock<Vec<Vec<Expr>>>,
+}
+
+impl CoriolisMatrix {
+    /// C from `dm[k][i][j]` = ∂Mᵢⱼ/∂qₖ and the velocities.
+    pub(crate) fn new(dm: MassDerivatives, qdot: Vec<Symbol>) -> CoriolisMatrix {
+        CoriolisMatrix {
+            dm: Arc::new(dm),
+            qdot,
+            matrix: OnceLock::new(),
+        }
+    }
+
+    /// The matrix Cᵢⱼ = Σₖ cᵢⱼₖ q̇ₖ (built now if not yet).
+    pub fn matrix(&self) -> &Vec<Vec<Expr>> {
+        self.matrix.get_or_init(|| {
+            let mut out = ExprBuilder::new();
+            coriolis(&self.dm, &self.qdot)
+                .iter()
+                .map(|r| r.iter().map(|f| out.frac(f)).collect())
+                .collect()
+        })
+    }
+}
+
+impl std::ops::Deref for CoriolisMatrix {
+    type Target = Vec<Vec<Expr>>;
+
+    fn deref(&self) -> &Vec<Vec<Expr>> {
+        self.matrix()
+    }
+}
+
+impl std::fmt::Debug for CoriolisMatrix {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.matrix().fmt(f)
+    }
+}
 
 /// C(q, q̇) (n × n) of a symmetric M(q), Cᵢⱼ = Σₖ cᵢⱼₖ q̇ₖ, in normal form.
 ///
@@ -59,14 +110,29 @@ pub(crate) fn coriolis(dm: &MassDerivatives, qdot: &[Symbol]) -> Vec<Vec<Frac>> 
         .collect()
 }
 
-/// C q̇ (n entries): (C q̇)ᵢ = Σⱼ Cᵢⱼ q̇ⱼ = Ṁq̇ − ½∇(q̇ᵀMq̇).
-pub(crate) fn times_velocity(c: &[Vec<Frac>], qdot: &[Symbol]) -> Vec<Frac> {
+/// C(q, q̇)q̇ (n entries) straight from the Christoffel symbols, using their symmetry
+/// cᵢⱼₖ = cᵢₖⱼ:
+///
+/// (C q̇)ᵢ = Σⱼ (∂Mᵢⱼ/∂qⱼ − ½ ∂Mⱼⱼ/∂qᵢ) q̇ⱼ² + Σ_{j<k} (∂Mᵢⱼ/∂qₖ + ∂Mᵢₖ/∂qⱼ − ∂Mⱼₖ/∂qᵢ) q̇ⱼq̇ₖ,
+///
+/// which equals Ṁq̇ − ½∇(q̇ᵀMq̇) with about half the additions of forming C first.
+pub(crate) fn velocity_terms(dm: &MassDerivatives, qdot: &[Symbol]) -> Vec<Frac> {
+    let n = qdot.len();
     let ids: Vec<u32> = qdot.iter().map(|&s| sym_id(s)).collect();
-    c.iter()
-        .map(|row| {
+    let (one, minus_one, minus_half) = (Rational::ONE, Rational::int(-1), Rational::new(-1, 2));
+    (0..n)
+        .map(|i| {
             let mut s = Sum::new();
-            for (cij, &id) in row.iter().zip(&ids) {
-                s.add_term_times(&Rational::ONE, &monomial1(id), cij);
+            for j in 0..n {
+                let jj = monomial2(ids[j], ids[j]);
+                s.add_term_times(&one, &jj, &dm[j][i][j]);
+                s.add_term_times(&minus_half, &jj, &dm[i][j][j]);
+                for k in j + 1..n {
+                    let jk = monomial2(ids[j], ids[k]);
+                    s.add_term_times(&one, &jk, &dm[k][i][j]);
+                    s.add_term_times(&one, &jk, &dm[j][i][k]);
+                    s.add_term_times(&minus_one, &jk, &dm[i][j][k]);
+                }
             }
             s.finish()
         })

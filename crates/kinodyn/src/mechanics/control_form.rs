@@ -9,7 +9,6 @@
 use super::{EquationsOfMotion, MechanicsError};
 use kinodyn_sym::normal::Frac;
 use kinodyn_sym::normal::convert::{from_expr, to_expr};
-use kinodyn_sym::normal::output::ExprBuilder;
 use kinodyn_sym::{Expr, Rational, Symbol};
 
 /// ẋ = f(x) + g(x)u in factored form: f = (q̇, M⁻¹·drift_force),
@@ -24,7 +23,9 @@ pub struct ControlForm {
     pub velocity: Vec<Expr>,
     /// M(q), n × n.
     pub mass_matrix: Vec<Vec<Expr>>,
-    /// −b(q, q̇), n entries: M q̈ = −b + B u.
+    /// −b(q, q̇), n entries: M q̈ = −b + B u. Kept factored as the product (−1) · b
+    /// with b in normal form (one node per entry, rather than b rebuilt term by term
+    /// with every sign flipped); [`ControlForm::explicit`] brings it to normal form.
     pub drift_force: Vec<Expr>,
     /// B(q), n × m.
     pub input_matrix: Vec<Vec<Expr>>,
@@ -52,7 +53,7 @@ pub fn control_form(eom: &EquationsOfMotion) -> ControlForm {
         inputs: eom.inputs.clone(),
         velocity: eom.qdot.iter().map(|&s| Expr::symbol(s)).collect(),
         mass_matrix: eom.mass_matrix.clone(),
-        drift_force: eom.minus_b(&mut ExprBuilder::new()),
+        drift_force: eom.b.iter().map(|b| -b).collect(),
         input_matrix: eom.input_matrix.clone(),
     }
 }

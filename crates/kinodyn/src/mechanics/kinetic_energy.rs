@@ -12,8 +12,8 @@ use super::derivative::derivative;
 use crate::model::Body;
 use kinodyn_sym::normal::Frac;
 use kinodyn_sym::normal::convert::{from_expr, to_expr};
-use kinodyn_sym::normal::output::ExprBuilder;
 use kinodyn_sym::normal::generator::sym_id;
+use kinodyn_sym::normal::output::ExprBuilder;
 use kinodyn_sym::{Expr, Rational, Symbol};
 
 /// M(q) = Σₖ mₖ JₖᵀJₖ + Iₖ JωₖᵀJωₖ of `bodies` in the coordinates `q`, in normal form.
@@ -110,13 +110,6 @@ pub(crate) fn kinetic_energy_frac(m: &[Vec<Frac>], qdot: &[Symbol]) -> Frac {
         }
     }
     t.finish()
-}
-
-/// A matrix of normal forms as expressions.
-pub(crate) fn to_exprs(m: &[Vec<Frac>], out: &mut ExprBuilder) -> Vec<Vec<Expr>> {
-    m.iter()
-        .map(|r| r.iter().map(|f| out.frac(f)).collect())
-        .collect()
 }
 
 /// A symmetric matrix of normal forms as expressions, each pair Mᵢⱼ = Mⱼᵢ converted once.

@@ -34,7 +34,7 @@ pub mod potential;
 
 mod accumulate;
 
-pub use christoffel::coriolis_matrix;
+pub use christoffel::{CoriolisMatrix, coriolis_matrix};
 pub use control_form::{ControlForm, ExplicitControlForm, control_form, explicit_inverse};
 pub use dissipation::external_forces;
 pub use euler_lagrange::velocity_product_terms;
@@ -102,8 +102,10 @@ pub struct EquationsOfMotion {
     pub mass_matrix: Vec<Vec<Expr>>,
     /// b(q, q̇) = Ṁq̇ − ½∇(q̇ᵀMq̇) + ∇V − f_ext (n(q, q̇) for a nonholonomic model).
     pub b: Vec<Expr>,
-    /// C(q, q̇), n × n, from the Christoffel symbols: C q̇ = Ṁq̇ − ½∇(q̇ᵀMq̇).
-    pub coriolis: Vec<Vec<Expr>>,
+    /// C(q, q̇), n × n, from the Christoffel symbols: C q̇ = Ṁq̇ − ½∇(q̇ᵀMq̇). Built on
+    /// first use (it is the largest output and b does not need it); derefs to
+    /// `Vec<Vec<Expr>>`.
+    pub coriolis: CoriolisMatrix,
     /// ∇V (n).
     pub gravity: Vec<Expr>,
     /// f_ext = forces − ∂R/∂q̇ (n).
@@ -114,30 +116,6 @@ pub struct EquationsOfMotion {
     pub potential: Expr,
     /// T = ½ q̇ᵀ M q̇.
     pub kinetic_energy: Expr,
-    /// b as derived, in normal form, for [`control_form`] (used while `b` is unchanged).
-    normal_b: NormalBias,
-}
-
-/// The normal forms of b beside the expressions they were converted to.
-#[derive(Debug, Clone)]
-struct NormalBias {
-    exprs: Vec<Expr>,
-    forms: Vec<Frac>,
-}
-
-impl EquationsOfMotion {
-    /// −b in normal form, entry by entry: from the derivation's own normal forms while
-    /// `b` is the derived one, else by bringing `b` to normal form.
-    pub(crate) fn minus_b(&self, out: &mut ExprBuilder) -> Vec<Expr> {
-        self.b
-            .iter()
-            .enumerate()
-            .map(|(i, e)| match (self.normal_b.exprs.get(i), self.normal_b.forms.get(i)) {
-                (Some(d), Some(f)) if d == e => out.frac(&f.neg()),
-                _ => out.frac(&from_expr(e).neg()),
-            })
-            .collect()
-    }
 }
 
 /// The Euler-Lagrange equations of a dynamic or nonholonomic dynamic model.
@@ -160,10 +138,7 @@ pub fn equations_of_motion(model: &Model) -> Result<EquationsOfMotion, Mechanics
     let grad_v: Vec<Frac> = q.iter().map(|&s| derivative::derivative(&v, s)).collect();
     let external = dissipation::external_forces_frac(model.forces(), model.dissipation(), &qdot);
     let dm = euler_lagrange::mass_derivatives(&m, &q);
-    let coriolis = christoffel::coriolis(&dm, &qdot);
-    // Ṁq̇ − ½∇(q̇ᵀMq̇) = C q̇: cheaper from C than from ∂M again
-    // (`velocity_product_terms` computes it directly).
-    let velocity = christoffel::times_velocity(&coriolis, &qdot);
+    let velocity = christoffel::velocity_terms(&dm, &qdot);
     let b = euler_lagrange::bias(&velocity, &grad_v, &external);
     let t = kinetic_energy::kinetic_energy_frac(&m, &qdot);
     let input_matrix = model
@@ -179,7 +154,7 @@ pub fn equations_of_motion(model: &Model) -> Result<EquationsOfMotion, Mechanics
     let gravity = vec_expr(&grad_v);
     let external = vec_expr(&external);
     let mass_matrix = kinetic_energy::symmetric_to_exprs(&m, &mut out);
-    let coriolis = kinetic_energy::to_exprs(&coriolis, &mut out);
+    let coriolis = CoriolisMatrix::new(dm, qdot.clone());
     Ok(EquationsOfMotion {
         kind: model.kind(),
         q,
@@ -193,10 +168,6 @@ pub fn equations_of_motion(model: &Model) -> Result<EquationsOfMotion, Mechanics
         input_matrix,
         potential: out.frac(&v),
         kinetic_energy: out.frac(&t),
-        normal_b: NormalBias {
-            exprs: b_expr.clone(),
-            forms: b,
-        },
         b: b_expr,
     })
 }
