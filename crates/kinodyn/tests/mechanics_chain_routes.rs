@@ -141,7 +141,7 @@ impl Chain {
     }
 }
 
-/// f at x + s·h·eᵢ.
+/// x + s·eᵢ.
 fn along(x: &[f64], i: usize, s: f64) -> Vec<f64> {
     let mut y = x.to_vec();
     y[i] += s;
@@ -163,8 +163,8 @@ fn m_and_b_match_finite_differences_of_the_energy() {
         // T is quadratic in q̇: Mᵢⱼ = T(eᵢ + eⱼ) − T(eᵢ − eⱼ) over 2 (polarisation).
         for i in 0..N {
             for j in 0..N {
-                let plus = along(&along(&vec![0.0; N], i, 1.0), j, 1.0);
-                let minus = along(&along(&vec![0.0; N], i, 1.0), j, -1.0);
+                let plus = along(&along(&[0.0; N], i, 1.0), j, 1.0);
+                let minus = along(&along(&[0.0; N], i, 1.0), j, -1.0);
                 let fd = (chain.kinetic(&q, &plus) - chain.kinetic(&q, &minus)) / 2.0;
                 assert!(close(m[i][j], fd, 1e-7), "M[{i}][{j}] {} vs {fd}", m[i][j]);
             }
