@@ -34,7 +34,7 @@ pub mod potential;
 
 mod accumulate;
 
-pub use christoffel::coriolis_matrix;
+pub use christoffel::{CoriolisMatrix, coriolis_matrix};
 pub use control_form::{ControlForm, ExplicitControlForm, control_form, explicit_inverse};
 pub use dissipation::external_forces;
 pub use euler_lagrange::velocity_product_terms;
@@ -43,7 +43,8 @@ pub use potential::{gradient, gravity_potential};
 
 use crate::model::{Model, ModelKind};
 use kinodyn_sym::normal::Frac;
-use kinodyn_sym::normal::convert::{from_expr, to_expr};
+use kinodyn_sym::normal::convert::from_expr;
+use kinodyn_sym::normal::output::ExprBuilder;
 use kinodyn_sym::{Expr, Symbol};
 
 /// Why equations of motion could not be derived or used.
@@ -101,8 +102,10 @@ pub struct EquationsOfMotion {
     pub mass_matrix: Vec<Vec<Expr>>,
     /// b(q, q̇) = Ṁq̇ − ½∇(q̇ᵀMq̇) + ∇V − f_ext (n(q, q̇) for a nonholonomic model).
     pub b: Vec<Expr>,
-    /// C(q, q̇), n × n, from the Christoffel symbols: C q̇ = Ṁq̇ − ½∇(q̇ᵀMq̇).
-    pub coriolis: Vec<Vec<Expr>>,
+    /// C(q, q̇), n × n, from the Christoffel symbols: C q̇ = Ṁq̇ − ½∇(q̇ᵀMq̇). Built on
+    /// first use (it is the largest output and b does not need it); derefs to
+    /// `Vec<Vec<Expr>>`.
+    pub coriolis: CoriolisMatrix,
     /// ∇V (n).
     pub gravity: Vec<Expr>,
     /// f_ext = forces − ∂R/∂q̇ (n).
@@ -139,10 +142,7 @@ pub fn equations_of_motion(model: &Model) -> Result<EquationsOfMotion, Mechanics
     let grad_v: Vec<Frac> = q.iter().map(|&s| derivative::derivative(&v, s)).collect();
     let external = dissipation::external_forces_frac(model.forces(), model.dissipation(), &qdot);
     let dm = euler_lagrange::mass_derivatives(&m, &q);
-    let coriolis = christoffel::coriolis(&dm, &qdot);
-    // Ṁq̇ − ½∇(q̇ᵀMq̇) = C q̇: cheaper from C than from ∂M again
-    // (`velocity_product_terms` computes it directly).
-    let velocity = christoffel::times_velocity(&coriolis, &qdot);
+    let velocity = christoffel::velocity_terms(&dm, &qdot);
     let b = euler_lagrange::bias(&velocity, &grad_v, &external);
     let t = kinetic_energy::kinetic_energy_frac(&m, &qdot);
     let input_matrix = model
@@ -151,20 +151,27 @@ pub fn equations_of_motion(model: &Model) -> Result<EquationsOfMotion, Mechanics
         .iter()
         .map(|r| r.iter().map(kinodyn_sym::normal).collect())
         .collect();
-    let vec_expr = |v: &[Frac]| v.iter().map(to_expr).collect::<Vec<Expr>>();
+    // One builder for every output: monomials and trigonometric factors are shared.
+    let mut out = ExprBuilder::new();
+    let mut vec_expr = |v: &[Frac]| v.iter().map(|f| out.frac(f)).collect::<Vec<Expr>>();
+    let b_expr = vec_expr(&b);
+    let gravity = vec_expr(&grad_v);
+    let external = vec_expr(&external);
+    let mass_matrix = kinetic_energy::symmetric_to_exprs(&m, &mut out);
+    let coriolis = CoriolisMatrix::new(dm, qdot.clone());
     Ok(EquationsOfMotion {
         kind: model.kind(),
         q,
         qdot,
         inputs: model.inputs().iter().map(|s| Symbol::new(s)).collect(),
         parameters: model.parameters().iter().map(|p| p.symbol).collect(),
-        mass_matrix: kinetic_energy::to_exprs(&m),
-        b: vec_expr(&b),
-        coriolis: kinetic_energy::to_exprs(&coriolis),
-        gravity: vec_expr(&grad_v),
-        external: vec_expr(&external),
+        mass_matrix,
+        coriolis,
+        gravity,
+        external,
         input_matrix,
-        potential: to_expr(&v),
-        kinetic_energy: to_expr(&t),
+        potential: out.frac(&v),
+        kinetic_energy: out.frac(&t),
+        b: b_expr,
     })
 }
