@@ -15,6 +15,7 @@
 //! With `--batch N`, N runs draw the `--vary` ranges from `--seed` ([`batch`]).
 
 mod batch;
+mod inputs;
 mod output;
 mod parametric;
 mod picture;
@@ -22,15 +23,12 @@ pub use picture::with_model_units;
 mod progress;
 mod system;
 
-use crate::args::{ModelArgs, expressions, numbers};
+use crate::args::{ModelArgs, numbers};
 use crate::input::BadInput;
 use clap::{Args, ValueEnum};
 use kinodyn::compiled::Baumgarte;
 use kinodyn::model::Model;
-use kinodyn::sim::{
-    Dopri5Options, ExpressionInput, Input, Method, Options, Output, SimError, System, simulate,
-};
-use kinodyn_sym::Symbol;
+use kinodyn::sim::{Dopri5Options, Input, Method, Options, Output, SimError, System, simulate};
 use output::OutFormat;
 use std::cell::Cell;
 use std::path::PathBuf;
@@ -71,6 +69,23 @@ pub struct SimulateArgs {
     /// Absent: u = 0.
     #[arg(long, value_name = "EXPR,...", allow_hyphen_values = true)]
     u: Option<String>,
+    /// A segment of a piecewise input, repeatable: its duration (s) and m
+    /// expressions of its own time t (0 at its start) and the states
+    /// (`--segment "2: 1, 0" --segment "1: 0, 0.5*t"`); the last goes on past its end.
+    #[arg(long, value_name = "DURATION:EXPR,...", allow_hyphen_values = true,
+          conflicts_with_all = ["u", "segments", "u_table"])]
+    segment: Vec<String>,
+    /// Piecewise inputs from FILE.json: `{"segments": [{"inputs": [...], "duration":
+    /// T}, ...]}`, as `kinodyn steer --json` prints a plan.
+    #[arg(long, value_name = "FILE.json", conflicts_with_all = ["u", "u_table"])]
+    segments: Option<PathBuf>,
+    /// Sampled inputs from FILE.csv: a header `t,NAME,...` naming the model's
+    /// inputs in order, then rows; interpolated linearly (`--hold`: held).
+    #[arg(long, value_name = "FILE.csv", conflicts_with = "u")]
+    u_table: Option<PathBuf>,
+    /// Hold each sample of --u-table until the next (zero-order hold).
+    #[arg(long)]
+    hold: bool,
     /// The final time (s, > 0); the run starts at t = 0.
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
     tf: String,
@@ -94,6 +109,10 @@ pub struct SimulateArgs {
     /// default 10,10; 0 switches the stabilisation off).
     #[arg(long, value_name = "ALPHA[,BETA]", allow_hyphen_values = true)]
     baumgarte: Option<String>,
+    /// Drive a constrained dynamic model's reduced form by its pseudo-accelerations
+    /// a = v_dot (the inputs `<v>_dot`), realised by u = B⁻¹(M a + b).
+    #[arg(long)]
+    pseudo_accelerations: bool,
     /// Write the trajectory to FILE: CSV for `.csv`, JSON for `.json`.
     #[arg(long, value_name = "FILE.csv|FILE.json")]
     out: Option<PathBuf>,
@@ -154,12 +173,20 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         &args.model.model,
         args.form,
         baumgarte,
+        args.pseudo_accelerations,
         !varied.is_empty(),
     )?;
     let states = family.nominal.state_names();
     let inputs = family.nominal.input_names();
     let x0 = numbers("x0", &args.x0, &states)?;
-    let input = input_signal(args.u.as_deref(), &inputs, &states, &model, &varied)?;
+    let sources = inputs::Sources {
+        u: args.u.as_deref(),
+        segments: &args.segment,
+        segments_file: args.segments.as_deref(),
+        table: args.u_table.as_deref(),
+        hold: args.hold,
+    };
+    let input = inputs::signal(sources, &inputs, &states, &model, &varied)?;
     let opts = options(&args)?;
     let setup = Setup {
         model,
@@ -300,72 +327,6 @@ fn options(args: &SimulateArgs) -> Result<Options, BadInput> {
             }
         }
     })
-}
-
-/// The input u(t, x) of `--u`: m expressions of `t`, the states and the parameters
-/// (at their nominal values), or u = 0 when absent. A parameter a batch varies may
-/// not appear (the expressions are compiled once, with the nominal values).
-fn input_signal(
-    given: Option<&str>,
-    inputs: &[String],
-    states: &[String],
-    model: &Model,
-    varied: &[String],
-) -> Result<Input, BadInput> {
-    let Some(text) = given else {
-        return Ok(Input::constant(&vec![0.0; inputs.len()]));
-    };
-    let exprs = expressions("u", text)?;
-    if exprs.len() != inputs.len() {
-        return Err(BadInput(format!(
-            "--u {text}: expected {} expression(s) ({}), got {}",
-            inputs.len(),
-            if inputs.is_empty() {
-                "the model has no inputs".to_string()
-            } else {
-                inputs.join(", ")
-            },
-            exprs.len()
-        )));
-    }
-    let params: Vec<(&str, f64)> = model
-        .parameters()
-        .iter()
-        .map(|p| (p.name.as_str(), p.value))
-        .collect();
-    for (i, e) in exprs.iter().enumerate() {
-        for sym in e.symbols() {
-            let name = sym.name();
-            if varied.iter().any(|v| **v == *name) {
-                return Err(BadInput(format!(
-                    "--vary {name}: the parameter appears in --u (entry {}); input \
-                     expressions take the parameters' nominal values, so a batch cannot \
-                     vary it",
-                    i + 1
-                )));
-            }
-            let known = sym == Symbol::new("t")
-                || states.iter().any(|s| **s == *name)
-                || params.iter().any(|(p, _)| *p == &*name);
-            if !known {
-                let param_names: Vec<&str> = params.iter().map(|(p, _)| *p).collect();
-                return Err(BadInput(format!(
-                    "--u: entry {} `{e}` has the unknown name `{name}`; the inputs may use \
-                     t, the states ({}) and the parameters ({})",
-                    i + 1,
-                    states.join(", "),
-                    if param_names.is_empty() {
-                        "none".to_string()
-                    } else {
-                        param_names.join(", ")
-                    }
-                )));
-            }
-        }
-    }
-    let e =
-        ExpressionInput::new(&exprs, states, &params).map_err(|e| BadInput(format!("--u: {e}")))?;
-    Ok(Input::Expression(e))
 }
 
 /// `--baumgarte ALPHA[,BETA]`: α and β (s⁻¹), finite and ≥ 0; β defaults to α.

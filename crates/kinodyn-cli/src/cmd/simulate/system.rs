@@ -20,8 +20,8 @@ use super::parametric::ParametricKinematics;
 use crate::input::BadInput;
 use clap::ValueEnum;
 use kinodyn::compiled::{
-    Baumgarte, CompiledDynamics, DynamicSystem, KinematicSystem, MultiplierSystem, ReducedSystem,
-    dynamic_state_names,
+    Baumgarte, CompiledDynamics, DynamicSystem, KinematicSystem, MultiplierSystem,
+    PseudoAccelerationSystem, ReducedSystem, dynamic_state_names,
 };
 use kinodyn::constrained_dynamics::ConstrainedDynamics;
 use kinodyn::dynamic_extension::ExtendedSystem;
@@ -65,6 +65,9 @@ pub enum SimSystem {
     Multipliers(MultiplierSystem),
     /// The dynamic extension q̇ = G(q)v, v̇ = a of a kinematic model, state (q, v).
     Extended(ExtendedSystem),
+    /// The reduced model of a constrained dynamic model driven by its
+    /// pseudo-accelerations a = v̇ (realised by u = B⁻¹(Ma + b)), state (q, v).
+    PseudoAcceleration(PseudoAccelerationSystem),
     /// A batch draw whose parameter values the model cannot be compiled with (a
     /// value making an expression non-finite): every evaluation fails with the
     /// reason, so that the run ends with status `non_finite`.
@@ -106,6 +109,7 @@ impl SimSystem {
             SimSystem::Reduced(s) => s,
             SimSystem::Multipliers(s) => s,
             SimSystem::Extended(s) => s,
+            SimSystem::PseudoAcceleration(s) => s,
             SimSystem::Invalid(s) => s,
         }
     }
@@ -156,6 +160,8 @@ pub enum Recompile {
     Constrained(Box<ConstrainedFamily>),
     /// A kinematic model's dynamic extension: the model file itself.
     Extension(Box<Model>),
+    /// A constrained dynamic model driven by its pseudo-accelerations: the file.
+    PseudoAcceleration(Box<Model>),
 }
 
 impl Recompile {
@@ -173,6 +179,14 @@ impl Recompile {
                 let m = m.with_params(&named).map_err(|e| e.to_string())?;
                 ExtendedSystem::from_model(&m)
                     .map(SimSystem::Extended)
+                    .map_err(|e| e.to_string())
+            }
+            Recompile::PseudoAcceleration(m) => {
+                let named: Vec<(&str, f64)> =
+                    values.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+                let m = m.with_params(&named).map_err(|e| e.to_string())?;
+                PseudoAccelerationSystem::from_model(&m)
+                    .map(SimSystem::PseudoAcceleration)
                     .map_err(|e| e.to_string())
             }
         }
@@ -242,7 +256,10 @@ impl Family {
                 k.set_parameters(&values);
                 SimSystem::KinematicWithParameters(k)
             }
-            SimSystem::Reduced(_) | SimSystem::Multipliers(_) | SimSystem::Extended(_) => {
+            SimSystem::Reduced(_)
+            | SimSystem::Multipliers(_)
+            | SimSystem::Extended(_)
+            | SimSystem::PseudoAcceleration(_) => {
                 let named: Vec<(String, f64)> = self
                     .parameters
                     .iter()
@@ -275,9 +292,24 @@ pub fn build(
     model_arg: &str,
     form: Option<Form>,
     baumgarte: Option<Baumgarte>,
+    accelerations: bool,
     parametric: bool,
 ) -> anyhow::Result<Family> {
     let kind = m.kind();
+    if accelerations && (kind != ModelKind::NonholonomicDynamic || form == Some(Form::Multipliers))
+    {
+        return Err(BadInput(format!(
+            "--pseudo-accelerations: drives the reduced form of a constrained dynamic model \
+             by a = v_dot; MODEL `{model_arg}` is a {} model{}",
+            kind.as_str(),
+            if form == Some(Form::Multipliers) {
+                " in --form multipliers"
+            } else {
+                ""
+            }
+        ))
+        .into());
+    }
     let unconstrained = kind != ModelKind::NonholonomicDynamic;
     if baumgarte.is_some() && unconstrained {
         return Err(BadInput(format!(
@@ -305,6 +337,16 @@ pub fn build(
                 Vec::new()
             },
             recompile: parametric.then(|| Arc::new(Recompile::Extension(Box::new(m.clone())))),
+        }),
+        (ModelKind::NonholonomicDynamic, _) if accelerations => Ok(Family {
+            nominal: SimSystem::PseudoAcceleration(PseudoAccelerationSystem::from_model(m)?),
+            parameters: if parametric {
+                parameter_values(m)
+            } else {
+                Vec::new()
+            },
+            recompile: parametric
+                .then(|| Arc::new(Recompile::PseudoAcceleration(Box::new(m.clone())))),
         }),
         (ModelKind::NonholonomicDynamic, form) => {
             constrained(m, form.unwrap_or(Form::Reduced), baumgarte, parametric)
