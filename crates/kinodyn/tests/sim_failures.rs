@@ -2,7 +2,8 @@
 //! values, a singular mass matrix, and setups that are refused.
 
 use kinodyn::sim::{
-    Dopri5Options, FnSystem, Input, Method, Options, SimError, Status, SystemError, simulate,
+    Dopri5Options, ExpressionInput, FnSystem, Input, Method, Options, Piecewise, Segment, SimError,
+    Status, SystemError, simulate,
 };
 
 fn dopri5(tol: f64) -> Method {
@@ -148,4 +149,50 @@ fn bad_setups_are_refused() {
             "{o:?}"
         );
     }
+}
+
+#[test]
+fn expressions_in_too_few_state_names_are_refused() {
+    // ẋ₁ = u, ẋ₂ = 0 with u written in the one name `a`: the state has 2 values
+    let sys = FnSystem::new(2, 1, |_t, _x: &[f64], u: &[f64], dx: &mut [f64]| {
+        dx[0] = u[0];
+        dx[1] = 0.0;
+    });
+    let ok = Options::new(0.0, 1.0, Method::Rk4 { dt: 0.25 });
+    let short = ExpressionInput::parse(&["a"], &["a"], &[]).unwrap();
+    assert_eq!(short.n_states(), 1);
+    let refused = SimError::InputStateLength {
+        expected: 2,
+        got: 1,
+    };
+    let mut u = Input::Expression(short.clone());
+    assert_eq!(
+        simulate(&sys, &mut u, &[1.0, 0.0], &ok).unwrap_err(),
+        refused
+    );
+    // also inside a piecewise segment
+    let mut p = Input::Piecewise(Piecewise::new(
+        0.0,
+        vec![
+            Segment {
+                duration: 0.5,
+                input: Input::constant(&[1.0]),
+            },
+            Segment {
+                duration: 0.5,
+                input: Input::Expression(short),
+            },
+        ],
+    ));
+    assert_eq!(
+        simulate(&sys, &mut p, &[1.0, 0.0], &ok).unwrap_err(),
+        refused
+    );
+    // with both names the run goes: ẋ₁ = x₁ from 1 gives e¹ ≈ 2.71828 (RK4 at h = 1/4)
+    let full = ExpressionInput::parse(&["a"], &["a", "b"], &[]).unwrap();
+    let traj = simulate(&sys, &mut Input::Expression(full), &[1.0, 0.0], &ok).unwrap();
+    let (_, x) = traj.last().unwrap();
+    let step: f64 =
+        1.0 + 0.25 + 0.25f64.powi(2) / 2.0 + 0.25f64.powi(3) / 6.0 + 0.25f64.powi(4) / 24.0;
+    assert!((x[0] - step.powi(4)).abs() < 1e-12, "{}", x[0]);
 }

@@ -130,6 +130,15 @@ pub enum SimError {
         /// The number given.
         got: usize,
     },
+    /// The input's expressions are written in a different number of state names
+    /// than the system's n.
+    #[error("input expressions: written in {got} state names, the system has {expected}")]
+    InputStateLength {
+        /// n.
+        expected: usize,
+        /// The number of state names of the expressions.
+        got: usize,
+    },
     /// An option is out of its range (its name and the reason).
     #[error("--{0}: {1}")]
     Option(&'static str, String),
@@ -192,6 +201,16 @@ pub fn simulate<S: System + ?Sized>(
         return Err(SimError::InputLength {
             expected: sys.n_inputs(),
             got: input.len(),
+        });
+    }
+    if let Some(&got) = input
+        .expression_state_counts()
+        .iter()
+        .find(|&&k| k != sys.dim())
+    {
+        return Err(SimError::InputStateLength {
+            expected: sys.dim(),
+            got,
         });
     }
     check(opts)?;

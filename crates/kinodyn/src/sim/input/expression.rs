@@ -40,6 +40,7 @@ pub enum InputError {
 #[derive(Clone)]
 pub struct ExpressionInput {
     tape: Arc<Tape>,
+    /// [t, x₁, …, xₙ]: n + 1 values.
     args: Vec<f64>,
     ws: Workspace,
 }
@@ -100,7 +101,26 @@ impl ExpressionInput {
         self.len() == 0
     }
 
+    /// n, the number of state names the expressions were built with: the state
+    /// `x` they are evaluated at must have n values.
+    pub fn n_states(&self) -> usize {
+        self.args.len() - 1
+    }
+
+    /// u = e(t, x).
+    ///
+    /// # Panics
+    /// If `x` does not have [`n_states`](Self::n_states) values (programmer
+    /// misuse: [`simulate`](crate::sim::simulate) checks the lengths before a
+    /// run and fails with [`SimError::InputStateLength`](crate::sim::SimError)).
     pub(super) fn eval(&mut self, t: f64, x: &[f64], u: &mut [f64]) {
+        assert_eq!(
+            x.len(),
+            self.n_states(),
+            "expression input built for {} state names evaluated at a state of {} values",
+            self.n_states(),
+            x.len()
+        );
         self.args[0] = t;
         self.args[1..].copy_from_slice(x);
         self.tape.eval(&self.args, u, &mut self.ws);

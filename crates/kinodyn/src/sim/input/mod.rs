@@ -78,7 +78,29 @@ impl Input {
         self.len() == 0
     }
 
+    /// The numbers of state values the expressions of this input read (one
+    /// entry per [`ExpressionInput`], also inside piecewise segments); a
+    /// simulation requires each to be the system's n.
+    pub fn expression_state_counts(&self) -> Vec<usize> {
+        match self {
+            Input::Expression(e) => vec![e.n_states()],
+            Input::Piecewise(p) => p
+                .segments()
+                .iter()
+                .flat_map(|s| s.input.expression_state_counts())
+                .collect(),
+            Input::Constant(_) | Input::Table(_) | Input::Closure(..) => Vec::new(),
+        }
+    }
+
     /// u = u(t, x), the right-continuous value at t (`u` has length m).
+    ///
+    /// # Panics
+    /// If `u` does not have m values, or an expression input is evaluated at an
+    /// `x` whose length differs from its number of state names
+    /// ([`expression_state_counts`](Input::expression_state_counts)):
+    /// programmer misuse, which [`simulate`](super::simulate) rules out with a
+    /// [`SimError`](super::SimError) before a run.
     pub fn eval(&mut self, t: f64, x: &[f64], u: &mut [f64]) {
         self.eval_side(t, x, u, Side::Right);
     }
@@ -86,6 +108,9 @@ impl Input {
     /// u = lim u(s, x) as s → t from below: the value of the segment or table
     /// interval that ends at t (equal to [`eval`](Input::eval) where u is
     /// continuous in t).
+    ///
+    /// # Panics
+    /// As [`eval`](Input::eval).
     pub fn eval_left(&mut self, t: f64, x: &[f64], u: &mut [f64]) {
         self.eval_side(t, x, u, Side::Left);
     }
