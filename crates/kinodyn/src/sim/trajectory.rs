@@ -83,8 +83,32 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    /// An empty trajectory with the given diagnostics present.
-    pub(crate) fn empty(energy: bool, residual: bool) -> Self {
+    /// An empty trajectory (no samples, status `finished`, zero work counters)
+    /// with the `energy` and `constraint_residual` columns present where asked.
+    ///
+    /// For an integrator loop of one's own: push each sample (tₖ, xₖ, uₖ and the
+    /// diagnostics) into the public fields, set `status` and `stats`, and write
+    /// the result with [`to_csv`](Trajectory::to_csv) or
+    /// [`to_json`](Trajectory::to_json) in the format `kinodyn simulate` writes.
+    ///
+    /// ```
+    /// use kinodyn::sim::{Status, Trajectory};
+    /// // explicit Euler for ẋ = −x, x(0) = 1, h = 0.5: xₖ = 0.5ᵏ, E = x²/2 recorded
+    /// let mut traj = Trajectory::empty(true, false);
+    /// let (h, mut x) = (0.5, 1.0f64);
+    /// for k in 0..3 {
+    ///     traj.t.push(k as f64 * h);
+    ///     traj.x.push(vec![x]);
+    ///     traj.u.push(vec![]);
+    ///     traj.energy.as_mut().unwrap().push(x * x / 2.0);
+    ///     x += h * -x;
+    /// }
+    /// traj.stats.accepted_steps = 2;
+    /// assert_eq!(traj.status, Status::Finished);
+    /// let csv = traj.to_csv(&["x"], &[] as &[&str]);
+    /// assert_eq!(csv, "t,x,energy\n0,1,0.5\n0.5,0.5,0.125\n1,0.25,0.03125\n");
+    /// ```
+    pub fn empty(energy: bool, residual: bool) -> Self {
         Trajectory {
             t: Vec::new(),
             x: Vec::new(),
@@ -115,7 +139,9 @@ impl Trajectory {
     /// and one row per sample, numbers in Rust's shortest round-trip form.
     ///
     /// # Panics
-    /// If the numbers of names differ from n or m (programmer misuse).
+    /// If the numbers of names differ from n or m, or the columns (`t`, `x`,
+    /// `u` and the diagnostics present) have different lengths (programmer
+    /// misuse).
     pub fn to_csv<S: AsRef<str>, T: AsRef<str>>(&self, states: &[S], inputs: &[T]) -> String {
         if let (Some(x), Some(u)) = (self.x.first(), self.u.first()) {
             assert_eq!(x.len(), states.len(), "to_csv: state names");
