@@ -13,7 +13,7 @@
 //! - [`extended_control_system`]: the symbolic ẋ = f(x) + g(x)a, for the analysis
 //!   (it is [`crate::nonholonomic_reduction::dynamic_extension`] of the model's G).
 //! - [`ExtendedSystem`]: the compiled one, a [`System`] for `sim`, with the Jacobians
-//!   ∂ẋ/∂x = [[∂(Gv)/∂q, G], [0, 0]] and ∂ẋ/∂a = [[0], [Iₘ]].
+//!   ∂ẋ/∂x = `[[∂(Gv)/∂q, G], [0, 0]]` and ∂ẋ/∂a = `[[0], [Iₘ]]`.
 
 use crate::compiled::CompiledKinematics;
 use crate::lie::ControlSystem;
@@ -131,8 +131,8 @@ impl ExtendedSystem {
         out[n..n + m].copy_from_slice(a);
     }
 
-    /// ∂ẋ/∂x ((n + m) × (n + m)) = [[∂(Gv)/∂q, G], [0, 0]] and ∂ẋ/∂a ((n + m) × m)
-    /// = [[0], [Iₘ]], row-major.
+    /// ∂ẋ/∂x ((n + m) × (n + m)) = `[[∂(Gv)/∂q, G], [0, 0]]` and ∂ẋ/∂a
+    /// ((n + m) × m) = `[[0], [Iₘ]]`, row-major.
     pub fn jacobians(&self, x: &[f64], dfdx: &mut [f64], dfda: &mut [f64]) {
         let (n, m) = (self.n, self.m);
         let w = n + m;

@@ -1,5 +1,5 @@
 //! Numeric evaluators of the symbolic models, compiled to tapes
-//! ([`kinodyn_sym::compile`]).
+//! ([`kinodyn_sym::compile`](mod@kinodyn_sym::compile)).
 //!
 //! - [`CompiledDynamics`]: M(q), b(q, q̇), B(q) of M q̈ + b = B u; the control form
 //!   ẋ = f(x) + g(x)u with q̈ = M⁻¹(Bu − b) by a Cholesky solve; the inverse dynamics

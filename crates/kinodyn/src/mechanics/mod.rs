@@ -5,10 +5,10 @@
 //! external forces f_ext = f − ∂R/∂q̇ ([`dissipation`]) and B(q), the Euler-Lagrange
 //! equations give b = Ṁq̇ − ½∇(q̇ᵀMq̇) + ∇V − f_ext ([`euler_lagrange`]); the Coriolis
 //! matrix C(q, q̇) from the Christoffel symbols ([`christoffel`]) has
-//! C q̇ = Ṁq̇ − ½∇(q̇ᵀMq̇); the control form is ẋ = f(x) + g(x)u ([`control_form`]).
+//! C q̇ = Ṁq̇ − ½∇(q̇ᵀMq̇); the control form is ẋ = f(x) + g(x)u ([`control_form`](fn@control_form)).
 //!
 //! Everything is symbolic, parameters stay symbols, and every result is in normal form
-//! ([`kinodyn_sym::normal`]). The work is done inside the normal form (a derivative of
+//! ([`kinodyn_sym::normal`](mod@kinodyn_sym::normal)). The work is done inside the normal form (a derivative of
 //! Fourier polynomials, [`derivative`]) and converted to expressions once.
 //!
 //! For a nonholonomic dynamic model (constraints and dynamics) the same derivation
