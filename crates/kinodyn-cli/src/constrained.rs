@@ -129,11 +129,10 @@ pub struct Point<'a> {
 pub fn eval(loaded: &LoadedModel, p: &Point<'_>) -> anyhow::Result<()> {
     let values = evaluate(loaded, p)?;
     if p.json {
-        println!("{}", report::json(&values, false));
+        crate::stdout::println(&report::json(&values, false).to_string())
     } else {
-        print!("{}", report::text(&values));
+        crate::stdout::print(&report::text(&values))
     }
-    Ok(())
 }
 
 /// The report of `loaded` evaluated at the point `p`.

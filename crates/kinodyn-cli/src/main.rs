@@ -9,6 +9,11 @@
 //!   with miette's graphical report: the file, line and column, and the line with the
 //!   mistake underlined and labelled;
 //! - 1 on any other failure.
+//!
+//! Results go to stdout only through [`stdout`], which ends quietly on a closed
+//! pipe (`print!` would panic there): `print_stdout` warns on any other use.
+
+#![warn(clippy::print_stdout)]
 
 mod args;
 mod cmd;

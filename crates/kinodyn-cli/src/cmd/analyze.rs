@@ -62,16 +62,16 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
                 "rank_tolerance": RANK_TOLERANCE,
             });
         }
-        println!("{j}");
+        crate::stdout::println(&j.to_string())
     } else {
-        print!("{}", to_text(model, &analysis));
+        let mut text = to_text(model, &analysis);
         if analysis.drift.is_some() && method == gaussian_control_form::METHOD {
-            println!(
-                "  (f and g with M^-1 applied by Gaussian elimination, n > 3; ranks numeric at {SAMPLE_COUNT} random points)"
-            );
+            text.push_str(&format!(
+                "  (f and g with M^-1 applied by Gaussian elimination, n > 3; ranks numeric at {SAMPLE_COUNT} random points)\n"
+            ));
         }
+        crate::stdout::print(&text)
     }
-    Ok(())
 }
 
 /// The bindings of `--at`, every list split; each value a constant expression.

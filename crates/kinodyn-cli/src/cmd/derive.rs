@@ -68,6 +68,5 @@ pub fn run(args: DeriveArgs) -> anyhow::Result<()> {
                 + &dynamic.code(&d, false)?
         }
     };
-    print!("{out}");
-    Ok(())
+    crate::stdout::print(&out)
 }

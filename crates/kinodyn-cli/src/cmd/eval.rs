@@ -175,11 +175,10 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         )?;
     }
     if args.json {
-        println!("{}", report::json(&values, false));
+        crate::stdout::println(&report::json(&values, false).to_string())
     } else {
-        print!("{}", report::text(&values));
+        crate::stdout::print(&report::text(&values))
     }
-    Ok(())
 }
 
 /// f(x) = (q̇, −M⁻¹b), g(x) = (0, M⁻¹B) and, with inputs, ẋ = f + g u (and with

@@ -111,19 +111,18 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
     std::fs::write(&args.out, &drawing.svg)
         .map_err(|e| anyhow::anyhow!("-o {}: cannot write: {e}", args.out))?;
     if args.json {
-        println!(
-            "{}",
-            json!({
+        crate::stdout::println(
+            &json!({
                 "file": args.out,
                 "input": args.file,
                 "samples": data.len(),
                 "pictures": drawing.pictures,
             })
-        );
+            .to_string(),
+        )
     } else {
-        println!("{}", summary(&args.out, &drawing.pictures));
+        crate::stdout::println(&summary(&args.out, &drawing.pictures))
     }
-    Ok(())
 }
 
 /// `wrote FILE: path (x, y, theta); configuration (x, y, theta); time_series (t, …)`.

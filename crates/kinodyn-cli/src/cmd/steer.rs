@@ -198,18 +198,16 @@ pub fn run(args: SteerArgs) -> anyhow::Result<()> {
         if let (Some(file), Some(d)) = (&args.plot, &drawing) {
             o.insert("plot".into(), json!({"file": file, "pictures": d.pictures}));
         }
-        println!("{}", Value::Object(o));
+        crate::stdout::println(&Value::Object(o).to_string())
     } else {
         let inputs = input_names(m);
-        print!(
-            "{}",
-            text(m.name(), &steered, &inputs, &reached_pose, phi, error)
-        );
+        let mut out = text(m.name(), &steered, &inputs, &reached_pose, phi, error);
         if let (Some(file), Some(d)) = (&args.plot, &drawing) {
-            println!("{}", crate::cmd::plot::summary(file, &d.pictures));
+            out.push_str(&crate::cmd::plot::summary(file, &d.pictures));
+            out.push('\n');
         }
+        crate::stdout::print(&out)
     }
-    Ok(())
 }
 
 /// The vehicle MODEL is, or the reason it cannot be steered (a [`BadInput`] naming
