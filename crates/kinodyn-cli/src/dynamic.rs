@@ -4,17 +4,11 @@
 
 use crate::report::{Entry, Key, Value};
 use kinodyn::mechanics::EquationsOfMotion;
-use kinodyn::model::{Model, ModelKind};
+use kinodyn::model::Model;
 use kinodyn_sym::{Expr, Symbol};
 
-/// derive and eval do not yet give the reduced model of a nonholonomic dynamic model.
-#[derive(Debug, Clone, thiserror::Error)]
-#[error(
-    "`{0}` is a nonholonomic dynamic model: derive and eval do not give its reduced model M v̇ + b = B u yet (the library has it in kinodyn::nonholonomic_reduction)"
-)]
-pub struct ReducedModelUnavailable(pub String);
-
-/// The symbolic entries of the dynamic (or nonholonomic dynamic) model `model`.
+/// The symbolic entries of the dynamic model `model` (a nonholonomic dynamic model's
+/// reduced entries are [`crate::constrained`]'s).
 ///
 /// The derivation is `kinodyn::mechanics::equations_of_motion`, passed through
 /// [`equation_entries`].
@@ -28,9 +22,6 @@ pub fn dynamic_entries(model: &Model) -> anyhow::Result<Vec<Entry<Expr>>> {
 pub fn dynamic_entries_and_equations(
     model: &Model,
 ) -> anyhow::Result<(Vec<Entry<Expr>>, EquationsOfMotion)> {
-    if model.kind() == ModelKind::NonholonomicDynamic {
-        return Err(ReducedModelUnavailable(model.name().to_string()).into());
-    }
     let e = kinodyn::mechanics::equations_of_motion(model)?;
     let parts = EquationParts {
         mass_matrix: &e.mass_matrix,
@@ -160,12 +151,5 @@ mod tests {
         };
         let printed = kinodyn_sym::parse("m2*(lc2^2 + l1*lc2*cos(q2)) + I2").unwrap();
         assert!(kinodyn_sym::equivalent(&mm[0][1], &printed), "{}", mm[0][1]);
-    }
-
-    #[test]
-    fn nonholonomic_models_say_the_reduced_model_is_missing() {
-        let m = Model::load("unicycle_dynamic").unwrap();
-        let e = dynamic_entries(&m).unwrap_err().to_string();
-        assert!(e.contains("reduced model"), "{e}");
     }
 }

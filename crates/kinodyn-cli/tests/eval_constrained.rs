@@ -153,3 +153,23 @@ fn the_state_is_q_with_v_and_qdot_is_refused() {
     assert_eq!(flat(&got["M"]), [2.0, 0.0, 0.0, 0.1]);
     assert!(got.get("lambda").is_none(), "lambda needs --u");
 }
+
+#[test]
+fn text_titles_name_the_state_q_v() {
+    // the reduced model is M(q)v̇ + b(q, v) = B(q)u: its b and τ are functions of
+    // (q, v) and the pseudo-accelerations v̇, not of q̇, q̈
+    let text = String::from_utf8(kinodyn(&["derive", "unicycle_dynamic"]).stdout).unwrap();
+    for title in ["b(q, v) =", "tau(q, v, v_dot) ="] {
+        assert!(text.contains(title), "{title}: {text}");
+    }
+    assert!(!text.contains("q_ddot"), "{text}");
+    let latex =
+        String::from_utf8(kinodyn(&["derive", "unicycle_dynamic", "--format", "latex"]).stdout)
+            .unwrap();
+    assert!(latex.contains("b(q, v) &="), "{latex}");
+    // a holonomic dynamic model keeps (q, q̇)
+    let arm = String::from_utf8(kinodyn(&["derive", "planar_2link"]).stdout).unwrap();
+    for title in ["b(q, q_dot) =", "tau(q, q_dot, q_ddot) ="] {
+        assert!(arm.contains(title), "{title}: {arm}");
+    }
+}

@@ -14,7 +14,7 @@ pub fn latex<T: Element>(r: &Report<T>) -> String {
         } else {
             bmatrix(&rows)
         };
-        lines.push(format!("{} &= {rhs}", e.key.latex()));
+        lines.push(format!("{} &= {rhs}", e.key.latex(r.kind)));
     }
     let mut s = format!(
         "% {} ({}): state ({}), inputs ({}); needs \\usepackage{{amsmath}}\n",

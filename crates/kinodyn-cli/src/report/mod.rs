@@ -17,6 +17,7 @@ pub use json::json;
 pub use latex::latex;
 pub use text::text;
 
+use kinodyn::model::ModelKind;
 use kinodyn_sym::Expr;
 
 /// What a report entry is: one of the objects of the contract, in its order.
@@ -58,6 +59,11 @@ pub enum Key {
     InputJacobian,
 }
 
+/// Whether `kind` is that of a nonholonomic dynamic model, whose state is (q, v).
+fn nonholonomic(kind: &str) -> bool {
+    kind == ModelKind::NonholonomicDynamic.as_str()
+}
+
 /// What a report entry's value depends on, besides the state x and the parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Depends {
@@ -93,9 +99,13 @@ impl Key {
         }
     }
 
-    /// The name of the entry in text, with its arguments (`M(q)`, `xdot(x, u)`).
-    pub fn title(self) -> &'static str {
+    /// The name of the entry in text, with its arguments (`M(q)`, `xdot(x, u)`), in
+    /// a report of a model of `kind`: a nonholonomic dynamic model's state is
+    /// (q, v), so its reduced b and τ = M v̇ + b are `b(q, v)` and `tau(q, v, v_dot)`.
+    pub fn title(self, kind: &str) -> &'static str {
         match self {
+            Key::Bias if nonholonomic(kind) => "b(q, v)",
+            Key::InverseDynamics if nonholonomic(kind) => "tau(q, v, v_dot)",
             Key::MassMatrix => "M(q)",
             Key::Bias => "b(q, q_dot)",
             Key::InputMatrix => "B(q)",
@@ -116,9 +126,11 @@ impl Key {
         }
     }
 
-    /// The left-hand side in LaTeX (`M(q)`, `\dot{x}`).
-    pub fn latex(self) -> &'static str {
+    /// The left-hand side in LaTeX (`M(q)`, `\dot{x}`), in a report of a model of
+    /// `kind` (as [`title`](Key::title)).
+    pub fn latex(self, kind: &str) -> &'static str {
         match self {
+            Key::Bias if nonholonomic(kind) => "b(q, v)",
             Key::MassMatrix => "M(q)",
             Key::Bias => r"b(q, \dot{q})",
             Key::InputMatrix => "B(q)",

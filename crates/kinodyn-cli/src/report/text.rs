@@ -25,10 +25,10 @@ pub fn text<T: Element>(r: &Report<T>) -> String {
         s.push('\n');
         let rows = e.value.rows();
         if rows.first().is_none_or(Vec::is_empty) {
-            let _ = writeln!(s, "{} = ({}, empty)", e.key.title(), e.value.shape());
+            let _ = writeln!(s, "{} = ({}, empty)", e.key.title(r.kind), e.value.shape());
             continue;
         }
-        let _ = writeln!(s, "{} =", e.key.title());
+        let _ = writeln!(s, "{} =", e.key.title(r.kind));
         s.push_str(&grid(&rows, T::RIGHT_ALIGNED));
     }
     s
