@@ -16,10 +16,11 @@
 //! `eval` takes the state as `--q` with `--v` (v = 0 when absent), `--u` for the
 //! entries that need inputs, and `--qddot` for the pseudo-accelerations v̇ of `tau`.
 
-use crate::args::{LoadedModel, numbers};
+use crate::args::LoadedModel;
+use crate::cmd::eval::{bind, evaluate_at, parameters_note};
 use crate::derivation::derive;
 use crate::input::BadInput;
-use crate::report::{self, Depends, Element, Entry, Key, Report, Value};
+use crate::report::{self, Entry, Key, Report, Value};
 use kinodyn::constrained_dynamics::ConstrainedDynamics;
 use kinodyn::model::Model;
 use kinodyn::nonholonomic_reduction::{control_form, pseudo_acceleration_symbols};
@@ -167,49 +168,8 @@ pub fn evaluate(loaded: &LoadedModel, p: &Point<'_>) -> anyhow::Result<Report<f6
     if let Some(s) = p.qddot {
         bind(&mut point, &mut notes, "qddot", s, &d.accelerations)?;
     }
-    let with_params: Vec<String> = m
-        .parameters()
-        .iter()
-        .map(|p| format!("{} = {}", p.name, p.value.text()))
-        .collect();
-    if !with_params.is_empty() {
-        notes.push(format!("params: {}", with_params.join(", ")));
-    }
-    let mut values = d.report.try_map(|e| {
-        let needed = match e.key.depends() {
-            Depends::State => true,
-            Depends::Inputs => p.u.is_some(),
-            Depends::Accelerations => p.qddot.is_some(),
-        };
-        if !needed {
-            return Ok(None);
-        }
-        e.value
-            .try_map(|x| kinodyn_sym::eval(x, &point))
-            .map(Some)
-            .map_err(|u| anyhow::anyhow!("`{}` has no value for `{}`", e.key.json(), u.0))
-    })?;
+    notes.extend(parameters_note(m));
+    let mut values = evaluate_at(&d.report, &point, p.u.is_some(), p.qddot.is_some())?;
     values.notes = notes;
     Ok(values)
-}
-
-/// Parses `--flag`, one value per name, into `point`, with a note for the text output.
-fn bind(
-    point: &mut HashMap<Symbol, f64>,
-    notes: &mut Vec<String>,
-    flag: &str,
-    text: &str,
-    names: &[String],
-) -> Result<(), BadInput> {
-    let values = numbers(flag, text, names)?;
-    let shown: Vec<String> = names
-        .iter()
-        .zip(&values)
-        .map(|(n, v)| format!("{n} = {}", v.text()))
-        .collect();
-    notes.push(format!("{:<7} {}", format!("{flag}:"), shown.join(", ")));
-    for (n, v) in names.iter().zip(values) {
-        point.insert(Symbol::new(n), v);
-    }
-    Ok(())
 }

@@ -16,6 +16,7 @@ use kinodyn::analysis::{Analysis, AnalysisError, analyze_with};
 use kinodyn::constraints::pfaffian::ConstraintSource;
 use kinodyn::gaussian_control_form::{self, RANK_TOLERANCE};
 use kinodyn::lie::ControlSystem;
+use kinodyn::lie::accessibility::PointRank;
 use kinodyn::lie::generic_rank::SAMPLE_COUNT;
 use kinodyn::mechanics::{MechanicsError, control_form, equations_of_motion};
 use kinodyn::model::{Model, ModelKind};
@@ -150,7 +151,7 @@ fn to_json(a: &Analysis) -> Json {
         .collect();
     let mut o = json!({
         "kind": a.kind.as_str(),
-        "coordinates": a.coordinates.iter().map(Symbol::to_string).collect::<Vec<_>>(),
+        "coordinates": names(&a.coordinates),
         "constraints": constraints,
         "holonomic_count": a.holonomic_count,
         "nonholonomic_count": a.nonholonomic_count,
@@ -159,35 +160,15 @@ fn to_json(a: &Analysis) -> Json {
         "controllable": a.controllable,
     });
     if let Some(p) = &a.at_point {
-        o["at"] = json!({
-            "rank": p.rank,
-            "generic_rank": p.generic_rank,
-            "singular": p.singular,
-        });
+        o["at"] = point_rank(p);
     }
     if let Some(d) = &a.drift {
-        o["state"] = json!(
-            d.system
-                .state
-                .iter()
-                .map(Symbol::to_string)
-                .collect::<Vec<_>>()
-        );
-        o["inputs"] = json!(
-            d.system
-                .inputs
-                .iter()
-                .map(Symbol::to_string)
-                .collect::<Vec<_>>()
-        );
+        o["state"] = json!(names(&d.system.state));
+        o["inputs"] = json!(names(&d.system.inputs));
         o["accessible"] = Json::from(d.accessible);
         o["accessibility_growth_vector"] = json!(d.accessibility.growth_vector);
         if let Some(p) = &d.accessibility.at_point {
-            o["accessibility_at"] = json!({
-                "rank": p.rank,
-                "generic_rank": p.generic_rank,
-                "singular": p.singular,
-            });
+            o["accessibility_at"] = point_rank(p);
         }
         if let Some(l) = &d.linearization {
             o["linearization"] = json!({
@@ -201,6 +182,20 @@ fn to_json(a: &Analysis) -> Json {
         }
     }
     o
+}
+
+/// The rank at the point `--at`, beside the generic rank, as JSON.
+fn point_rank(p: &PointRank) -> Json {
+    json!({
+        "rank": p.rank,
+        "generic_rank": p.generic_rank,
+        "singular": p.singular,
+    })
+}
+
+/// The names of the symbols, in order.
+fn names(symbols: &[Symbol]) -> Vec<String> {
+    symbols.iter().map(Symbol::to_string).collect()
 }
 
 fn yes_no(b: bool) -> &'static str {
@@ -224,7 +219,7 @@ fn matrix_text(out: &mut String, name: &str, m: &[Vec<f64>]) {
 /// The analysis laid out for a person.
 fn to_text(model: &Model, a: &Analysis) -> String {
     let mut out = String::new();
-    let q: Vec<String> = a.coordinates.iter().map(Symbol::to_string).collect();
+    let q = names(&a.coordinates);
     let _ = writeln!(
         out,
         "model {} ({}), q = ({})",
@@ -274,8 +269,7 @@ fn to_text(model: &Model, a: &Analysis) -> String {
         }
     }
     if let Some(d) = &a.drift {
-        let x: Vec<String> = d.system.state.iter().map(Symbol::to_string).collect();
-        let u: Vec<String> = d.system.inputs.iter().map(Symbol::to_string).collect();
+        let (x, u) = (names(&d.system.state), names(&d.system.inputs));
         let _ = writeln!(
             out,
             "with drift: x_dot = f(x) + g(x) u, x = ({}), u = ({})",

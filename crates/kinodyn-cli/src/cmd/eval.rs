@@ -17,12 +17,12 @@ use crate::args::{ModelArgs, numbers};
 use crate::cmd::show::input_names;
 use crate::derivation::derive;
 use crate::input::BadInput;
-use crate::report::{self, Depends, Element, Entry, Key, Value};
+use crate::report::{self, Depends, Element, Entry, Key, Report, Value};
 use clap::Args;
 use kinodyn::compiled::CompiledDynamics;
 use kinodyn::compiled::NotPositiveDefinite;
 use kinodyn::model::ModelKind;
-use kinodyn_sym::Symbol;
+use kinodyn_sym::{Expr, Symbol};
 use std::collections::HashMap;
 
 /// Arguments of `kinodyn eval`.
@@ -138,30 +138,10 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     if let Some(s) = &args.qddot {
         bind(&mut point, &mut notes, "qddot", s, &accelerations)?;
     }
-    let with_params: Vec<String> = m
-        .parameters()
-        .iter()
-        .map(|p| format!("{} = {}", p.name, p.value.text()))
-        .collect();
-    if !with_params.is_empty() {
-        notes.push(format!("params: {}", with_params.join(", ")));
-    }
+    notes.extend(parameters_note(m));
 
     let d = derive(&loaded, args.jacobians)?;
-    let mut values = d.report.try_map(|e| {
-        let needed = match e.key.depends() {
-            Depends::State => true,
-            Depends::Inputs => args.u.is_some(),
-            Depends::Accelerations => args.qddot.is_some(),
-        };
-        if !needed {
-            return Ok(None);
-        }
-        e.value
-            .try_map(|x| kinodyn_sym::eval(x, &point))
-            .map(Some)
-            .map_err(|u| anyhow::anyhow!("`{}` has no value for `{}`", e.key.json(), u.0))
-    })?;
+    let mut values = evaluate_at(&d.report, &point, args.u.is_some(), args.qddot.is_some())?;
     values.notes = notes;
     if let (ModelKind::Dynamic, Some(eom)) = (kind, &d.equations) {
         let dynamics = CompiledDynamics::new(eom, &parameter_values(m))?;
@@ -268,9 +248,43 @@ fn parameter_values(m: &kinodyn::model::Model) -> Vec<(Symbol, f64)> {
     m.parameters().iter().map(|p| (p.symbol, p.value)).collect()
 }
 
+/// The text note `params: a = 1, b = 2` of the model's parameter values, if it has any.
+pub(crate) fn parameters_note(m: &kinodyn::model::Model) -> Option<String> {
+    let with_params: Vec<String> = m
+        .parameters()
+        .iter()
+        .map(|p| format!("{} = {}", p.name, p.value.text()))
+        .collect();
+    (!with_params.is_empty()).then(|| format!("params: {}", with_params.join(", ")))
+}
+
+/// The entries of `report` evaluated at `point`: those of the state always, those
+/// that need u only `with_inputs`, τ only `with_accelerations`.
+pub(crate) fn evaluate_at(
+    report: &Report<Expr>,
+    point: &HashMap<Symbol, f64>,
+    with_inputs: bool,
+    with_accelerations: bool,
+) -> anyhow::Result<Report<f64>> {
+    report.try_map(|e| {
+        let needed = match e.key.depends() {
+            Depends::State => true,
+            Depends::Inputs => with_inputs,
+            Depends::Accelerations => with_accelerations,
+        };
+        if !needed {
+            return Ok(None);
+        }
+        e.value
+            .try_map(|x| kinodyn_sym::eval(x, point))
+            .map(Some)
+            .map_err(|u| anyhow::anyhow!("`{}` has no value for `{}`", e.key.json(), u.0))
+    })
+}
+
 /// Parses the vector flag `--flag`, one value per name, into `point`; a note for the
 /// text output records the values.
-fn bind(
+pub(crate) fn bind(
     point: &mut HashMap<Symbol, f64>,
     notes: &mut Vec<String>,
     flag: &str,

@@ -22,10 +22,8 @@
 //! breakpoint and restarts there (a new first stage).
 
 use super::Options;
-use super::event::Watch;
 use super::record::Recorder;
 use super::rhs::Rhs;
-use super::rk4::check_finite;
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
 
@@ -295,12 +293,10 @@ pub(crate) fn run<S: System + ?Sized>(
     let (t0, tf) = (opts.t0, opts.tf);
     let h_max = o.h_max.unwrap_or(tf - t0);
     let h_min = |t: f64| 1e-14 * t.abs().max(tf - t0);
-    let mut rec = Recorder::new(opts.output, t0, tf, x0, rhs);
-    let mut watch = opts.event.as_ref().map(|e| Watch::new(e, t0, x0));
-    let dense_needed = rec.needs_dense() || watch.is_some();
-    if let Some(st) = check_finite(x0) {
-        return rec.finish(t0, x0, st, rhs);
-    }
+    let (mut rec, mut watch, dense_needed) = match Recorder::start(opts, x0, rhs) {
+        Ok(started) => started,
+        Err(traj) => return *traj,
+    };
     let mut dp = Dopri5::new(n);
     let mut x = x0.to_vec();
     let mut t = t0;
@@ -360,15 +356,12 @@ pub(crate) fn run<S: System + ?Sized>(
                 }
                 let (t_old, h_step) = (t, h);
                 let dense = |s: f64, out: &mut [f64]| dp.dense(t_old, h_step, s, out);
-                if let Some(w) = watch.as_mut() {
-                    if let Some(te) = w.check(t, t_new, dp.solution(), dense) {
-                        let mut xe = vec![0.0; n];
-                        dense(te, &mut xe);
-                        rec.step(te, &xe, dense, rhs);
-                        return rec.finish(te, &xe, Status::Event, rhs);
-                    }
+                let reached = (t, t_new);
+                if let Some((te, xe)) =
+                    rec.step_or_event(watch.as_mut(), reached, dp.solution(), dense, rhs)
+                {
+                    return rec.finish(te, &xe, Status::Event, rhs);
                 }
-                rec.step(t_new, dp.solution(), dense, rhs);
                 x.copy_from_slice(dp.solution());
                 t = t_new;
                 dp.accept();

@@ -1,10 +1,12 @@
 //! Output sampling: at accepted steps, or on a grid t₀ + k·Δ through the
 //! integrator's dense output.
 
-use super::Output;
+use super::event::Watch;
 use super::rhs::Rhs;
+use super::rk4::check_finite;
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
+use super::{Options, Output};
 
 /// The samples of a run as they are produced.
 pub(crate) struct Recorder {
@@ -45,6 +47,46 @@ impl Recorder {
         };
         r.push(t0, x0, rhs);
         r
+    }
+
+    /// The start of a run of `opts` from (t₀, x₀): the recorder with the first
+    /// sample, the watch of the event if there is one, and whether the method
+    /// must provide dense output (samples between steps or an event to locate).
+    /// `Err` with the finished trajectory if x₀ is not finite.
+    pub(crate) fn start<'e, S: System + ?Sized>(
+        opts: &'e Options,
+        x0: &[f64],
+        rhs: &mut Rhs<'_, S>,
+    ) -> Result<(Self, Option<Watch<'e>>, bool), Box<Trajectory>> {
+        let rec = Recorder::new(opts.output, opts.t0, opts.tf, x0, rhs);
+        let watch = opts.event.as_ref().map(|e| Watch::new(e, opts.t0, x0));
+        if let Some(st) = check_finite(x0) {
+            return Err(Box::new(rec.finish(opts.t0, x0, st, rhs)));
+        }
+        let dense_needed = rec.needs_dense() || watch.is_some();
+        Ok((rec, watch, dense_needed))
+    }
+
+    /// Records the accepted step [t_old, t_new] ending at x_new, unless the
+    /// event's g crosses zero inside it: then the samples up to the located
+    /// time tₑ are recorded and (tₑ, x(tₑ)) is returned, where the run ends.
+    /// `dense(s, x)` writes the interpolated state at s inside the step.
+    pub(crate) fn step_or_event<S: System + ?Sized>(
+        &mut self,
+        watch: Option<&mut Watch<'_>>,
+        (t_old, t_new): (f64, f64),
+        x_new: &[f64],
+        dense: impl Fn(f64, &mut [f64]),
+        rhs: &mut Rhs<'_, S>,
+    ) -> Option<(f64, Vec<f64>)> {
+        if let Some(te) = watch.and_then(|w| w.check(t_old, t_new, x_new, &dense)) {
+            let mut xe = vec![0.0; x_new.len()];
+            dense(te, &mut xe);
+            self.step(te, &xe, &dense, rhs);
+            return Some((te, xe));
+        }
+        self.step(t_new, x_new, &dense, rhs);
+        None
     }
 
     /// Whether samples between steps are wanted (so that dense output is needed).

@@ -9,7 +9,6 @@
 //! only where needed).
 
 use super::Options;
-use super::event::Watch;
 use super::record::Recorder;
 use super::rhs::Rhs;
 use super::system::System;
@@ -114,12 +113,10 @@ pub(crate) fn run<S: System + ?Sized>(
 ) -> Trajectory {
     let n = x0.len();
     let (t0, tf) = (opts.t0, opts.tf);
-    let mut rec = Recorder::new(opts.output, t0, tf, x0, rhs);
-    let mut watch = opts.event.as_ref().map(|e| Watch::new(e, t0, x0));
-    let dense_needed = rec.needs_dense() || watch.is_some();
-    if let Some(st) = check_finite(x0) {
-        return rec.finish(t0, x0, st, rhs);
-    }
+    let (mut rec, mut watch, dense_needed) = match Recorder::start(opts, x0, rhs) {
+        Ok(started) => started,
+        Err(traj) => return *traj,
+    };
     let mut rk = Rk4::new(n);
     let (mut x, mut x_new) = (x0.to_vec(), vec![0.0; n]);
     let mut f_end = vec![0.0; n];
@@ -160,15 +157,9 @@ pub(crate) fn run<S: System + ?Sized>(
             f1: &f_end,
         };
         let dense = |s: f64, out: &mut [f64]| herm.eval(s, out);
-        if let Some(w) = watch.as_mut() {
-            if let Some(te) = w.check(t, target, &x_new, dense) {
-                let mut xe = vec![0.0; n];
-                dense(te, &mut xe);
-                rec.step(te, &xe, dense, rhs);
-                return rec.finish(te, &xe, Status::Event, rhs);
-            }
+        if let Some((te, xe)) = rec.step_or_event(watch.as_mut(), (t, target), &x_new, dense, rhs) {
+            return rec.finish(te, &xe, Status::Event, rhs);
         }
-        rec.step(target, &x_new, dense, rhs);
         t = target;
         std::mem::swap(&mut x, &mut x_new);
     }
