@@ -78,32 +78,17 @@ pub fn equation_entries(p: EquationParts<'_>, accelerations: &[String]) -> Vec<E
             )
         })
         .collect();
-    vec![
-        Entry {
-            key: Key::MassMatrix,
-            value: Value::Matrix(p.mass_matrix.to_vec()),
-        },
-        Entry {
-            key: Key::Bias,
-            value: Value::Vector(p.b.to_vec()),
-        },
-        Entry {
-            key: Key::InputMatrix,
-            value: Value::Matrix(p.input_matrix.to_vec()),
-        },
-        Entry {
-            key: Key::Coriolis,
-            value: Value::Matrix(p.coriolis.to_vec()),
-        },
-        Entry {
-            key: Key::Gravity,
-            value: Value::Vector(p.gravity.to_vec()),
-        },
-        Entry {
-            key: Key::InverseDynamics,
-            value: Value::Vector(tau),
-        },
+    [
+        (Key::MassMatrix, Value::Matrix(p.mass_matrix.to_vec())),
+        (Key::Bias, Value::Vector(p.b.to_vec())),
+        (Key::InputMatrix, Value::Matrix(p.input_matrix.to_vec())),
+        (Key::Coriolis, Value::Matrix(p.coriolis.to_vec())),
+        (Key::Gravity, Value::Vector(p.gravity.to_vec())),
+        (Key::InverseDynamics, Value::Vector(tau)),
     ]
+    .into_iter()
+    .map(|(key, value)| Entry { key, value })
+    .collect()
 }
 
 #[cfg(test)]
