@@ -25,6 +25,9 @@ use std::fmt::Write;
 use std::path::Path;
 use std::sync::Mutex;
 
+/// The most runs `--batch` may ask for.
+const MAX_RUNS: usize = 1_000_000;
+
 /// The batch asked for, or `None` for a single run; `--seed` and `--vary` need
 /// `--batch`.
 pub fn spec(
@@ -45,6 +48,11 @@ pub fn spec(
         return Err(BadInput(
             "--batch 0: the number of runs must be > 0".to_string(),
         ));
+    }
+    if runs > MAX_RUNS {
+        return Err(BadInput(format!(
+            "--batch {runs}: at most {MAX_RUNS} runs (every run's trajectory is kept in memory)"
+        )));
     }
     let mut ranges: Vec<Vary> = Vec::with_capacity(vary.len());
     for text in vary {

@@ -227,6 +227,10 @@ fn positive(flag: &str, text: &str, what: &str) -> Result<f64, BadInput> {
     }
 }
 
+/// The most samples (or rk4 steps) `--tf`/`--dt` may ask of one run: each sample
+/// is kept in memory.
+const MAX_SAMPLES: f64 = 1e7;
+
 /// The time span, method and output from `--tf`, `--method`, `--rtol`, `--atol`,
 /// `--dt`.
 fn options(args: &SimulateArgs) -> Result<Options, BadInput> {
@@ -249,6 +253,15 @@ fn options(args: &SimulateArgs) -> Result<Options, BadInput> {
         tolerance("rtol", &args.rtol)?,
         tolerance("atol", &args.atol)?,
     );
+    if let (Some(dt), Some(text)) = (dt, &args.dt) {
+        if tf / dt > MAX_SAMPLES {
+            return Err(BadInput(format!(
+                "--dt {text}: tf/dt = {:.3e} steps or samples, more than the {MAX_SAMPLES:e} a run \
+                 may record; give a larger --dt",
+                tf / dt
+            )));
+        }
+    }
     Ok(match args.method {
         MethodArg::Rk4 => {
             let dt = dt.ok_or_else(|| {

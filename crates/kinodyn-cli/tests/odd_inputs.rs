@@ -1,0 +1,43 @@
+//! Odd inputs give an error naming the flag with exit code 2, never a panic, a
+//! hang or a silent non-number.
+
+mod common;
+
+use common::failure;
+
+#[test]
+fn simulate_refuses_runs_too_long_to_record() {
+    // tf/dt = 10³⁰⁰ samples (dopri5 output spacing) or steps (rk4)
+    for method in ["dopri5", "rk4"] {
+        let (code, e) = failure(&[
+            "simulate", "pendulum", "--x0", "0.1,0", "--tf", "1", "--dt", "1e-300", "--method",
+            method,
+        ]);
+        assert_eq!(code, 2, "{e}");
+        assert!(e.contains("--dt 1e-300") && e.contains("1.000e300"), "{e}");
+    }
+    // 10⁸ samples are over the bound of 10⁷
+    let (code, e) = failure(&[
+        "simulate", "pendulum", "--x0", "0.1,0", "--tf", "1", "--dt", "1e-8",
+    ]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("1.000e8"), "{e}");
+}
+
+#[test]
+fn simulate_refuses_a_batch_too_large_to_hold() {
+    let (code, e) = failure(&[
+        "simulate",
+        "pendulum",
+        "--x0",
+        "0.1,0",
+        "--tf",
+        "1",
+        "--batch",
+        "18446744073709551615",
+        "--vary",
+        "q=0..1",
+    ]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--batch 18446744073709551615"), "{e}");
+}
