@@ -17,7 +17,7 @@
 //! entries that need inputs, and `--qddot` for the pseudo-accelerations v̇ of `tau`.
 
 use crate::args::LoadedModel;
-use crate::cmd::eval::{bind, evaluate_at, parameters_note};
+use crate::cmd::eval::{all_finite, bind, evaluate_at, parameters_note};
 use crate::derivation::derive;
 use crate::input::BadInput;
 use crate::report::{self, Entry, Key, Report, Value};
@@ -129,6 +129,7 @@ pub struct Point<'a> {
 /// with u and v̇ where given; printed as text or JSON.
 pub fn eval(loaded: &LoadedModel, p: &Point<'_>) -> anyhow::Result<()> {
     let values = evaluate(loaded, p)?;
+    all_finite(&values)?;
     if p.json {
         crate::stdout::println(&report::json(&values, false).to_string())
     } else {

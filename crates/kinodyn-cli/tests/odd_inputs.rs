@@ -41,3 +41,33 @@ fn simulate_refuses_a_batch_too_large_to_hold() {
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("--batch 18446744073709551615"), "{e}");
 }
+
+#[test]
+fn eval_refuses_values_that_overflow() {
+    // τ = m l² q̈ + m g l sin q = 10 · 1 · 10³⁰⁸ overflows to inf
+    let (code, e) = failure(&[
+        "eval", "pendulum", "--q", "0", "--qdot", "0", "--qddot", "1e308", "--param", "m=10",
+        "--json",
+    ]);
+    assert_eq!(code, 1, "{e}");
+    assert!(e.contains("`tau` is not finite"), "{e}");
+    // the reduced model of the nonholonomic unicycle: τ = M v̇ + b
+    let (code, e) = failure(&[
+        "eval",
+        "unicycle_dynamic",
+        "--q",
+        "0,0,0",
+        "--qddot",
+        "1e308,0",
+        "--param",
+        "m=10",
+    ]);
+    assert_eq!(code, 1, "{e}");
+    assert!(e.contains("`tau` is not finite"), "{e}");
+    // a large finite value is printed in exponent form, not as 300 digits
+    let out = common::stdout(&[
+        "eval", "pendulum", "--q", "0", "--qdot", "0", "--qddot", "1e300",
+    ]);
+    assert!(out.contains("q_ddot = 1e300"), "{out}");
+    assert!(out.contains("[ 1e300 ]"), "{out}");
+}

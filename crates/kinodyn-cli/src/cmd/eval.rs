@@ -154,6 +154,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             &mut values,
         )?;
     }
+    all_finite(&values)?;
     if args.json {
         crate::stdout::println(&report::json(&values, false).to_string())
     } else {
@@ -280,6 +281,29 @@ pub(crate) fn evaluate_at(
             .map(Some)
             .map_err(|u| anyhow::anyhow!("`{}` has no value for `{}`", e.key.json(), u.0))
     })
+}
+
+/// Fails, naming the first entry and element, if a value is NaN or infinite (the
+/// point is off a function's domain, or the numbers overflow): eval prints numbers,
+/// never a `null` or `NaN` in their place.
+pub(crate) fn all_finite(values: &Report<f64>) -> anyhow::Result<()> {
+    for e in values.entries() {
+        if let Some((i, v)) = e
+            .value
+            .elements()
+            .into_iter()
+            .enumerate()
+            .find(|(_, v)| !v.is_finite())
+        {
+            anyhow::bail!(
+                "`{}` is not finite at this point (element {} is {v}): the point is off the \
+                 domain of its functions, or the values overflow",
+                e.key.json(),
+                i + 1
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Parses the vector flag `--flag`, one value per name, into `point`; a note for the

@@ -284,11 +284,15 @@ impl Element for f64 {
     }
 }
 
-/// `x` rounded to 6 decimals, trailing zeros dropped (`0.5`, `-1.25`, `0`); `NaN`,
+/// `x` rounded to 6 decimals, trailing zeros dropped (`0.5`, `-1.25`, `0`); from
+/// 10¹⁵ on in Rust's shortest exponent form (`1e308`, not its 309 digits); `NaN`,
 /// `inf`, `-inf` as Rust prints them.
 fn number_text(x: f64) -> String {
     if !x.is_finite() {
         return x.to_string();
+    }
+    if x.abs() >= 1e15 {
+        return format!("{x:e}");
     }
     let s = format!("{x:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
@@ -399,5 +403,8 @@ mod tests {
         assert_eq!(number_text(2.0), "2");
         assert_eq!(number_text(1.0 / 3.0), "0.333333");
         assert_eq!(number_text(f64::NAN), "NaN");
+        assert_eq!(number_text(1e308), "1e308");
+        assert_eq!(number_text(-6532495741278148.0), "-6.532495741278148e15");
+        assert_eq!(number_text(999999999999999.0), "999999999999999");
     }
 }
