@@ -114,6 +114,17 @@ fn table_errors_name_line_and_column() {
 }
 
 #[test]
+fn table_with_a_byte_order_mark_and_crlf_reads_as_without() {
+    let plain = Table::from_csv("t,u\n0,1\n1,3\n", Interpolation::Linear).unwrap();
+    let saved = Table::from_csv("\u{feff}t,u\r\n0,1\r\n1,3\r\n", Interpolation::Linear).unwrap();
+    assert_eq!(saved, plain);
+    let mut u = Input::Table(saved);
+    let mut out = [0.0];
+    u.eval(0.5, &[], &mut out);
+    assert_eq!(out, [2.0]); // (1 + 3)/2
+}
+
+#[test]
 fn expression_inputs_of_time_and_state() {
     // u = k cos t with k = 2: x = 2 sin t
     let e = ExpressionInput::parse(&["k*cos(t)"], &["x"], &[("k", 2.0)]).unwrap();

@@ -88,11 +88,13 @@ impl Data {
     }
 
     /// The columns of a CSV text: a header row of names, then rows of numbers (Rust's
-    /// float syntax, `NaN` and `inf` included). Blank lines are skipped.
+    /// float syntax, `NaN` and `inf` included). Blank lines, a leading byte-order mark
+    /// and CRLF line ends are skipped.
     ///
     /// Fails on an empty text, an empty or repeated name, a row with another number
     /// of fields than the header, or a field that is not a number.
     pub fn from_csv(text: &str) -> Result<Data, CsvError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
             .lines()
             .enumerate()
@@ -204,6 +206,10 @@ mod tests {
         assert_eq!((e.line, e.field), (1, 2));
         assert!(Data::from_csv("\n\n").is_err());
         assert!(Data::from_csv("0,1\n").is_err());
+        // a byte-order mark and CRLF line ends (as spreadsheets save) are not data
+        let d = Data::from_csv("\u{feff}t,x\r\n0,1\r\n0.5,2\r\n").unwrap();
+        assert_eq!(d.column("t").unwrap(), [0.0, 0.5]);
+        assert_eq!(d.column("x").unwrap(), [1.0, 2.0]);
     }
 
     #[test]

@@ -96,10 +96,12 @@ impl Table {
     }
 
     /// The table of a CSV text: a header `t,NAME,...` and then rows of numbers.
-    /// Blank lines and lines starting with `#` are skipped.
+    /// Blank lines, lines starting with `#` and a leading byte-order mark are
+    /// skipped.
     ///
     /// Fails with the line and column of the first bad field.
     pub fn from_csv(text: &str, interpolation: Interpolation) -> Result<Self, TableError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
             .lines()
             .enumerate()
