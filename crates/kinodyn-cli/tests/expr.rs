@@ -206,3 +206,15 @@ fn hostile_input_never_panics() {
     let deep = "(".repeat(5000);
     assert_eq!(failure(&["expr", "eval", &deep]).0, 2);
 }
+
+#[test]
+fn eval_off_the_domain_or_overflowing_is_an_error() {
+    // sqrt(-1) and log(0) have no real finite value; 10³⁰⁸·10 overflows
+    for e in ["sqrt(-1)", "log(0)", "1e308*10", "1/x"] {
+        let (code, err) = failure(&["expr", "eval", e, "x=0"]);
+        assert_eq!(code, 1, "{e}: {err}");
+        assert!(err.contains("no finite value"), "{e}: {err}");
+    }
+    // next to the edge of the domain the value is printed
+    assert_eq!(last_line(&["expr", "eval", "log(x)", "x=1"]), "0");
+}

@@ -121,6 +121,13 @@ pub fn run(args: ExprArgs) -> anyhow::Result<()> {
                     u.0, u.0
                 ))
             })?;
+            if !v.is_finite() {
+                anyhow::bail!(
+                    "EXPR `{}` has no finite value here ({v}): the point is off the domain of \
+                     its functions (sqrt, log, division by zero), or the value overflows",
+                    a.expr
+                );
+            }
             emit(
                 a.json,
                 &a.expr,
