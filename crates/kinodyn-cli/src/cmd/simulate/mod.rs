@@ -17,6 +17,7 @@
 mod batch;
 mod output;
 mod parametric;
+mod plot;
 mod progress;
 mod system;
 
@@ -95,6 +96,10 @@ pub struct SimulateArgs {
     /// Write the trajectory to FILE: CSV for `.csv`, JSON for `.json`.
     #[arg(long, value_name = "FILE.csv|FILE.json")]
     out: Option<PathBuf>,
+    /// Draw the trajectory as SVG (as `kinodyn plot` draws a saved one); a single
+    /// run only.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<String>,
     /// Run N simulations, drawing the `--vary` ranges.
     #[arg(long, value_name = "N")]
     batch: Option<usize>,
@@ -129,6 +134,13 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let model = loaded.model;
     let out = args.out.as_deref().map(OutFormat::of).transpose()?;
     let spec = batch::spec(args.batch, args.seed, &args.vary)?;
+    if let (Some(file), Some(_)) = (&args.plot, &spec) {
+        return Err(BadInput(format!(
+            "--plot {file}: draws a single run; give it without --batch (or plot a run of \
+             the batch's --out with `kinodyn plot`)"
+        ))
+        .into());
+    }
     let varied = spec
         .as_ref()
         .map(|s| batch::varied_parameters(s, &model))
@@ -158,7 +170,13 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     };
     match spec {
         Some(spec) => batch::run(&setup, &spec, out, args.out.as_deref(), args.json),
-        None => single(&setup, out, args.out.as_deref(), args.json),
+        None => single(
+            &setup,
+            out,
+            args.out.as_deref(),
+            args.plot.as_deref(),
+            args.json,
+        ),
     }
 }
 
@@ -167,6 +185,7 @@ fn single(
     s: &Setup,
     out: Option<OutFormat>,
     path: Option<&std::path::Path>,
+    svg: Option<&str>,
     json: bool,
 ) -> anyhow::Result<()> {
     let bar = progress::Progress::new(progress::PER_MILLE, "simulate");
@@ -188,10 +207,20 @@ fn single(
         };
         output::write(path, &text)?;
     }
+    let drawing = svg.map(|file| plot::draw(file, s, &traj)).transpose()?;
     if json {
-        output::print(&format!("{}\n", output::run_json(&traj, s, None)))?;
+        let mut o = output::run_json(&traj, s, None);
+        if let (Some(file), Some(d)) = (svg, &drawing) {
+            o["plot"] = serde_json::json!({"file": file, "pictures": d.pictures});
+        }
+        output::print(&format!("{o}\n"))?;
     } else {
-        output::print(&output::run_text(&traj, s))?;
+        let mut text = output::run_text(&traj, s);
+        if let (Some(file), Some(d)) = (svg, &drawing) {
+            text.push_str(&crate::cmd::plot::summary(file, &d.pictures));
+            text.push('\n');
+        }
+        output::print(&text)?;
     }
     if traj.status.is_success() {
         Ok(())
