@@ -71,3 +71,34 @@ fn eval_refuses_values_that_overflow() {
     assert!(out.contains("q_ddot = 1e300"), "{out}");
     assert!(out.contains("[ 1e300 ]"), "{out}");
 }
+
+#[test]
+fn analyze_refuses_a_linearization_that_overflows() {
+    // a pole mass of 10³⁰⁸ kg overflows M⁻¹'s entries at the upright point
+    let (code, e) = failure(&[
+        "analyze",
+        "cart_pole",
+        "--at",
+        "theta=0",
+        "--param",
+        "mp=1e308",
+        "--json",
+    ]);
+    assert_eq!(code, 1, "{e}");
+    assert!(
+        e.contains("linearization at --at theta=0 is not finite"),
+        "{e}"
+    );
+    // large finite entries are printed in exponent form: at phi = π/2 the car's
+    // tan(phi)/l is about 6.5e15
+    let out = common::stdout(&[
+        "analyze",
+        "car_rwd",
+        "--variant",
+        "dynamic",
+        "--at",
+        "phi=1.5707963267948966,v=1",
+    ]);
+    assert!(out.contains("e15") || out.contains("e16"), "{out}");
+    assert!(!out.contains("106683751524542851650951214792704"), "{out}");
+}

@@ -52,6 +52,21 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
             _ => anyhow::Error::new(e),
         },
     )?;
+    if let Some(l) = analysis
+        .drift
+        .as_ref()
+        .and_then(|d| d.linearization.as_ref())
+    {
+        let finite = |m: &[Vec<f64>]| m.iter().flatten().all(|x| x.is_finite());
+        if !finite(&l.a) || !finite(&l.b) {
+            anyhow::bail!(
+                "the linearization at --at {} is not finite (an entry of A or B is NaN or \
+                 infinite): the point is off the domain of the model's functions, or the \
+                 values overflow",
+                args.at.join(",")
+            );
+        }
+    }
     let method = control.map_or("explicit", |c| c.1);
     if args.json {
         let mut j = to_json(&analysis);
@@ -202,11 +217,20 @@ fn yes_no(b: bool) -> &'static str {
     if b { "yes" } else { "no" }
 }
 
+/// `x` with 6 decimals, or in exponent form (6 decimals) from 10¹⁵ on.
+fn fixed_or_exponent(x: f64) -> String {
+    if x.abs() >= 1e15 {
+        format!("{x:.6e}")
+    } else {
+        format!("{x:.6}")
+    }
+}
+
 /// A numeric matrix, its columns aligned, each line indented.
 fn matrix_text(out: &mut String, name: &str, m: &[Vec<f64>]) {
     let cells: Vec<Vec<String>> = m
         .iter()
-        .map(|r| r.iter().map(|x| format!("{:.6}", x + 0.0)).collect())
+        .map(|r| r.iter().map(|&x| fixed_or_exponent(x + 0.0)).collect())
         .collect();
     let width = cells.iter().flatten().map(String::len).max().unwrap_or(0);
     let _ = writeln!(out, "  {name} =");
