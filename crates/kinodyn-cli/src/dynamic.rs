@@ -4,17 +4,11 @@
 
 use crate::report::{Entry, Key, Value};
 use kinodyn::mechanics::EquationsOfMotion;
-use kinodyn::model::{Model, ModelKind};
+use kinodyn::model::Model;
 use kinodyn_sym::{Expr, Symbol};
 
-/// derive and eval do not yet give the reduced model of a nonholonomic dynamic model.
-#[derive(Debug, Clone, thiserror::Error)]
-#[error(
-    "`{0}` is a nonholonomic dynamic model: derive and eval do not give its reduced model M v̇ + b = B u yet (the library has it in kinodyn::nonholonomic_reduction)"
-)]
-pub struct ReducedModelUnavailable(pub String);
-
-/// The symbolic entries of the dynamic (or nonholonomic dynamic) model `model`.
+/// The symbolic entries of the dynamic model `model` (a nonholonomic dynamic model's
+/// reduced entries are [`crate::constrained`]'s).
 ///
 /// The derivation is `kinodyn::mechanics::equations_of_motion`, passed through
 /// [`equation_entries`].
@@ -28,9 +22,6 @@ pub fn dynamic_entries(model: &Model) -> anyhow::Result<Vec<Entry<Expr>>> {
 pub fn dynamic_entries_and_equations(
     model: &Model,
 ) -> anyhow::Result<(Vec<Entry<Expr>>, EquationsOfMotion)> {
-    if model.kind() == ModelKind::NonholonomicDynamic {
-        return Err(ReducedModelUnavailable(model.name().to_string()).into());
-    }
     let e = kinodyn::mechanics::equations_of_motion(model)?;
     let parts = EquationParts {
         mass_matrix: &e.mass_matrix,
@@ -87,32 +78,17 @@ pub fn equation_entries(p: EquationParts<'_>, accelerations: &[String]) -> Vec<E
             )
         })
         .collect();
-    vec![
-        Entry {
-            key: Key::MassMatrix,
-            value: Value::Matrix(p.mass_matrix.to_vec()),
-        },
-        Entry {
-            key: Key::Bias,
-            value: Value::Vector(p.b.to_vec()),
-        },
-        Entry {
-            key: Key::InputMatrix,
-            value: Value::Matrix(p.input_matrix.to_vec()),
-        },
-        Entry {
-            key: Key::Coriolis,
-            value: Value::Matrix(p.coriolis.to_vec()),
-        },
-        Entry {
-            key: Key::Gravity,
-            value: Value::Vector(p.gravity.to_vec()),
-        },
-        Entry {
-            key: Key::InverseDynamics,
-            value: Value::Vector(tau),
-        },
+    [
+        (Key::MassMatrix, Value::Matrix(p.mass_matrix.to_vec())),
+        (Key::Bias, Value::Vector(p.b.to_vec())),
+        (Key::InputMatrix, Value::Matrix(p.input_matrix.to_vec())),
+        (Key::Coriolis, Value::Matrix(p.coriolis.to_vec())),
+        (Key::Gravity, Value::Vector(p.gravity.to_vec())),
+        (Key::InverseDynamics, Value::Vector(tau)),
     ]
+    .into_iter()
+    .map(|(key, value)| Entry { key, value })
+    .collect()
 }
 
 #[cfg(test)]
@@ -160,12 +136,5 @@ mod tests {
         };
         let printed = kinodyn_sym::parse("m2*(lc2^2 + l1*lc2*cos(q2)) + I2").unwrap();
         assert!(kinodyn_sym::equivalent(&mm[0][1], &printed), "{}", mm[0][1]);
-    }
-
-    #[test]
-    fn nonholonomic_models_say_the_reduced_model_is_missing() {
-        let m = Model::load("unicycle_dynamic").unwrap();
-        let e = dynamic_entries(&m).unwrap_err().to_string();
-        assert!(e.contains("reduced model"), "{e}");
     }
 }

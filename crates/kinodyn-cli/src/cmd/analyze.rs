@@ -16,6 +16,7 @@ use kinodyn::analysis::{Analysis, AnalysisError, analyze_with};
 use kinodyn::constraints::pfaffian::ConstraintSource;
 use kinodyn::gaussian_control_form::{self, RANK_TOLERANCE};
 use kinodyn::lie::ControlSystem;
+use kinodyn::lie::accessibility::PointRank;
 use kinodyn::lie::generic_rank::SAMPLE_COUNT;
 use kinodyn::mechanics::{MechanicsError, control_form, equations_of_motion};
 use kinodyn::model::{Model, ModelKind};
@@ -51,6 +52,21 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
             _ => anyhow::Error::new(e),
         },
     )?;
+    if let Some(l) = analysis
+        .drift
+        .as_ref()
+        .and_then(|d| d.linearization.as_ref())
+    {
+        let finite = |m: &[Vec<f64>]| m.iter().flatten().all(|x| x.is_finite());
+        if !finite(&l.a) || !finite(&l.b) {
+            anyhow::bail!(
+                "the linearization at --at {} is not finite (an entry of A or B is NaN or \
+                 infinite): the point is off the domain of the model's functions, or the \
+                 values overflow",
+                args.at.join(",")
+            );
+        }
+    }
     let method = control.map_or("explicit", |c| c.1);
     if args.json {
         let mut j = to_json(&analysis);
@@ -62,16 +78,16 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
                 "rank_tolerance": RANK_TOLERANCE,
             });
         }
-        println!("{j}");
+        crate::stdout::println(&j.to_string())
     } else {
-        print!("{}", to_text(model, &analysis));
+        let mut text = to_text(model, &analysis);
         if analysis.drift.is_some() && method == gaussian_control_form::METHOD {
-            println!(
-                "  (f and g with M^-1 applied by Gaussian elimination, n > 3; ranks numeric at {SAMPLE_COUNT} random points)"
-            );
+            text.push_str(&format!(
+                "  (f and g with M^-1 applied by Gaussian elimination, n > 3; ranks numeric at {SAMPLE_COUNT} random points)\n"
+            ));
         }
+        crate::stdout::print(&text)
     }
-    Ok(())
 }
 
 /// The bindings of `--at`, every list split; each value a constant expression.
@@ -150,7 +166,7 @@ fn to_json(a: &Analysis) -> Json {
         .collect();
     let mut o = json!({
         "kind": a.kind.as_str(),
-        "coordinates": a.coordinates.iter().map(Symbol::to_string).collect::<Vec<_>>(),
+        "coordinates": names(&a.coordinates),
         "constraints": constraints,
         "holonomic_count": a.holonomic_count,
         "nonholonomic_count": a.nonholonomic_count,
@@ -159,35 +175,15 @@ fn to_json(a: &Analysis) -> Json {
         "controllable": a.controllable,
     });
     if let Some(p) = &a.at_point {
-        o["at"] = json!({
-            "rank": p.rank,
-            "generic_rank": p.generic_rank,
-            "singular": p.singular,
-        });
+        o["at"] = point_rank(p);
     }
     if let Some(d) = &a.drift {
-        o["state"] = json!(
-            d.system
-                .state
-                .iter()
-                .map(Symbol::to_string)
-                .collect::<Vec<_>>()
-        );
-        o["inputs"] = json!(
-            d.system
-                .inputs
-                .iter()
-                .map(Symbol::to_string)
-                .collect::<Vec<_>>()
-        );
+        o["state"] = json!(names(&d.system.state));
+        o["inputs"] = json!(names(&d.system.inputs));
         o["accessible"] = Json::from(d.accessible);
         o["accessibility_growth_vector"] = json!(d.accessibility.growth_vector);
         if let Some(p) = &d.accessibility.at_point {
-            o["accessibility_at"] = json!({
-                "rank": p.rank,
-                "generic_rank": p.generic_rank,
-                "singular": p.singular,
-            });
+            o["accessibility_at"] = point_rank(p);
         }
         if let Some(l) = &d.linearization {
             o["linearization"] = json!({
@@ -203,15 +199,38 @@ fn to_json(a: &Analysis) -> Json {
     o
 }
 
+/// The rank at the point `--at`, beside the generic rank, as JSON.
+fn point_rank(p: &PointRank) -> Json {
+    json!({
+        "rank": p.rank,
+        "generic_rank": p.generic_rank,
+        "singular": p.singular,
+    })
+}
+
+/// The names of the symbols, in order.
+fn names(symbols: &[Symbol]) -> Vec<String> {
+    symbols.iter().map(Symbol::to_string).collect()
+}
+
 fn yes_no(b: bool) -> &'static str {
     if b { "yes" } else { "no" }
+}
+
+/// `x` with 6 decimals, or in exponent form (6 decimals) from 10¹⁵ on.
+fn fixed_or_exponent(x: f64) -> String {
+    if x.abs() >= 1e15 {
+        format!("{x:.6e}")
+    } else {
+        format!("{x:.6}")
+    }
 }
 
 /// A numeric matrix, its columns aligned, each line indented.
 fn matrix_text(out: &mut String, name: &str, m: &[Vec<f64>]) {
     let cells: Vec<Vec<String>> = m
         .iter()
-        .map(|r| r.iter().map(|x| format!("{:.6}", x + 0.0)).collect())
+        .map(|r| r.iter().map(|&x| fixed_or_exponent(x + 0.0)).collect())
         .collect();
     let width = cells.iter().flatten().map(String::len).max().unwrap_or(0);
     let _ = writeln!(out, "  {name} =");
@@ -224,7 +243,7 @@ fn matrix_text(out: &mut String, name: &str, m: &[Vec<f64>]) {
 /// The analysis laid out for a person.
 fn to_text(model: &Model, a: &Analysis) -> String {
     let mut out = String::new();
-    let q: Vec<String> = a.coordinates.iter().map(Symbol::to_string).collect();
+    let q = names(&a.coordinates);
     let _ = writeln!(
         out,
         "model {} ({}), q = ({})",
@@ -274,8 +293,7 @@ fn to_text(model: &Model, a: &Analysis) -> String {
         }
     }
     if let Some(d) = &a.drift {
-        let x: Vec<String> = d.system.state.iter().map(Symbol::to_string).collect();
-        let u: Vec<String> = d.system.inputs.iter().map(Symbol::to_string).collect();
+        let (x, u) = (names(&d.system.state), names(&d.system.inputs));
         let _ = writeln!(
             out,
             "with drift: x_dot = f(x) + g(x) u, x = ({}), u = ({})",

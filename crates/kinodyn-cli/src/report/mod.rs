@@ -17,6 +17,7 @@ pub use json::json;
 pub use latex::latex;
 pub use text::text;
 
+use kinodyn::model::ModelKind;
 use kinodyn_sym::Expr;
 
 /// What a report entry is: one of the objects of the contract, in its order.
@@ -58,6 +59,11 @@ pub enum Key {
     InputJacobian,
 }
 
+/// Whether `kind` is that of a nonholonomic dynamic model, whose state is (q, v).
+fn nonholonomic(kind: &str) -> bool {
+    kind == ModelKind::NonholonomicDynamic.as_str()
+}
+
 /// What a report entry's value depends on, besides the state x and the parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Depends {
@@ -93,9 +99,13 @@ impl Key {
         }
     }
 
-    /// The name of the entry in text, with its arguments (`M(q)`, `xdot(x, u)`).
-    pub fn title(self) -> &'static str {
+    /// The name of the entry in text, with its arguments (`M(q)`, `xdot(x, u)`), in
+    /// a report of a model of `kind`: a nonholonomic dynamic model's state is
+    /// (q, v), so its reduced b and τ = M v̇ + b are `b(q, v)` and `tau(q, v, v_dot)`.
+    pub fn title(self, kind: &str) -> &'static str {
         match self {
+            Key::Bias if nonholonomic(kind) => "b(q, v)",
+            Key::InverseDynamics if nonholonomic(kind) => "tau(q, v, v_dot)",
             Key::MassMatrix => "M(q)",
             Key::Bias => "b(q, q_dot)",
             Key::InputMatrix => "B(q)",
@@ -116,9 +126,11 @@ impl Key {
         }
     }
 
-    /// The left-hand side in LaTeX (`M(q)`, `\dot{x}`).
-    pub fn latex(self) -> &'static str {
+    /// The left-hand side in LaTeX (`M(q)`, `\dot{x}`), in a report of a model of
+    /// `kind` (as [`title`](Key::title)).
+    pub fn latex(self, kind: &str) -> &'static str {
         match self {
+            Key::Bias if nonholonomic(kind) => "b(q, v)",
             Key::MassMatrix => "M(q)",
             Key::Bias => r"b(q, \dot{q})",
             Key::InputMatrix => "B(q)",
@@ -272,11 +284,15 @@ impl Element for f64 {
     }
 }
 
-/// `x` rounded to 6 decimals, trailing zeros dropped (`0.5`, `-1.25`, `0`); `NaN`,
+/// `x` rounded to 6 decimals, trailing zeros dropped (`0.5`, `-1.25`, `0`); from
+/// 10¹⁵ on in Rust's shortest exponent form (`1e308`, not its 309 digits); `NaN`,
 /// `inf`, `-inf` as Rust prints them.
 fn number_text(x: f64) -> String {
     if !x.is_finite() {
         return x.to_string();
+    }
+    if x.abs() >= 1e15 {
+        return format!("{x:e}");
     }
     let s = format!("{x:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
@@ -387,5 +403,8 @@ mod tests {
         assert_eq!(number_text(2.0), "2");
         assert_eq!(number_text(1.0 / 3.0), "0.333333");
         assert_eq!(number_text(f64::NAN), "NaN");
+        assert_eq!(number_text(1e308), "1e308");
+        assert_eq!(number_text(-6532495741278148.0), "-6.532495741278148e15");
+        assert_eq!(number_text(999999999999999.0), "999999999999999");
     }
 }

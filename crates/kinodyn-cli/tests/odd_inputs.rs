@@ -1,0 +1,104 @@
+//! Odd inputs give an error naming the flag with exit code 2, never a panic, a
+//! hang or a silent non-number.
+
+mod common;
+
+use common::failure;
+
+#[test]
+fn simulate_refuses_runs_too_long_to_record() {
+    // tf/dt = 10³⁰⁰ samples (dopri5 output spacing) or steps (rk4)
+    for method in ["dopri5", "rk4"] {
+        let (code, e) = failure(&[
+            "simulate", "pendulum", "--x0", "0.1,0", "--tf", "1", "--dt", "1e-300", "--method",
+            method,
+        ]);
+        assert_eq!(code, 2, "{e}");
+        assert!(e.contains("--dt 1e-300") && e.contains("1.000e300"), "{e}");
+    }
+    // 10⁸ samples are over the bound of 10⁷
+    let (code, e) = failure(&[
+        "simulate", "pendulum", "--x0", "0.1,0", "--tf", "1", "--dt", "1e-8",
+    ]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("1.000e8"), "{e}");
+}
+
+#[test]
+fn simulate_refuses_a_batch_too_large_to_hold() {
+    let (code, e) = failure(&[
+        "simulate",
+        "pendulum",
+        "--x0",
+        "0.1,0",
+        "--tf",
+        "1",
+        "--batch",
+        "18446744073709551615",
+        "--vary",
+        "q=0..1",
+    ]);
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--batch 18446744073709551615"), "{e}");
+}
+
+#[test]
+fn eval_refuses_values_that_overflow() {
+    // τ = m l² q̈ + m g l sin q = 10 · 1 · 10³⁰⁸ overflows to inf
+    let (code, e) = failure(&[
+        "eval", "pendulum", "--q", "0", "--qdot", "0", "--qddot", "1e308", "--param", "m=10",
+        "--json",
+    ]);
+    assert_eq!(code, 1, "{e}");
+    assert!(e.contains("`tau` is not finite"), "{e}");
+    // the reduced model of the nonholonomic unicycle: τ = M v̇ + b
+    let (code, e) = failure(&[
+        "eval",
+        "unicycle_dynamic",
+        "--q",
+        "0,0,0",
+        "--qddot",
+        "1e308,0",
+        "--param",
+        "m=10",
+    ]);
+    assert_eq!(code, 1, "{e}");
+    assert!(e.contains("`tau` is not finite"), "{e}");
+    // a large finite value is printed in exponent form, not as 300 digits
+    let out = common::stdout(&[
+        "eval", "pendulum", "--q", "0", "--qdot", "0", "--qddot", "1e300",
+    ]);
+    assert!(out.contains("q_ddot = 1e300"), "{out}");
+    assert!(out.contains("[ 1e300 ]"), "{out}");
+}
+
+#[test]
+fn analyze_refuses_a_linearization_that_overflows() {
+    // a pole mass of 10³⁰⁸ kg overflows M⁻¹'s entries at the upright point
+    let (code, e) = failure(&[
+        "analyze",
+        "cart_pole",
+        "--at",
+        "theta=0",
+        "--param",
+        "mp=1e308",
+        "--json",
+    ]);
+    assert_eq!(code, 1, "{e}");
+    assert!(
+        e.contains("linearization at --at theta=0 is not finite"),
+        "{e}"
+    );
+    // large finite entries are printed in exponent form: at phi = π/2 the car's
+    // tan(phi)/l is about 6.5e15
+    let out = common::stdout(&[
+        "analyze",
+        "car_rwd",
+        "--variant",
+        "dynamic",
+        "--at",
+        "phi=1.5707963267948966,v=1",
+    ]);
+    assert!(out.contains("e15") || out.contains("e16"), "{out}");
+    assert!(!out.contains("106683751524542851650951214792704"), "{out}");
+}
