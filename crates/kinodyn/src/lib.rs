@@ -6,6 +6,7 @@
 
 pub use kinodyn_sym as sym;
 pub mod analysis;
+pub mod codegen;
 pub mod compiled;
 pub mod constrained_dynamics;
 pub mod constraints;

@@ -448,6 +448,91 @@ fn build(
     })
 }
 
+/// Straight-line code for a list of expressions: the temporaries to bind, in order,
+/// then one expression text per entry, over inputs written as the caller names them.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Statements {
+    /// `(name, value)`: bind `name` to `value` in order (names `t0`, `t1`, …).
+    pub temporaries: Vec<(String, String)>,
+    /// The text of each expression, in the order given.
+    pub values: Vec<String>,
+}
+
+/// [`Statements`] in Rust (`rust = true`) or C for `exprs`, each symbol written as the
+/// text `inputs` gives it (a local's name, `p[3]`, …); shared subexpressions become
+/// temporaries `t0`, `t1`, … (so no input text may be such a name).
+///
+/// Errors: a symbol of `exprs` missing from `inputs` ([`CodeError::UnboundSymbol`],
+/// naming the block `what`), or an input given twice.
+///
+/// ```
+/// use kinodyn_sym::{parse, Symbol, print::statements};
+/// let e = [parse("m*cos(q)^2").unwrap(), parse("cos(q)").unwrap()];
+/// let inputs = [(Symbol::new("q"), "x[0]".to_string()), (Symbol::new("m"), "p[0]".to_string())];
+/// let s = statements(true, &inputs, &e, "E").unwrap();
+/// assert_eq!(s.temporaries, [("t0".to_string(), "f64::cos(x[0])".to_string())]);
+/// assert_eq!(s.values, ["p[0] * t0 * t0", "t0"]);
+/// ```
+pub fn statements(
+    rust: bool,
+    inputs: &[(Symbol, String)],
+    exprs: &[Expr],
+    what: &str,
+) -> Result<Statements, CodeError> {
+    let lang = if rust { Lang::Rust } else { Lang::C };
+    let mut writer = Writer {
+        lang,
+        names: FxHashMap::default(),
+    };
+    for (s, text) in inputs {
+        if writer
+            .names
+            .insert(Expr::symbol(*s).addr(), text.clone())
+            .is_some()
+        {
+            return Err(CodeError::DuplicateInput(s.name().to_string()));
+        }
+    }
+    for s in exprs.iter().flat_map(Expr::symbols) {
+        if !writer.names.contains_key(&Expr::symbol(s).addr()) {
+            return Err(CodeError::UnboundSymbol {
+                output: what.to_string(),
+                symbol: s.name().to_string(),
+            });
+        }
+    }
+    let mut temporaries = Vec::new();
+    for (k, t) in bound_subexpressions(exprs, &repeated_operands)
+        .iter()
+        .enumerate()
+    {
+        let mut s = String::new();
+        writer.expr(&mut s, t, 0);
+        let tname = format!("t{k}");
+        temporaries.push((tname.clone(), s));
+        writer.names.insert(t.addr(), tname);
+    }
+    let values = exprs
+        .iter()
+        .map(|r| {
+            let mut s = String::new();
+            writer.expr(&mut s, r, 0);
+            s
+        })
+        .collect();
+    Ok(Statements {
+        temporaries,
+        values,
+    })
+}
+
+/// Is `name` usable as a local variable in generated Rust (`rust = true`) or C: an
+/// identifier that is not a keyword, a math function, `x`, `out` or a temporary's name?
+pub fn is_local_name(rust: bool, name: &str) -> bool {
+    let lang = if rust { Lang::Rust } else { Lang::C };
+    is_identifier(name) && !lang.reserved(name)
+}
+
 /// A Rust function `pub fn name(x: &[f64; N], out: &mut [f64; K])` computing `outputs`.
 ///
 /// `inputs` gives the order of `x`; `outputs` are named blocks of expressions, written

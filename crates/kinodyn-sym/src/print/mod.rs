@@ -6,7 +6,7 @@ pub mod latex;
 mod signed;
 pub mod text;
 
-pub use code::{CodeError, c_function, rust_function};
+pub use code::{CodeError, Statements, c_function, is_local_name, rust_function, statements};
 pub use cse::common_subexpressions;
 pub use latex::{latex, latex_matrix, latex_symbol, write_latex, write_latex_symbol};
 pub use text::write_text;

@@ -17,6 +17,7 @@
 pub mod cholesky;
 mod cholesky_fixed;
 mod constants;
+pub(crate) use constants::fold;
 mod dynamics;
 mod kinematics;
 pub mod lu;

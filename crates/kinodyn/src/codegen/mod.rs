@@ -1,0 +1,82 @@
+//! Ahead-of-time code for ẋ = f(x) + g(x)u: self-contained Rust and C functions
+//! computing ẋ = (q̇, q̈) with M(q) q̈ = B(q)u − b(q, q̇) solved by an unrolled
+//! Cholesky factorisation M = L Lᵀ (no symbolic inverse).
+//!
+//! The generated function evaluates the upper triangle of M, b and B as straight-line
+//! code with shared subexpressions bound once ([`kinodyn_sym::print::statements`]),
+//! then factors M and substitutes forwards and backwards at the model's size fixed in
+//! the text; terms known to be zero (a zero entry of M or B) are left out. It fails,
+//! returning the pivot's index, when M is not positive definite (a pivot NaN or at
+//! most max|M_ii| · n · ε), the same test as [`crate::compiled::CompiledDynamics`].
+//!
+//! Parameters are folded in as constants ([`Parameters::Folded`], exact values
+//! normalised, so constant factors merge) or read from an argument `p`
+//! ([`Parameters::Inputs`]).
+//!
+//! - [`xdot_function`]: the text of the function, for [`Target::Rust`] or [`Target::C`].
+//! - [`names`]: how inputs are named in the text.
+//! - [`cholesky`]: the unrolled factorisation and substitutions.
+//!
+//! ```
+//! use kinodyn::codegen::{Parameters, Target, xdot_function};
+//! use kinodyn::mechanics::equations_of_motion;
+//! use kinodyn::model::Model;
+//! let model = Model::load("planar_2link").unwrap();
+//! let eom = equations_of_motion(&model).unwrap();
+//! let values: Vec<_> = model.parameters().iter().map(|p| (p.symbol, p.value)).collect();
+//! let code = xdot_function(&eom, Target::Rust, &Parameters::Folded(&values), "xdot").unwrap();
+//! assert!(code.contains(
+//!     "pub fn xdot(x: &[f64; 4], u: &[f64; 2], out: &mut [f64; 4]) -> Result<(), usize> {"
+//! ));
+//! ```
+
+pub mod cholesky;
+pub mod names;
+mod xdot;
+
+pub use xdot::xdot_function;
+
+use crate::mechanics::MechanicsError;
+use kinodyn_sym::Symbol;
+use kinodyn_sym::print::CodeError;
+
+/// The language of the generated code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Target {
+    /// A Rust function returning `Result<(), usize>` (the failing pivot).
+    Rust,
+    /// A C function returning `int`: 0, or 1 + the failing pivot.
+    C,
+}
+
+impl Target {
+    /// Is this Rust?
+    pub fn is_rust(self) -> bool {
+        self == Target::Rust
+    }
+}
+
+/// How the model's parameters enter the generated code.
+#[derive(Debug, Clone, Copy)]
+pub enum Parameters<'a> {
+    /// Replaced by these values (every parameter of the expressions needs one).
+    Folded(&'a [(Symbol, f64)]),
+    /// Read from an argument `p`, in this order.
+    Inputs(&'a [Symbol]),
+}
+
+/// Why code could not be generated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CodegenError {
+    /// ẋ = (q̇, M⁻¹(Bu − b)) is the dynamics of an unconstrained dynamic model only.
+    #[error(
+        "xdot code is generated for dynamic models without constraints (this one is {0}); a nonholonomic model's M^-1(Bu - b) misses the constraint forces"
+    )]
+    NotDynamic(&'static str),
+    /// A parameter value is not finite.
+    #[error(transparent)]
+    Mechanics(#[from] MechanicsError),
+    /// The printer refused (a symbol with neither value nor input, a bad name).
+    #[error(transparent)]
+    Code(#[from] CodeError),
+}
