@@ -22,6 +22,7 @@ mod input;
 mod kinematic;
 mod report;
 mod stdout;
+mod xdot_code;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -6,12 +6,15 @@
 //!
 //! A dynamic model's f and g are printed factored, f = (q̇, −M⁻¹b), g = (0, M⁻¹B)
 //! (see [`crate::factored`]); `--explicit-inverse` writes M⁻¹ out (n ≤ 3). Its code
-//! adds the derivatives of M, b and B that ∂ẋ/∂x needs ([`crate::dynamic_code`]).
+//! adds the derivatives of M, b and B that ∂ẋ/∂x needs ([`crate::dynamic_code`]) and
+//! `xdot_cholesky`, ẋ by an unrolled Cholesky solve ([`crate::xdot_code`];
+//! `--fold-parameters` folds the parameter values in).
 
 use crate::args::ModelArgs;
 use crate::derivation::derive;
 use crate::factored;
 use crate::report::{self, Language};
+use crate::xdot_code::xdot_code;
 use clap::{Args, ValueEnum};
 
 /// How `derive` prints.
@@ -47,6 +50,10 @@ pub struct DeriveArgs {
     /// dfdu) with M(q)^-1 written out symbolically, adj(M)/det(M) in normal form.
     #[arg(long)]
     explicit_inverse: bool,
+    /// With --format rust|c: fold every parameter value (default or --param) into the
+    /// generated xdot_cholesky function as a constant instead of reading `p`.
+    #[arg(long)]
+    fold_parameters: bool,
 }
 
 /// Runs `kinodyn derive`.
@@ -55,6 +62,11 @@ pub fn run(args: DeriveArgs) -> anyhow::Result<()> {
     let mut d = derive(&loaded, args.jacobians)?;
     let format = if args.json { Format::Json } else { args.format };
     let dynamic = factored::prepare(&mut d, &loaded, args.explicit_inverse, args.jacobians)?;
+    if args.fold_parameters && !matches!(format, Format::Rust | Format::C) {
+        anyhow::bail!(crate::input::BadInput(
+            "--fold-parameters: applies to --format rust|c only".to_string()
+        ));
+    }
     let out = match format {
         Format::Text => report::text(&d.report) + &dynamic.text(),
         Format::Latex => report::latex(&d.report) + &dynamic.latex(),
@@ -62,10 +74,12 @@ pub fn run(args: DeriveArgs) -> anyhow::Result<()> {
         Format::Rust => {
             report::code(&d.report, Language::Rust, &d.parameters, &d.accelerations)?
                 + &dynamic.code(&d, true)?
+                + &xdot_code(&d, &loaded, true, args.fold_parameters)?
         }
         Format::C => {
             report::code(&d.report, Language::C, &d.parameters, &d.accelerations)?
                 + &dynamic.code(&d, false)?
+                + &xdot_code(&d, &loaded, false, args.fold_parameters)?
         }
     };
     print!("{out}");

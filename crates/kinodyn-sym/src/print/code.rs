@@ -452,7 +452,8 @@ fn build(
 /// then one expression text per entry, over inputs written as the caller names them.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Statements {
-    /// `(name, value)`: bind `name` to `value` in order (names `t0`, `t1`, …).
+    /// `(name, value)`: bind `name` to `value` in order (names `t0`, `t1`, … for the
+    /// prefix `t`).
     pub temporaries: Vec<(String, String)>,
     /// The text of each expression, in the order given.
     pub values: Vec<String>,
@@ -460,7 +461,8 @@ pub struct Statements {
 
 /// [`Statements`] in Rust (`rust = true`) or C for `exprs`, each symbol written as the
 /// text `inputs` gives it (a local's name, `p[3]`, …); shared subexpressions become
-/// temporaries `t0`, `t1`, … (so no input text may be such a name).
+/// temporaries `{temporary}0`, `{temporary}1`, … (so no input text may be such a
+/// name; `temporary` is `t` for the names of [`rust_function`]).
 ///
 /// Errors: a symbol of `exprs` missing from `inputs` ([`CodeError::UnboundSymbol`],
 /// naming the block `what`), or an input given twice.
@@ -469,7 +471,7 @@ pub struct Statements {
 /// use kinodyn_sym::{parse, Symbol, print::statements};
 /// let e = [parse("m*cos(q)^2").unwrap(), parse("cos(q)").unwrap()];
 /// let inputs = [(Symbol::new("q"), "x[0]".to_string()), (Symbol::new("m"), "p[0]".to_string())];
-/// let s = statements(true, &inputs, &e, "E").unwrap();
+/// let s = statements(true, &inputs, &e, "E", "t").unwrap();
 /// assert_eq!(s.temporaries, [("t0".to_string(), "f64::cos(x[0])".to_string())]);
 /// assert_eq!(s.values, ["p[0] * t0 * t0", "t0"]);
 /// ```
@@ -478,6 +480,7 @@ pub fn statements(
     inputs: &[(Symbol, String)],
     exprs: &[Expr],
     what: &str,
+    temporary: &str,
 ) -> Result<Statements, CodeError> {
     let lang = if rust { Lang::Rust } else { Lang::C };
     let mut writer = Writer {
@@ -508,7 +511,7 @@ pub fn statements(
     {
         let mut s = String::new();
         writer.expr(&mut s, t, 0);
-        let tname = format!("t{k}");
+        let tname = format!("{temporary}{k}");
         temporaries.push((tname.clone(), s));
         writer.names.insert(t.addr(), tname);
     }

@@ -16,6 +16,7 @@
 //! - [`xdot_function`]: the text of the function, for [`Target::Rust`] or [`Target::C`].
 //! - [`names`]: how inputs are named in the text.
 //! - [`cholesky`]: the unrolled factorisation and substitutions.
+//! - [`trig`]: one `sin_cos` per angle, sums of angles by the addition formulas.
 //!
 //! ```
 //! use kinodyn::codegen::{Parameters, Target, xdot_function};
@@ -32,6 +33,7 @@
 
 pub mod cholesky;
 pub mod names;
+pub mod trig;
 mod xdot;
 
 pub use xdot::xdot_function;

@@ -8,14 +8,19 @@ use kinodyn_sym::Symbol;
 use kinodyn_sym::print::is_local_name;
 
 /// Prefixes of the generated code's own locals, followed by `_` and digits.
-const OWN_PREFIXES: &[&str] = &["m", "b", "bu", "f", "d", "l", "r", "y", "z"];
+const OWN_PREFIXES: &[&str] = &["m", "b", "bu", "f", "d", "l", "r", "y", "z", "s", "c"];
 
 /// Names the generated code uses for its arguments and scalars.
 const OWN_NAMES: &[&str] = &["x", "u", "p", "out", "tol"];
 
-/// Is `name` one of the generated code's own locals (`m_0_1`, `y_2`, `tol`, …)?
+/// Is `name` one of the generated code's own locals (`m_0_1`, `y_2`, `s_3`, `tol`,
+/// the angle arguments' temporaries `ta0`, …)?
 fn is_own(name: &str) -> bool {
-    if OWN_NAMES.contains(&name) {
+    if OWN_NAMES.contains(&name)
+        || name
+            .strip_prefix("ta")
+            .is_some_and(|d| !d.is_empty() && d.bytes().all(|c| c.is_ascii_digit()))
+    {
         return true;
     }
     OWN_PREFIXES.iter().any(|p| {
@@ -73,15 +78,19 @@ mod tests {
 
     #[test]
     fn clashing_names_read_the_array() {
-        let syms: Vec<Symbol> = ["q1", "m_0_1", "tol", "fn", "t3", "m_0", "mb_1", "u"]
-            .iter()
-            .map(|s| Symbol::new(s))
-            .collect();
+        let syms: Vec<Symbol> = [
+            "q1", "m_0_1", "tol", "fn", "t3", "m_0", "mb_1", "u", "ta2", "tau",
+        ]
+        .iter()
+        .map(|s| Symbol::new(s))
+        .collect();
         let names = input_names(true, "x", &syms);
         let texts: Vec<&str> = names.iter().map(InputName::text).collect();
         assert_eq!(
             texts,
-            ["q1", "x[1]", "x[2]", "x[3]", "x[4]", "x[5]", "mb_1", "x[7]"]
+            [
+                "q1", "x[1]", "x[2]", "x[3]", "x[4]", "x[5]", "mb_1", "x[7]", "x[8]", "tau"
+            ]
         );
     }
 }

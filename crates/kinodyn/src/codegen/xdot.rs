@@ -2,7 +2,7 @@
 
 use super::cholesky::{self, Term};
 use super::names::{InputName, input_names};
-use super::{CodegenError, Parameters, Target};
+use super::{CodegenError, Parameters, Target, trig};
 use crate::compiled::fold;
 use crate::mechanics::EquationsOfMotion;
 use crate::model::ModelKind;
@@ -53,11 +53,17 @@ pub fn xdot_function(
     let x_names = input_names(rust, "x", &state);
     let p_names = input_names(rust, "p", param_syms);
     let names: Vec<&InputName> = x_names.iter().chain(&p_names).collect();
-    let inputs: Vec<(Symbol, String)> = names
+    let mut inputs: Vec<(Symbol, String)> = names
         .iter()
         .map(|i| (i.symbol, i.text().to_string()))
         .collect();
-    let st = statements(rust, &inputs, &exprs, "xdot")?;
+    let (replaced, angles) = trig::plan(&exprs);
+    for k in 0..angles.len() {
+        let (sk, ck) = trig::symbols(k);
+        inputs.push((sk, format!("s_{k}")));
+        inputs.push((ck, format!("c_{k}")));
+    }
+    let st = statements(rust, &inputs, &replaced, "xdot", "t")?;
 
     let mut body: Vec<String> = Vec::new();
     let bind = |body: &mut Vec<String>, local: &str, value: &str| {
@@ -67,15 +73,78 @@ pub fn xdot_function(
             format!("const double {local} = {value};")
         });
     };
-    let used: Vec<Symbol> = {
-        let mut u: Vec<Symbol> = exprs.iter().flat_map(Expr::symbols).collect();
-        u.sort();
-        u.dedup();
-        u
-    };
+    let mut used: Vec<Symbol> = replaced.iter().flat_map(Expr::symbols).collect();
+    // Which sines and cosines are read: by the values, then by the sums.
+    let mut need = vec![(false, false); angles.len()];
+    for (k, nk) in need.iter_mut().enumerate() {
+        let (sk, ck) = trig::symbols(k);
+        *nk = (used.contains(&sk), used.contains(&ck));
+    }
+    for k in (0..angles.len()).rev() {
+        if let (trig::Angle::Sum(a, r), (true, _) | (_, true)) = (&angles[k], need[k]) {
+            need[*a] = (true, true);
+            need[*r] = (true, true);
+        }
+    }
+    let calls: Vec<Expr> = angles
+        .iter()
+        .zip(&need)
+        .filter_map(|(a, n)| match a {
+            trig::Angle::Call(e) if n.0 || n.1 => Some(e.clone()),
+            _ => None,
+        })
+        .collect();
+    let args = statements(rust, &inputs, &calls, "xdot", "ta")?;
+    used.extend(calls.iter().flat_map(Expr::symbols));
+    used.sort();
+    used.dedup();
     for i in &names {
         if let (Some(local), true) = (&i.local, used.contains(&i.symbol)) {
             bind(&mut body, local, &i.entry);
+        }
+    }
+    for (t, v) in &args.temporaries {
+        bind(&mut body, t, v);
+    }
+    let mut call_values = args.values.iter();
+    let (sin, cos) = if rust {
+        ("f64::sin", "f64::cos")
+    } else {
+        ("sin", "cos")
+    };
+    for (k, a) in angles.iter().enumerate() {
+        let (ns, nc) = need[k];
+        match a {
+            trig::Angle::Call(_) if ns || nc => {
+                let v = call_values.next().expect("one text per call");
+                if ns && nc && rust {
+                    body.push(format!("let (s_{k}, c_{k}) = f64::sin_cos({v});"));
+                } else {
+                    if ns {
+                        bind(&mut body, &format!("s_{k}"), &format!("{sin}({v})"));
+                    }
+                    if nc {
+                        bind(&mut body, &format!("c_{k}"), &format!("{cos}({v})"));
+                    }
+                }
+            }
+            trig::Angle::Sum(p, r) => {
+                if ns {
+                    bind(
+                        &mut body,
+                        &format!("s_{k}"),
+                        &format!("s_{p} * c_{r} + c_{p} * s_{r}"),
+                    );
+                }
+                if nc {
+                    bind(
+                        &mut body,
+                        &format!("c_{k}"),
+                        &format!("c_{p} * c_{r} - s_{p} * s_{r}"),
+                    );
+                }
+            }
+            trig::Angle::Call(_) => {}
         }
     }
     for (t, v) in &st.temporaries {

@@ -1,0 +1,118 @@
+//! `derive --format c` of a dynamic model: its `xdot_cholesky` function, compiled by
+//! `cc` (where one exists) and run, computes the `xdot` that `eval` prints, with the
+//! parameters folded in (`--fold-parameters`, here with a `--param` value) and read
+//! from `p`; `--fold-parameters` outside code formats is an error naming the flag.
+
+mod common;
+
+use common::{failure, json, numbers, stdout};
+
+/// Compiles `code` with a `main` calling `xdot_cholesky(x, u[, p], out)` and returns
+/// what it prints (the 2n entries), or None without a C compiler.
+fn run_c(code: &str, tag: &str, x: &[f64], u: &[f64], p: Option<&[f64]>) -> Option<Vec<f64>> {
+    let cc = ["cc", "gcc", "clang"].into_iter().find(|c| {
+        std::process::Command::new(c)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    })?;
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|a| format!("{a:?}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let (p_decl, p_arg) = match p {
+        Some(p) => (format!("double p[] = {{{}}};", list(p)), " p,"),
+        None => (String::new(), ""),
+    };
+    let main = format!(
+        "#include <stdio.h>\nint main(void) {{\n    double x[] = {{{}}};\n    double u[] = {{{}}};\n    {p_decl}\n    double out[{}];\n    int s = xdot_cholesky(x, u,{p_arg} out);\n    for (int i = 0; i < {}; i++) printf(\"%.17g\\n\", out[i]);\n    return s;\n}}\n",
+        list(x),
+        list(u),
+        x.len(),
+        x.len()
+    );
+    let dir = std::env::temp_dir();
+    let src = dir.join(format!("kinodyn_xdot_{tag}_{}.c", std::process::id()));
+    let exe = src.with_extension("bin");
+    std::fs::write(&src, format!("{code}\n{main}")).expect("a temporary C file");
+    let out = std::process::Command::new(cc)
+        .args(["-std=c99", "-Wall", "-Werror", "-O1"])
+        .arg(&src)
+        .arg("-o")
+        .arg(&exe)
+        .arg("-lm")
+        .output()
+        .expect("cc runs");
+    let _ = std::fs::remove_file(&src);
+    assert!(
+        out.status.success(),
+        "{tag}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = std::process::Command::new(&exe).output().expect("runs");
+    let _ = std::fs::remove_file(&exe);
+    assert!(run.status.success(), "{tag}: status {:?}", run.status);
+    Some(
+        String::from_utf8_lossy(&run.stdout)
+            .lines()
+            .map(|l| l.trim().parse().expect("a number"))
+            .collect(),
+    )
+}
+
+#[test]
+fn generated_c_xdot_agrees_with_eval() {
+    let (x, u) = ([0.3, -0.2, 0.1, 0.4], [1.0, 0.5]);
+    let eval = json(&[
+        "eval",
+        "planar_2link",
+        "--param",
+        "m2=2",
+        "--q",
+        "0.3,-0.2",
+        "--qdot",
+        "0.1,0.4",
+        "--u",
+        "1,0.5",
+    ]);
+    let want = numbers(&eval["xdot"]);
+    let folded = stdout(&[
+        "derive",
+        "planar_2link",
+        "--format",
+        "c",
+        "--param",
+        "m2=2",
+        "--fold-parameters",
+    ]);
+    assert!(folded.contains("int xdot_cholesky(const double *x, const double *u, double *out)"));
+    let unfolded = stdout(&["derive", "planar_2link", "--format", "c", "--param", "m2=2"]);
+    // The parameters left symbolic, in file order: l1 l2 lc1 lc2 m1 I1 I2 g.
+    assert!(
+        unfolded.contains(" * - `p` (8): l1, l2, lc1, lc2, m1, I1, I2, g"),
+        "{unfolded}"
+    );
+    let p = [1.0, 1.0, 0.5, 0.5, 1.0, 1.0 / 12.0, 1.0 / 12.0, 9.81];
+    let runs = [
+        run_c(&folded, "folded", &x, &u, None),
+        run_c(&unfolded, "inputs", &x, &u, Some(&p)),
+    ];
+    for got in runs.into_iter().flatten() {
+        assert_eq!(got.len(), 4);
+        for (a, b) in got.iter().zip(&want) {
+            assert!(
+                (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                "{got:?} vs {want:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn fold_parameters_needs_a_code_format() {
+    let (code, err) = failure(&["derive", "planar_2link", "--fold-parameters"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--fold-parameters"), "{err}");
+}
