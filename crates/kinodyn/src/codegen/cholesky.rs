@@ -1,12 +1,16 @@
-//! The unrolled Cholesky solve of M y = r as generated code.
+//! The unrolled Cholesky solve of M z = f as generated code, in its square-root-free
+//! form M = L D Lᵀ (L unit lower triangular, D diagonal).
 //!
-//! For n fixed in the text: M = L Lᵀ column by column, the pivots
-//! d_j = M_jj − Σ_{k<j} L_jk² tested against tol = max_i |M_ii| · n · ε, L_jj = √d_j,
-//! r_j = 1/L_jj, L_ij = (M_ij − Σ_{k<j} L_ik L_jk) r_j for i > j; then
-//! y_i = (r_i − Σ_{k<i} L_ik y_k) r_i forwards and z_i = (y_i − Σ_{k>i} L_ki z_k) r_i
-//! backwards. The arithmetic and the test are those of
-//! [`crate::compiled::CompiledDynamics::acceleration`]. Every quantity is a local
-//! (`l_1_0`, `y_1`, …); a term with a factor known to be zero is left out.
+//! For n fixed in the text, column by column: the pivots
+//! d_j = M_jj − Σ_{k<j} a_jk L_jk (= L̃_jj² of M = L̃ L̃ᵀ, the pivots of
+//! [`crate::compiled::CompiledDynamics::acceleration`], tested the same way against
+//! tol = max_i |M_ii| · n · ε), r_j = 1/d_j, a_ij = M_ij − Σ_{k<j} a_ik L_jk
+//! (= L_ij d_j) and L_ij = a_ij r_j for i > j; then y_i = f_i − Σ_{k<i} L_ik y_k
+//! forwards and z_i = y_i r_i − Σ_{k>i} L_ki z_k backwards. No square roots, one
+//! division per pivot: a shorter chain of dependent operations than L̃ L̃ᵀ, which is
+//! what counts when each call waits for the previous (an integrator's stages). Every
+//! quantity is a local (`l_1_0`, `y_1`, …); a term with a factor known to be zero is
+//! left out.
 
 use super::Target;
 
@@ -29,7 +33,7 @@ fn difference(a: &Term, products: &[(Term, Term)]) -> Term {
     (!s.is_empty()).then_some(s)
 }
 
-/// Lines solving M z = f, given the upper triangle `m[i][j]` (j ≥ i; the rest is not
+/// Lines solving M z = f by M = L D Lᵀ, given the upper triangle `m[i][j]` (j ≥ i; the rest is not
 /// read) and `f`, as locals or literals. Returns the statements (without indentation
 /// or trailing newlines) and the texts of z. The pivot test returns `Err(j)` (Rust) or
 /// `1 + j` (C) from the enclosing function.
@@ -64,12 +68,22 @@ pub fn solve(target: Target, m: &[Vec<Term>], f: &[Term]) -> (Vec<String>, Vec<T
         "tol",
         &format!("{scale} * {:?} * {:?}", n as f64, f64::EPSILON),
     );
-    // l[i][j] for j ≤ i.
+    // a[i][j] = L_ij D_j and l[i][j] = L_ij for j < i (L has a unit diagonal).
+    let mut a: Vec<Vec<Term>> = vec![vec![None; n]; n];
     let mut l: Vec<Vec<Term>> = vec![vec![None; n]; n];
-    let mut inv: Vec<String> = Vec::with_capacity(n);
+    // A difference bound to `name`, or a lone name reused as it is.
+    let named = |lines: &mut Vec<String>, name: String, value: Term| -> Term {
+        let v = value?;
+        if v.contains(' ') || v.starts_with('-') {
+            bind(lines, &name, &v);
+            Some(name)
+        } else {
+            Some(v)
+        }
+    };
     for j in 0..n {
         let products: Vec<(Term, Term)> =
-            (0..j).map(|k| (l[j][k].clone(), l[j][k].clone())).collect();
+            (0..j).map(|k| (a[j][k].clone(), l[j][k].clone())).collect();
         let d = difference(&m[j][j], &products).unwrap_or_else(|| "0.0".to_string());
         bind(&mut lines, &format!("d_{j}"), &d);
         lines.push(if rust {
@@ -77,54 +91,34 @@ pub fn solve(target: Target, m: &[Vec<Term>], f: &[Term]) -> (Vec<String>, Vec<T
         } else {
             format!("if (!(d_{j} > tol)) return {};", j + 1)
         });
-        let sqrt = if rust { "f64::sqrt" } else { "sqrt" };
-        bind(&mut lines, &format!("l_{j}_{j}"), &format!("{sqrt}(d_{j})"));
-        bind(&mut lines, &format!("r_{j}"), &format!("1.0 / l_{j}_{j}"));
-        l[j][j] = Some(format!("l_{j}_{j}"));
-        inv.push(format!("r_{j}"));
+        bind(&mut lines, &format!("r_{j}"), &format!("1.0 / d_{j}"));
         for i in j + 1..n {
             let products: Vec<(Term, Term)> =
-                (0..j).map(|k| (l[i][k].clone(), l[j][k].clone())).collect();
-            if let Some(s) = difference(&m[j][i], &products) {
+                (0..j).map(|k| (a[i][k].clone(), l[j][k].clone())).collect();
+            a[i][j] = named(
+                &mut lines,
+                format!("a_{i}_{j}"),
+                difference(&m[j][i], &products),
+            );
+            if let Some(aij) = &a[i][j] {
                 let name = format!("l_{i}_{j}");
-                let value = if products.iter().any(|(a, b)| a.is_some() && b.is_some()) {
-                    format!("({s}) * r_{j}")
-                } else {
-                    format!("{s} * r_{j}")
-                };
-                bind(&mut lines, &name, &value);
+                bind(&mut lines, &name, &format!("{aij} * r_{j}"));
                 l[i][j] = Some(name);
             }
         }
     }
-    let scaled = |s: Option<String>, r: &str, compound: bool| {
-        s.map(|s| {
-            if compound {
-                format!("({s}) * {r}")
-            } else {
-                format!("{s} * {r}")
-            }
-        })
-    };
     let mut y: Vec<Term> = vec![None; n];
     for i in 0..n {
         let products: Vec<(Term, Term)> = (0..i).map(|k| (l[i][k].clone(), y[k].clone())).collect();
-        let compound = products.iter().any(|(a, b)| a.is_some() && b.is_some())
-            || f[i]
-                .as_deref()
-                .is_some_and(|t| t.contains(' ') || t.starts_with('-'));
-        if let Some(v) = scaled(difference(&f[i], &products), &inv[i], compound) {
-            bind(&mut lines, &format!("y_{i}"), &v);
-            y[i] = Some(format!("y_{i}"));
-        }
+        y[i] = named(&mut lines, format!("y_{i}"), difference(&f[i], &products));
     }
     let mut z: Vec<Term> = vec![None; n];
     for i in (0..n).rev() {
         let products: Vec<(Term, Term)> = (i + 1..n)
             .map(|k| (l[k][i].clone(), z[k].clone()))
             .collect();
-        let compound = products.iter().any(|(a, b)| a.is_some() && b.is_some());
-        if let Some(v) = scaled(difference(&y[i], &products), &inv[i], compound) {
+        let scaled = y[i].as_ref().map(|yi| format!("{yi} * r_{i}"));
+        if let Some(v) = difference(&scaled, &products) {
             bind(&mut lines, &format!("z_{i}"), &v);
             z[i] = Some(format!("z_{i}"));
         }
@@ -150,14 +144,11 @@ mod tests {
                 "let tol = f64::max(f64::abs(m_0_0), f64::abs(m_1_1)) * 2.0 * 2.220446049250313e-16;",
                 "let d_0 = m_0_0;",
                 "if d_0.is_nan() || d_0 <= tol { return Err(0); }",
-                "let l_0_0 = f64::sqrt(d_0);",
-                "let r_0 = 1.0 / l_0_0;",
+                "let r_0 = 1.0 / d_0;",
                 "let d_1 = m_1_1;",
                 "if d_1.is_nan() || d_1 <= tol { return Err(1); }",
-                "let l_1_1 = f64::sqrt(d_1);",
-                "let r_1 = 1.0 / l_1_1;",
-                "let y_0 = f_0 * r_0;",
-                "let z_0 = y_0 * r_0;",
+                "let r_1 = 1.0 / d_1;",
+                "let z_0 = f_0 * r_0;",
             ]
         );
         assert_eq!(z, [Some("z_0".to_string()), None]);
