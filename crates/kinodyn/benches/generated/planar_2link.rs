@@ -14,7 +14,7 @@
 /// Parameters folded in as constants.
 ///
 /// Returns `Err(j)` when pivot j of M is not positive (M not positive definite).
-#[allow(non_snake_case, unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal, clippy::too_many_lines, clippy::neg_multiply, clippy::precedence)]
+#[allow(non_snake_case, unused_parens, unused_variables, clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal, clippy::too_many_lines, clippy::neg_multiply, clippy::precedence)]
 #[rustfmt::skip]
 pub fn xdot(x: &[f64; 4], u: &[f64; 2], out: &mut [f64; 4]) -> Result<(), usize> {
     let q1 = x[0];

@@ -10,7 +10,7 @@ use kinodyn_sym::print::statements;
 use kinodyn_sym::{Expr, Symbol};
 
 /// The lints generated Rust may trip, allowed on the function.
-const RUST_ALLOWS: &str = "#[allow(non_snake_case, unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal, clippy::too_many_lines, clippy::neg_multiply, clippy::precedence)]";
+const RUST_ALLOWS: &str = "#[allow(non_snake_case, unused_parens, unused_variables, clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal, clippy::too_many_lines, clippy::neg_multiply, clippy::precedence)]";
 
 /// The text of a function `name` computing ẋ = (q̇, q̈), M(q) q̈ = B(q)u − b(q, q̇),
 /// for the unconstrained dynamic model `eom` (see the [module docs](super)).
