@@ -1,0 +1,156 @@
+//! The unrolled Cholesky solve of M z = f as generated code, in its square-root-free
+//! form M = L D Lᵀ (L unit lower triangular, D diagonal).
+//!
+//! For n fixed in the text, column by column: the pivots
+//! d_j = M_jj − Σ_{k<j} a_jk L_jk (= L̃_jj² of M = L̃ L̃ᵀ, the pivots of
+//! [`crate::compiled::CompiledDynamics::acceleration`], tested the same way against
+//! tol = max_i |M_ii| · n · ε), r_j = 1/d_j, a_ij = M_ij − Σ_{k<j} a_ik L_jk
+//! (= L_ij d_j) and L_ij = a_ij r_j for i > j; then y_i = f_i − Σ_{k<i} L_ik y_k
+//! forwards and z_i = y_i r_i − Σ_{k>i} L_ki z_k backwards. No square roots, one
+//! division per pivot: a shorter chain of dependent operations than L̃ L̃ᵀ, which is
+//! what counts when each call waits for the previous (an integrator's stages). Every
+//! quantity is a local (`l_1_0`, `y_1`, …); a term with a factor known to be zero is
+//! left out.
+
+use super::Target;
+
+/// A scalar of the generated code: `None` when known to be zero, else its text (a
+/// local's name or a literal).
+pub type Term = Option<String>;
+
+/// `a − Σ products`, with zero terms left out (`None` if nothing remains).
+fn difference(a: &Term, products: &[(Term, Term)]) -> Term {
+    let mut s = a.clone().unwrap_or_default();
+    for (x, y) in products {
+        if let (Some(x), Some(y)) = (x, y) {
+            s = if s.is_empty() {
+                format!("-{x} * {y}")
+            } else {
+                format!("{s} - {x} * {y}")
+            };
+        }
+    }
+    (!s.is_empty()).then_some(s)
+}
+
+/// Lines solving M z = f by M = L D Lᵀ, given the upper triangle `m[i][j]` (j ≥ i; the rest is not
+/// read) and `f`, as locals or literals. Returns the statements (without indentation
+/// or trailing newlines) and the texts of z. The pivot test returns `Err(j)` (Rust) or
+/// `1 + j` (C) from the enclosing function.
+pub fn solve(target: Target, m: &[Vec<Term>], f: &[Term]) -> (Vec<String>, Vec<Term>) {
+    let n = f.len();
+    let rust = target.is_rust();
+    let mut lines = Vec::new();
+    let bind = |lines: &mut Vec<String>, name: &str, value: &str| {
+        lines.push(if rust {
+            format!("let {name} = {value};")
+        } else {
+            format!("const double {name} = {value};")
+        });
+    };
+    let (abs, max) = if rust {
+        ("f64::abs", "f64::max")
+    } else {
+        ("fabs", "fmax")
+    };
+    let diag: Vec<String> = (0..n)
+        .map(|i| match &m[i][i] {
+            Some(t) => format!("{abs}({t})"),
+            None => "0.0".to_string(),
+        })
+        .collect();
+    let scale = diag
+        .iter()
+        .skip(1)
+        .fold(diag[0].clone(), |s, d| format!("{max}({s}, {d})"));
+    bind(
+        &mut lines,
+        "tol",
+        &format!("{scale} * {:?} * {:?}", n as f64, f64::EPSILON),
+    );
+    // a[i][j] = L_ij D_j and l[i][j] = L_ij for j < i (L has a unit diagonal).
+    let mut a: Vec<Vec<Term>> = vec![vec![None; n]; n];
+    let mut l: Vec<Vec<Term>> = vec![vec![None; n]; n];
+    // A difference bound to `name`, or a lone name reused as it is.
+    let named = |lines: &mut Vec<String>, name: String, value: Term| -> Term {
+        let v = value?;
+        if v.contains(' ') || v.starts_with('-') {
+            bind(lines, &name, &v);
+            Some(name)
+        } else {
+            Some(v)
+        }
+    };
+    for j in 0..n {
+        let products: Vec<(Term, Term)> =
+            (0..j).map(|k| (a[j][k].clone(), l[j][k].clone())).collect();
+        let d = difference(&m[j][j], &products).unwrap_or_else(|| "0.0".to_string());
+        bind(&mut lines, &format!("d_{j}"), &d);
+        lines.push(if rust {
+            format!("if d_{j}.is_nan() || d_{j} <= tol {{ return Err({j}); }}")
+        } else {
+            format!("if (!(d_{j} > tol)) return {};", j + 1)
+        });
+        bind(&mut lines, &format!("r_{j}"), &format!("1.0 / d_{j}"));
+        for i in j + 1..n {
+            let products: Vec<(Term, Term)> =
+                (0..j).map(|k| (a[i][k].clone(), l[j][k].clone())).collect();
+            a[i][j] = named(
+                &mut lines,
+                format!("a_{i}_{j}"),
+                difference(&m[j][i], &products),
+            );
+            if let Some(aij) = &a[i][j] {
+                let name = format!("l_{i}_{j}");
+                bind(&mut lines, &name, &format!("{aij} * r_{j}"));
+                l[i][j] = Some(name);
+            }
+        }
+    }
+    let mut y: Vec<Term> = vec![None; n];
+    for i in 0..n {
+        let products: Vec<(Term, Term)> = (0..i).map(|k| (l[i][k].clone(), y[k].clone())).collect();
+        y[i] = named(&mut lines, format!("y_{i}"), difference(&f[i], &products));
+    }
+    let mut z: Vec<Term> = vec![None; n];
+    for i in (0..n).rev() {
+        let products: Vec<(Term, Term)> = (i + 1..n)
+            .map(|k| (l[k][i].clone(), z[k].clone()))
+            .collect();
+        let scaled = y[i].as_ref().map(|yi| format!("{yi} * r_{i}"));
+        if let Some(v) = difference(&scaled, &products) {
+            bind(&mut lines, &format!("z_{i}"), &v);
+            z[i] = Some(format!("z_{i}"));
+        }
+    }
+    (lines, z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_diagonal_matrix_needs_no_off_diagonal_terms() {
+        let m = vec![
+            vec![Some("m_0_0".to_string()), None],
+            vec![None, Some("m_1_1".to_string())],
+        ];
+        let f = vec![Some("f_0".to_string()), None];
+        let (lines, z) = solve(Target::Rust, &m, &f);
+        assert_eq!(
+            lines,
+            [
+                "let tol = f64::max(f64::abs(m_0_0), f64::abs(m_1_1)) * 2.0 * 2.220446049250313e-16;",
+                "let d_0 = m_0_0;",
+                "if d_0.is_nan() || d_0 <= tol { return Err(0); }",
+                "let r_0 = 1.0 / d_0;",
+                "let d_1 = m_1_1;",
+                "if d_1.is_nan() || d_1 <= tol { return Err(1); }",
+                "let r_1 = 1.0 / d_1;",
+                "let z_0 = f_0 * r_0;",
+            ]
+        );
+        assert_eq!(z, [Some("z_0".to_string()), None]);
+    }
+}
