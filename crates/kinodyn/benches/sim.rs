@@ -16,6 +16,8 @@
 // `criterion_group!` defines an undocumented public function.
 #![allow(missing_docs)]
 
+#[path = "generated/planar_2link.rs"]
+mod planar_2link;
 #[path = "common/two_link.rs"]
 mod two_link;
 
@@ -39,6 +41,23 @@ fn unicycle() -> impl System {
 fn arm() -> impl System {
     FnSystem::new(4, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
         RODS.rhs(x, u, dx)
+    })
+    .with_energy(|x| RODS.energy(x))
+}
+
+/// The arm through the Rust code kinodyn generates for `planar_2link`
+/// (`kinodyn derive planar_2link --format rust --fold-parameters`, kept in
+/// `generated/planar_2link.rs`), as a user would wrap it.
+fn generated_arm() -> impl System {
+    FnSystem::new(4, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
+        let (Ok(x), Ok(u), Ok(dx)) = (
+            <&[f64; 4]>::try_from(x),
+            <&[f64; 2]>::try_from(u),
+            <&mut [f64; 4]>::try_from(dx),
+        ) else {
+            unreachable!("the integrator passes n = 4, m = 2")
+        };
+        planar_2link::xdot(x, u, dx).expect("M is positive definite");
     })
     .with_energy(|x| RODS.energy(x))
 }
@@ -140,6 +159,19 @@ fn report() {
         .map(|i| (hand[i] - compiled[i]).abs())
         .fold(0.0, f64::max);
     println!("RK4 final states, hand-written vs compiled: max difference {diff:.2e}");
+    let generated = rk4_final_state(generated_rhs);
+    let diff = (0..4)
+        .map(|i| (hand[i] - generated[i]).abs())
+        .fold(0.0, f64::max);
+    println!("RK4 final states, hand-written vs generated: max difference {diff:.2e}");
+}
+
+/// ẋ of the generated code at u = 0.
+fn generated_rhs(x: &[f64], dx: &mut [f64]) {
+    let mut out = [0.0; 4];
+    let x: &[f64; 4] = x.try_into().expect("4 states");
+    planar_2link::xdot(x, &[0.0, 0.0], &mut out).expect("M is positive definite");
+    dx.copy_from_slice(&out);
 }
 
 fn bench(c: &mut Criterion) {
@@ -174,6 +206,16 @@ fn bench(c: &mut Criterion) {
                 dynamics.xdot(x, &[0.0, 0.0], dx).unwrap()
             }))
         })
+    });
+    let generated = generated_arm();
+    g.bench_function("generated/two_link_10s_dopri5_1e-9", |b| {
+        b.iter(|| black_box(run_arm(&generated, dopri5_1e9())))
+    });
+    g.bench_function("generated/two_link_10s_rk4_dt1e-4", |b| {
+        b.iter(|| black_box(run_arm(&generated, Method::Rk4 { dt: 1e-4 })))
+    });
+    g.bench_function("generated/two_link_10s_rk4_dt1e-4_final_state", |b| {
+        b.iter(|| black_box(rk4_final_state(generated_rhs)))
     });
     g.finish();
 }

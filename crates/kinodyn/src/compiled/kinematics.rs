@@ -3,7 +3,7 @@
 use super::constants::fold;
 use crate::mechanics::MechanicsError;
 use crate::model::Model;
-use kinodyn_sym::compile::{Workspace, compile_with_jacobian};
+use kinodyn_sym::compile::{Workspace, compile, compile_with_jacobian};
 use kinodyn_sym::{Expr, Symbol, Tape};
 use std::cell::RefCell;
 use std::sync::Arc;
@@ -22,8 +22,19 @@ use std::sync::Arc;
 pub struct CompiledKinematics {
     n: usize,
     m: usize,
+    /// G(q) alone, for q̇ = G(q)v.
+    values: Arc<Tape>,
+    /// G(q) and ∂G/∂q, for the Jacobians.
     tape: Arc<Tape>,
-    scratch: RefCell<(Workspace, Vec<f64>)>,
+    scratch: RefCell<Scratch>,
+}
+
+/// One workspace and output buffer per tape (a workspace keeps its tape's
+/// constants loaded between calls).
+#[derive(Clone)]
+struct Scratch {
+    values: (Workspace, Vec<f64>),
+    jacobian: (Workspace, Vec<f64>),
 }
 
 impl std::fmt::Debug for CompiledKinematics {
@@ -61,13 +72,18 @@ impl CompiledKinematics {
         let m = g.first().map_or(0, Vec::len);
         let flat: Vec<Expr> = g.iter().flatten().cloned().collect();
         let flat = fold(&flat, values)?;
+        let values = compile(&flat, q)?;
         let tape = compile_with_jacobian(&flat, q, q)?;
-        let buf = vec![0.0; tape.n_outputs()];
+        let scratch = Scratch {
+            values: (Workspace::new(), vec![0.0; values.n_outputs()]),
+            jacobian: (Workspace::new(), vec![0.0; tape.n_outputs()]),
+        };
         Ok(CompiledKinematics {
             n,
             m,
+            values: Arc::new(values),
             tape: Arc::new(tape),
-            scratch: RefCell::new((Workspace::new(), buf)),
+            scratch: RefCell::new(scratch),
         })
     }
 
@@ -75,8 +91,8 @@ impl CompiledKinematics {
     pub fn xdot(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
         let (n, m) = (self.n, self.m);
         assert_eq!(v.len(), m, "v has m = {m} entries");
-        let (ws, buf) = &mut *self.scratch.borrow_mut();
-        self.tape.eval(q, buf, ws);
+        let (ws, buf) = &mut self.scratch.borrow_mut().values;
+        self.values.eval(q, buf, ws);
         for i in 0..n {
             out[i] = (0..m).map(|c| buf[i * m + c] * v[c]).sum();
         }
@@ -87,7 +103,7 @@ impl CompiledKinematics {
         let (n, m) = (self.n, self.m);
         assert_eq!(dfdq.len(), n * n, "df/dq is n × n");
         assert_eq!(dfdv.len(), n * m, "df/dv is n × m");
-        let (ws, buf) = &mut *self.scratch.borrow_mut();
+        let (ws, buf) = &mut self.scratch.borrow_mut().jacobian;
         self.tape.eval(q, buf, ws);
         let (g, d) = buf.split_at(n * m);
         dfdv.copy_from_slice(g);
