@@ -116,7 +116,15 @@ pub fn expressions(flag: &str, s: &str) -> Result<Vec<Expr>, BadInput> {
         .enumerate()
         .map(|(i, (offset, piece))| {
             if piece.trim().is_empty() {
-                return Err(BadInput(format!("--{flag} {s}: entry {} is empty", i + 1)));
+                let list = if s.trim().is_empty() {
+                    " (an empty list)".to_string()
+                } else {
+                    format!(" {s}")
+                };
+                return Err(BadInput(format!(
+                    "--{flag}{list}: entry {} is empty",
+                    i + 1
+                )));
             }
             kinodyn_sym::parse(piece).map_err(|e| {
                 let column = offset + e.column;
@@ -199,6 +207,8 @@ mod tests {
         assert_eq!(e.0.lines().nth(2).and_then(|l| l.find('^')), Some(2 + 5));
         let e = numbers("q", "1,", &names).unwrap_err();
         assert!(e.0.contains("entry 2 is empty"), "{e}");
+        let e = numbers("q", "", &names).unwrap_err();
+        assert_eq!(e.0, "--q (an empty list): entry 1 is empty");
         let e = numbers("q", "1,ln(0)", &names).unwrap_err();
         assert!(e.0.contains("not a finite number"), "{e}");
         let e = numbers("q", "1, 1e400", &names).unwrap_err();
