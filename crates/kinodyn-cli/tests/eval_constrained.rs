@@ -3,39 +3,14 @@
 //! `crates/kinodyn/tests/data/golden/unicycle_dynamic.json` (`tools/golden_models.py`),
 //! derive's formats, and the flags that do not apply.
 
-use serde_json::Value;
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn kinodyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kinodyn"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+use common::{flat, golden_dir, kinodyn, list};
+use serde_json::Value;
 
 fn golden() -> Value {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../kinodyn/tests/data/golden/unicycle_dynamic.json");
+    let path = golden_dir().join("unicycle_dynamic.json");
     serde_json::from_str(&std::fs::read_to_string(path).expect("golden data")).expect("JSON")
-}
-
-fn list(v: &Value) -> String {
-    let xs: Vec<String> = v
-        .as_array()
-        .expect("a vector")
-        .iter()
-        .map(|x| format!("{:.17e}", x.as_f64().expect("a number")))
-        .collect();
-    xs.join(",")
-}
-
-fn flat(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Array(xs) => xs.iter().flat_map(flat).collect(),
-        Value::Number(x) => vec![x.as_f64().expect("finite")],
-        other => panic!("not a number: {other}"),
-    }
 }
 
 #[test]

@@ -2,31 +2,11 @@
 //! extension (`--variant dynamic`), against the values of an independent route: SymPy's LagrangesMethod, by `tools/golden_models.py`, stored in
 //! `crates/kinodyn/tests/data/golden/`.
 
+mod common;
+
+use common::{flat, golden_dir, list};
 use serde_json::Value;
-use std::path::PathBuf;
 use std::process::Command;
-
-fn golden_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../kinodyn/tests/data/golden")
-}
-
-fn list(v: &Value) -> String {
-    let xs: Vec<String> = v
-        .as_array()
-        .expect("a vector")
-        .iter()
-        .map(|x| format!("{:.17e}", x.as_f64().expect("a number")))
-        .collect();
-    xs.join(",")
-}
-
-fn flat(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Array(xs) => xs.iter().flat_map(flat).collect(),
-        Value::Number(x) => vec![x.as_f64().expect("finite")],
-        other => panic!("not a number: {other}"),
-    }
-}
 
 fn assert_close(what: &str, got: &Value, want: &Value) {
     let (g, w) = (flat(got), flat(want));

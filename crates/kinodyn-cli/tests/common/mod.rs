@@ -3,7 +3,34 @@
 #![allow(dead_code)]
 
 use serde_json::Value;
+use std::path::PathBuf;
 use std::process::{Command, Output};
+
+/// The folder of the SymPy reference values (`tools/golden_models.py`), one JSON
+/// file per built-in model and variant.
+pub fn golden_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../kinodyn/tests/data/golden")
+}
+
+/// A vector of numbers written as a command-line list, every digit kept.
+pub fn list(v: &Value) -> String {
+    let xs: Vec<String> = v
+        .as_array()
+        .expect("a vector")
+        .iter()
+        .map(|x| format!("{:.17e}", x.as_f64().expect("a number")))
+        .collect();
+    xs.join(",")
+}
+
+/// Every number of a nested array, row by row.
+pub fn flat(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(xs) => xs.iter().flat_map(flat).collect(),
+        Value::Number(x) => vec![x.as_f64().expect("finite")],
+        other => panic!("not a number: {other}"),
+    }
+}
 
 /// Runs `kinodyn` with `args`.
 pub fn kinodyn(args: &[&str]) -> Output {
