@@ -32,12 +32,7 @@ pub fn xdot_code(
     }
     let target = if rust { Target::Rust } else { Target::C };
     let code = if fold {
-        let values: Vec<(Symbol, f64)> = loaded
-            .model
-            .parameters()
-            .iter()
-            .map(|p| (p.symbol, p.value))
-            .collect();
+        let values = loaded.model.parameter_bindings();
         xdot_function(eom, target, &Parameters::Folded(&values), NAME)?
     } else {
         let map = loaded.override_map();

@@ -101,11 +101,7 @@ impl ExtendedSystem {
     /// The model's G(q) compiled with its current parameter values.
     pub fn from_model(model: &Model) -> Result<ExtendedSystem, ExtensionError> {
         let (g, v) = pieces(model)?;
-        let values: Vec<(Symbol, f64)> = model
-            .parameters()
-            .iter()
-            .map(|p| (p.symbol, p.value))
-            .collect();
+        let values = model.parameter_bindings();
         let kinematics = CompiledKinematics::new(&model.coordinate_symbols(), g, &values)?;
         let mut state_names: Vec<String> = model
             .coordinate_names()

@@ -144,7 +144,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let mut values = evaluate_at(&d.report, &point, args.u.is_some(), args.qddot.is_some())?;
     values.notes = notes;
     if let (ModelKind::Dynamic, Some(eom)) = (kind, &d.equations) {
-        let dynamics = CompiledDynamics::new(eom, &parameter_values(m))?;
+        let dynamics = CompiledDynamics::new(eom, &m.parameter_bindings())?;
         control_form_values(
             m,
             &dynamics,
@@ -242,11 +242,6 @@ fn control_form_values(
         });
     }
     Ok(())
-}
-
-/// The model's parameters at their current values, to fold into compiled code.
-fn parameter_values(m: &kinodyn::model::Model) -> Vec<(Symbol, f64)> {
-    m.parameters().iter().map(|p| (p.symbol, p.value)).collect()
 }
 
 /// The text note `params: a = 1, b = 2` of the model's parameter values, if it has any.

@@ -24,7 +24,7 @@
 //! use kinodyn::model::Model;
 //! let model = Model::load("planar_2link").unwrap();
 //! let eom = equations_of_motion(&model).unwrap();
-//! let values: Vec<_> = model.parameters().iter().map(|p| (p.symbol, p.value)).collect();
+//! let values = model.parameter_bindings();
 //! let code = xdot_function(&eom, Target::Rust, &Parameters::Folded(&values), "xdot").unwrap();
 //! assert!(code.contains(
 //!     "pub fn xdot(x: &[f64; 4], u: &[f64; 2], out: &mut [f64; 4]) -> Result<(), usize> {"

@@ -68,11 +68,7 @@ impl CompiledDynamics {
     /// The model's equations of motion with its current parameter values folded in.
     pub fn from_model(model: &Model) -> Result<CompiledDynamics, MechanicsError> {
         let eom = equations_of_motion(model)?;
-        let values: Vec<(Symbol, f64)> = model
-            .parameters()
-            .iter()
-            .map(|p| (p.symbol, p.value))
-            .collect();
+        let values = model.parameter_bindings();
         CompiledDynamics::new(&eom, &values)
     }
 

@@ -54,11 +54,7 @@ impl CompiledKinematics {
         let g = model
             .kinematics_g()
             .ok_or_else(|| MechanicsError::NoKinematics(model.name().to_string()))?;
-        let values: Vec<(Symbol, f64)> = model
-            .parameters()
-            .iter()
-            .map(|p| (p.symbol, p.value))
-            .collect();
+        let values = model.parameter_bindings();
         CompiledKinematics::new(&model.coordinate_symbols(), g, &values)
     }
 

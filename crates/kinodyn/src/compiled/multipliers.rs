@@ -132,11 +132,7 @@ impl MultiplierSystem {
         baumgarte: Baumgarte,
     ) -> Result<MultiplierSystem, ConstrainedDynamicsError> {
         let c = ConstrainedDynamics::from_model(model)?;
-        let values: Vec<(Symbol, f64)> = model
-            .parameters()
-            .iter()
-            .map(|p| (p.symbol, p.value))
-            .collect();
+        let values = model.parameter_bindings();
         MultiplierSystem::new(&c, &values, baumgarte, dynamic_state_names(model))
     }
 

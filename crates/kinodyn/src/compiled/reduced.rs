@@ -95,11 +95,7 @@ impl ReducedSystem {
     /// parameter values.
     pub fn from_model(model: &Model) -> Result<ReducedSystem, ConstrainedDynamicsError> {
         let c = ConstrainedDynamics::from_model(model)?;
-        let values: Vec<(Symbol, f64)> = model
-            .parameters()
-            .iter()
-            .map(|p| (p.symbol, p.value))
-            .collect();
+        let values = model.parameter_bindings();
         ReducedSystem::new(&c, &values)
     }
 
@@ -387,11 +383,7 @@ impl PseudoAccelerationSystem {
     /// B = GᵀS is square and of full rank at generic points (det(GᵀS) ≠ 0).
     pub fn from_model(model: &Model) -> Result<PseudoAccelerationSystem, ConstrainedDynamicsError> {
         let c = ConstrainedDynamics::from_model(model)?;
-        let values: Vec<(Symbol, f64)> = model
-            .parameters()
-            .iter()
-            .map(|p| (p.symbol, p.value))
-            .collect();
+        let values = model.parameter_bindings();
         let fixed = values.iter().copied().collect();
         let mut vars = c.reduced.q.clone();
         vars.extend_from_slice(&c.reduced.v);

@@ -262,6 +262,14 @@ impl Model {
     pub fn parameters(&self) -> &[Parameter] {
         &self.parameters
     }
+    /// The current parameter values as (symbol, value) pairs in file order, to
+    /// fold into compiled code.
+    pub fn parameter_bindings(&self) -> Vec<(Symbol, f64)> {
+        self.parameters
+            .iter()
+            .map(|p| (p.symbol, p.value))
+            .collect()
+    }
     /// The current parameter values by symbol, for evaluation.
     pub fn parameter_values(&self) -> HashMap<Symbol, f64> {
         self.parameters
