@@ -158,10 +158,14 @@ pub struct Family {
 pub enum Recompile {
     /// A constrained dynamic model's symbolic model, in a form.
     Constrained(Box<ConstrainedFamily>),
-    /// A kinematic model's dynamic extension: the model file itself.
-    Extension(Box<Model>),
-    /// A constrained dynamic model driven by its pseudo-accelerations: the file.
-    PseudoAcceleration(Box<Model>),
+    /// The model file, with the function that builds its system (a dynamic
+    /// extension, or a constrained model driven by its pseudo-accelerations).
+    File {
+        /// The model at its nominal parameter values.
+        model: Box<Model>,
+        /// The system of the model with a draw's parameter values.
+        build: fn(&Model) -> Result<SimSystem, String>,
+    },
 }
 
 impl Recompile {
@@ -173,21 +177,10 @@ impl Recompile {
                 let v: Vec<f64> = values.iter().map(|(_, v)| *v).collect();
                 c.compile(&v)
             }
-            Recompile::Extension(m) => {
+            Recompile::File { model, build } => {
                 let named: Vec<(&str, f64)> =
                     values.iter().map(|(n, v)| (n.as_str(), *v)).collect();
-                let m = m.with_params(&named).map_err(|e| e.to_string())?;
-                ExtendedSystem::from_model(&m)
-                    .map(SimSystem::Extended)
-                    .map_err(|e| e.to_string())
-            }
-            Recompile::PseudoAcceleration(m) => {
-                let named: Vec<(&str, f64)> =
-                    values.iter().map(|(n, v)| (n.as_str(), *v)).collect();
-                let m = m.with_params(&named).map_err(|e| e.to_string())?;
-                PseudoAccelerationSystem::from_model(&m)
-                    .map(SimSystem::PseudoAcceleration)
-                    .map_err(|e| e.to_string())
+                build(&model.with_params(&named).map_err(|e| e.to_string())?)
             }
         }
     }
@@ -336,7 +329,11 @@ pub fn build(
             } else {
                 Vec::new()
             },
-            recompile: parametric.then(|| Arc::new(Recompile::Extension(Box::new(m.clone())))),
+            recompile: recompile_file(m, parametric, |m| {
+                ExtendedSystem::from_model(m)
+                    .map(SimSystem::Extended)
+                    .map_err(|e| e.to_string())
+            }),
         }),
         (ModelKind::NonholonomicDynamic, _) if accelerations => Ok(Family {
             nominal: SimSystem::PseudoAcceleration(PseudoAccelerationSystem::from_model(m)?),
@@ -345,8 +342,11 @@ pub fn build(
             } else {
                 Vec::new()
             },
-            recompile: parametric
-                .then(|| Arc::new(Recompile::PseudoAcceleration(Box::new(m.clone())))),
+            recompile: recompile_file(m, parametric, |m| {
+                PseudoAccelerationSystem::from_model(m)
+                    .map(SimSystem::PseudoAcceleration)
+                    .map_err(|e| e.to_string())
+            }),
         }),
         (ModelKind::NonholonomicDynamic, form) => {
             constrained(m, form.unwrap_or(Form::Reduced), baumgarte, parametric)
@@ -385,6 +385,21 @@ fn constrained(
             Vec::new()
         },
         recompile: parametric.then(|| Arc::new(Recompile::Constrained(Box::new(family)))),
+    })
+}
+
+/// For a batch that varies parameters (`parametric`): `m`'s file, rebuilt by
+/// `build` at each draw.
+fn recompile_file(
+    m: &Model,
+    parametric: bool,
+    build: fn(&Model) -> Result<SimSystem, String>,
+) -> Option<Arc<Recompile>> {
+    parametric.then(|| {
+        Arc::new(Recompile::File {
+            model: Box::new(m.clone()),
+            build,
+        })
     })
 }
 
