@@ -169,17 +169,17 @@ pub enum Recompile {
 }
 
 impl Recompile {
-    /// The system at the parameter values `values` (by name, every parameter in
-    /// file order).
-    fn compile(&self, values: &[(String, f64)]) -> Result<SimSystem, String> {
+    /// The system at `values`, one per entry of `parameters` (every parameter,
+    /// named, in file order).
+    fn compile(&self, parameters: &[(String, f64)], values: &[f64]) -> Result<SimSystem, String> {
         match self {
-            Recompile::Constrained(c) => {
-                let v: Vec<f64> = values.iter().map(|(_, v)| *v).collect();
-                c.compile(&v)
-            }
+            Recompile::Constrained(c) => c.compile(values),
             Recompile::File { model, build } => {
-                let named: Vec<(&str, f64)> =
-                    values.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+                let named: Vec<(&str, f64)> = parameters
+                    .iter()
+                    .zip(values)
+                    .map(|((n, _), v)| (n.as_str(), *v))
+                    .collect();
                 build(&model.with_params(&named).map_err(|e| e.to_string())?)
             }
         }
@@ -252,24 +252,18 @@ impl Family {
             SimSystem::Reduced(_)
             | SimSystem::Multipliers(_)
             | SimSystem::Extended(_)
-            | SimSystem::PseudoAcceleration(_) => {
-                let named: Vec<(String, f64)> = self
-                    .parameters
-                    .iter()
-                    .map(|(n, _)| n.clone())
-                    .zip(values.iter().copied())
-                    .collect();
-                match &self.recompile {
-                    Some(r) => r.compile(&named).unwrap_or_else(|reason| {
+            | SimSystem::PseudoAcceleration(_) => match &self.recompile {
+                Some(r) => r
+                    .compile(&self.parameters, &values)
+                    .unwrap_or_else(|reason| {
                         SimSystem::Invalid(InvalidDraw {
                             reason: format!("the parameters drawn: {reason}"),
                             states: self.nominal.state_names(),
                             inputs: self.nominal.input_names(),
                         })
                     }),
-                    None => self.nominal.clone(),
-                }
-            }
+                None => self.nominal.clone(),
+            },
             SimSystem::Kinematic(_) | SimSystem::Invalid(_) => self.nominal.clone(),
         }
     }
