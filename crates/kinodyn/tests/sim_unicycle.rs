@@ -217,7 +217,7 @@ fn csv_and_json_writers() {
     assert_eq!(lines[1], "0,0,0,0,1,0.5");
     let row: Vec<f64> = lines[3].split(',').map(|f| f.parse().unwrap()).collect();
     assert_eq!(row[0], 1.0);
-    assert_eq!(&row[1..4], traj.x[2].as_slice());
+    assert_eq!(&row[1..4], &traj.x[2]);
     let json: serde_json::Value = serde_json::from_str(&traj.to_json()).unwrap();
     assert_eq!(json["status"], "finished");
     assert_eq!(json["t"].as_array().unwrap().len(), 3);

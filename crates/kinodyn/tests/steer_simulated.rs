@@ -182,8 +182,8 @@ fn a_wrong_constraint_is_seen_by_the_residual() {
     let model = Model::load("unicycle").unwrap();
     let traj = Trajectory {
         t: vec![0.0, 1.0],
-        x: vec![vec![0.0, 0.0, 0.0], vec![0.0, 1.0, 0.0]],
-        u: vec![vec![0.0, 0.0]; 2],
+        x: [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0]].iter().collect(),
+        u: [[0.0, 0.0]; 2].iter().collect(),
         energy: None,
         constraint_residual: None,
         status: kinodyn::sim::Status::Finished,

@@ -180,8 +180,8 @@ fn shifted(mut traj: Trajectory, dt: f64) -> Trajectory {
 /// Appends the samples of `piece` (its times moved by `dt`) to `all`.
 fn append(all: &mut Trajectory, piece: Trajectory, dt: f64) {
     all.t.extend(piece.t.iter().map(|t| t + dt));
-    all.x.extend(piece.x);
-    all.u.extend(piece.u);
+    all.x.append(&piece.x);
+    all.u.append(&piece.u);
     if let (Some(a), Some(b)) = (&mut all.energy, piece.energy) {
         a.extend(b);
     }
@@ -201,8 +201,8 @@ fn standing<S: System + ?Sized>(system: &S, start: &[f64]) -> Trajectory {
         system.constraint_residual(start).is_some(),
     );
     t.t.push(0.0);
-    t.x.push(start.to_vec());
-    t.u.push(vec![0.0; system.n_inputs()]);
+    t.x.push(start);
+    t.u.push(&vec![0.0; system.n_inputs()]);
     if let Some(e) = &mut t.energy {
         e.extend(system.energy(start));
     }

@@ -7,8 +7,9 @@
 //!
 //! - error norm ‖e‖ = √(1/n Σ (eᵢ / scᵢ)²), scᵢ = atol + rtol·max(|xᵢ|, |x̂ᵢ|);
 //! - a step is accepted where ‖e‖ ≤ 1; the next step is h·min(5, max(0.1,
-//!   0.9 / (‖e‖^0.17 · ‖e_prev‖^−0.04))) (PI control, β = 0.04), not larger than
-//!   the rejected step after a rejection;
+//!   0.9 / (‖e‖^0.17 · ‖e_prev‖^−0.04))) (PI control, β = 0.04, ‖e_prev‖ not
+//!   below 1e-4), not larger than the rejected step after a rejection; the
+//!   powers come from fast base-2 logarithms and exponentials (`step_factor`);
 //! - the initial step from Hairer's HINIT estimate unless given;
 //! - dense output: the fourth-order continuous extension (Shampine's, as in
 //!   DOPRI5's CONTD5), used for output on a grid and for event location.
@@ -24,6 +25,7 @@
 use super::Options;
 use super::record::Recorder;
 use super::rhs::Rhs;
+use super::step_factor;
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
 
@@ -143,34 +145,19 @@ impl Dopri5 {
         x: &[f64],
         h: f64,
     ) -> Result<(), E> {
-        let n = x.len();
         let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-        let tmp = &mut self.tmp;
-        for i in 0..n {
-            tmp[i] = x[i] + h * A21 * k1[i];
-        }
+        let (tmp, y) = (&mut self.tmp, &mut self.y);
+        axpy_sum(tmp, x, h, [A21], [k1]);
         f(t + C2 * h, tmp, k2)?;
-        for i in 0..n {
-            tmp[i] = x[i] + h * (A31 * k1[i] + A32 * k2[i]);
-        }
+        axpy_sum(tmp, x, h, [A31, A32], [k1, k2]);
         f(t + C3 * h, tmp, k3)?;
-        for i in 0..n {
-            tmp[i] = x[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-        }
+        axpy_sum(tmp, x, h, [A41, A42, A43], [k1, k2, k3]);
         f(t + C4 * h, tmp, k4)?;
-        for i in 0..n {
-            tmp[i] = x[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-        }
+        axpy_sum(tmp, x, h, [A51, A52, A53, A54], [k1, k2, k3, k4]);
         f(t + C5 * h, tmp, k5)?;
-        for i in 0..n {
-            tmp[i] =
-                x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-        }
+        axpy_sum(tmp, x, h, [A61, A62, A63, A64, A65], [k1, k2, k3, k4, k5]);
         f(t + h, tmp, k6)?;
-        let y = &mut self.y;
-        for i in 0..n {
-            y[i] = x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-        }
+        axpy_sum(y, x, h, [A71, A73, A74, A75, A76], [k1, k3, k4, k5, k6]);
         f(t + h, y, k7)
     }
 
@@ -183,17 +170,15 @@ impl Dopri5 {
     /// eᵢ = h Σⱼ Eⱼ kⱼ,ᵢ (fifth- minus fourth-order solution) and
     /// scᵢ = atol + rtol·max(|xᵢ|, |x̂ᵢ|). Non-finite if a value overflowed.
     pub fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
-        let k = &self.k;
+        let n = x.len();
+        let [k1, _, k3, k4, k5, k6, k7] = &self.k;
+        let (k1, k3, k4, k5, k6, k7) = (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
+        let y = &self.y[..n];
         let mut sum = 0.0;
-        for i in 0..x.len() {
-            let e = h
-                * (E1 * k[0][i]
-                    + E3 * k[2][i]
-                    + E4 * k[3][i]
-                    + E5 * k[4][i]
-                    + E6 * k[5][i]
-                    + E7 * k[6][i]);
-            let sc = atol + rtol * x[i].abs().max(self.y[i].abs());
+        for i in 0..n {
+            let e =
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            let sc = atol + rtol * x[i].abs().max(y[i].abs());
             sum += (e / sc) * (e / sc);
         }
         (sum / x.len().max(1) as f64).sqrt()
@@ -235,6 +220,30 @@ impl Dopri5 {
     /// Makes k₇ the next step's k₁ (first same as last).
     pub fn accept(&mut self) {
         self.k.swap(0, 6);
+    }
+}
+
+/// out = x + h Σⱼ aⱼ kⱼ (n values each): one stage's argument, or the step's
+/// solution. The coefficients and slopes are fixed-size arrays so that the sum
+/// over j unrolls, and the slices are cut to n so that the loop over i runs
+/// without bounds checks.
+#[inline(always)]
+fn axpy_sum<const J: usize>(
+    out: &mut [f64],
+    x: &[f64],
+    h: f64,
+    a: [f64; J],
+    k: [&mut Vec<f64>; J],
+) {
+    let n = x.len();
+    let out = &mut out[..n];
+    let k: [&[f64]; J] = std::array::from_fn(|j| &k[j][..n]);
+    for i in 0..n {
+        let mut s = a[0] * k[0][i];
+        for j in 1..J {
+            s += a[j] * k[j][i];
+        }
+        out[i] = x[i] + h * s;
     }
 }
 
@@ -301,7 +310,9 @@ pub(crate) fn run<S: System + ?Sized>(
     let mut x = x0.to_vec();
     let mut t = t0;
     let mut h = 0.0;
-    let mut fac_old: f64 = 1e-4;
+    // log₂ of the last accepted error norm, not below log₂ 1e-4
+    const LOG2_1E_MINUS_4: f64 = -13.287_712_379_549_449;
+    let mut log_fac_old = LOG2_1E_MINUS_4;
     let mut ends: Vec<f64> = breakpoints.to_vec();
     ends.push(tf);
     for (interval, &b) in ends.iter().enumerate() {
@@ -341,14 +352,15 @@ pub(crate) fn run<S: System + ?Sized>(
                 h *= 0.25;
                 continue;
             }
-            let fac11 = err.powf(EXPO1);
+            let log_err = step_factor::log2(err);
             if err <= 1.0 {
-                let fac = (fac11 / fac_old.powf(BETA) / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                let fac = (step_factor::exp2(EXPO1 * log_err - BETA * log_fac_old) / SAFE)
+                    .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
                 let mut h_new = (h / fac).min(h_max);
                 if rejected {
                     h_new = h_new.min(h);
                 }
-                fac_old = err.max(1e-4);
+                log_fac_old = log_err.max(LOG2_1E_MINUS_4);
                 rec.accepted();
                 let t_new = if last { b } else { t + h };
                 if dense_needed {
@@ -362,14 +374,14 @@ pub(crate) fn run<S: System + ?Sized>(
                 {
                     return rec.finish(te, &xe, Status::Event, rhs);
                 }
-                x.copy_from_slice(dp.solution());
+                std::mem::swap(&mut x, &mut dp.y);
                 t = t_new;
                 dp.accept();
                 h = h_new;
                 rejected = false;
             } else {
                 rec.rejected();
-                h /= (fac11 / SAFE).min(1.0 / FAC_MIN);
+                h /= (step_factor::exp2(EXPO1 * log_err) / SAFE).min(1.0 / FAC_MIN);
                 rejected = true;
             }
         }

@@ -34,6 +34,8 @@ mod input;
 mod record;
 mod rhs;
 pub mod rk4;
+mod samples;
+mod step_factor;
 mod system;
 mod trajectory;
 pub mod xoshiro;
@@ -46,6 +48,7 @@ pub use input::{
     TableError,
 };
 pub use rk4::Rk4;
+pub use samples::{Rows, Samples};
 pub use system::{FnSystem, Infallible, RhsFn, System, SystemError};
 pub use trajectory::{Stats, Status, Trajectory};
 

@@ -16,7 +16,6 @@ pub(crate) struct Recorder {
     tf: f64,
     /// Index k of the next grid time t₀ + k·Δ.
     next: u64,
-    u: Vec<f64>,
     x: Vec<f64>,
 }
 
@@ -42,7 +41,6 @@ impl Recorder {
             t0,
             tf,
             next: 1,
-            u: vec![0.0; sys.n_inputs()],
             x: vec![0.0; x0.len()],
         };
         r.push(t0, x0, rhs);
@@ -96,11 +94,10 @@ impl Recorder {
 
     /// Appends the sample (t, x, u(t, x), diagnostics).
     pub(crate) fn push<S: System + ?Sized>(&mut self, t: f64, x: &[f64], rhs: &mut Rhs<'_, S>) {
-        rhs.input_at(t, x, &mut self.u);
         let tr = &mut self.traj;
         tr.t.push(t);
-        tr.x.push(x.to_vec());
-        tr.u.push(self.u.clone());
+        tr.x.push(x);
+        tr.u.push(rhs.input_at(t, x));
         if let Some(e) = tr.energy.as_mut() {
             e.push(rhs.sys.energy(x).unwrap_or(f64::NAN));
         }

@@ -10,6 +10,10 @@ pub(crate) struct Rhs<'a, S: ?Sized> {
     pub(crate) sys: &'a S,
     input: &'a mut Input,
     u: Vec<f64>,
+    /// Whether u is constant (then `u` holds it and is not evaluated again).
+    constant: bool,
+    /// u at the last recorded sample.
+    u_sample: Vec<f64>,
     /// Number of evaluations of f.
     pub(crate) evals: usize,
     /// End of the current interval between input breakpoints: at and beyond it
@@ -20,11 +24,16 @@ pub(crate) struct Rhs<'a, S: ?Sized> {
 
 impl<'a, S: System + ?Sized> Rhs<'a, S> {
     pub(crate) fn new(sys: &'a S, input: &'a mut Input) -> Self {
-        let m = input.len();
+        let (u, constant) = match input {
+            Input::Constant(c) => (c.clone(), true),
+            _ => (vec![0.0; input.len()], false),
+        };
         Rhs {
             sys,
             input,
-            u: vec![0.0; m],
+            u_sample: u.clone(),
+            u,
+            constant,
             evals: 0,
             interval_end: f64::INFINITY,
         }
@@ -32,13 +41,16 @@ impl<'a, S: System + ?Sized> Rhs<'a, S> {
 
     /// dx = f(t, x, u(t, x)). Fails with the status that ends the run: the
     /// system's error, or `NonFinite` if a component of dx is NaN or infinite.
+    #[inline]
     pub(crate) fn eval(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), Status> {
-        let side = if t >= self.interval_end {
-            Side::Left
-        } else {
-            Side::Right
-        };
-        self.input.eval_side(t, x, &mut self.u, side);
+        if !self.constant {
+            let side = if t >= self.interval_end {
+                Side::Left
+            } else {
+                Side::Right
+            };
+            self.input.eval_side(t, x, &mut self.u, side);
+        }
         self.evals += 1;
         self.sys.rhs(t, x, &self.u, dx).map_err(|e| match e {
             SystemError::SingularMassMatrix => Status::SingularMassMatrix,
@@ -52,7 +64,11 @@ impl<'a, S: System + ?Sized> Rhs<'a, S> {
     }
 
     /// u(t, x), the right-continuous input value recorded with a sample.
-    pub(crate) fn input_at(&mut self, t: f64, x: &[f64], u: &mut [f64]) {
-        self.input.eval(t, x, u);
+    pub(crate) fn input_at(&mut self, t: f64, x: &[f64]) -> &[f64] {
+        if self.constant {
+            return &self.u;
+        }
+        self.input.eval(t, x, &mut self.u_sample);
+        &self.u_sample
     }
 }

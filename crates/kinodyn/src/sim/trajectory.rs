@@ -1,6 +1,7 @@
 //! The result of a simulation: sampled states, inputs and diagnostics, and how
 //! the run ended.
 
+use super::samples::Samples;
 use serde::Serialize;
 use std::fmt::Write;
 
@@ -66,10 +67,10 @@ pub struct Stats {
 pub struct Trajectory {
     /// Output times (s).
     pub t: Vec<f64>,
-    /// States, one vector of n per output time.
-    pub x: Vec<Vec<f64>>,
-    /// Inputs, one vector of m per output time.
-    pub u: Vec<Vec<f64>>,
+    /// States, one row of n per output time.
+    pub x: Samples,
+    /// Inputs, one row of m per output time.
+    pub u: Samples,
     /// Energy E(x(tₖ)) (J) where the system defines it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub energy: Option<Vec<f64>>,
@@ -98,8 +99,8 @@ impl Trajectory {
     /// let (h, mut x) = (0.5, 1.0f64);
     /// for k in 0..3 {
     ///     traj.t.push(k as f64 * h);
-    ///     traj.x.push(vec![x]);
-    ///     traj.u.push(vec![]);
+    ///     traj.x.push(&[x]);
+    ///     traj.u.push(&[]);
     ///     traj.energy.as_mut().unwrap().push(x * x / 2.0);
     ///     x += h * -x;
     /// }
@@ -111,8 +112,8 @@ impl Trajectory {
     pub fn empty(energy: bool, residual: bool) -> Self {
         Trajectory {
             t: Vec::new(),
-            x: Vec::new(),
-            u: Vec::new(),
+            x: Samples::new(),
+            u: Samples::new(),
             energy: energy.then(Vec::new),
             constraint_residual: residual.then(Vec::new),
             status: Status::Finished,
@@ -132,7 +133,7 @@ impl Trajectory {
 
     /// The last sample (t, x), if any.
     pub fn last(&self) -> Option<(f64, &[f64])> {
-        Some((*self.t.last()?, self.x.last()?.as_slice()))
+        Some((*self.t.last()?, self.x.last()?))
     }
 
     /// The CSV text: a header `t,STATE...,INPUT...[,energy][,constraint_residual]`
