@@ -56,7 +56,7 @@ fn rk4_follows_the_arc() {
     assert_eq!(traj.stats.rhs_evaluations, 4000);
     assert!(max_error(&traj) < 1e-9, "{}", max_error(&traj));
     // the inputs are recorded with each sample
-    assert!(traj.u.iter().all(|u| u == &[V, W]));
+    assert!(traj.u.iter().all(|u| u == [V, W]));
 }
 
 #[test]
