@@ -50,22 +50,25 @@ impl Rk4 {
         h: f64,
         x_new: &mut [f64],
     ) -> Result<(), E> {
+        let n = x.len();
         let [k1, k2, k3, k4] = &mut self.k;
-        let tmp = &mut self.tmp;
+        let tmp = &mut self.tmp[..n];
         f(t, x, k1)?;
-        for i in 0..x.len() {
-            tmp[i] = x[i] + 0.5 * h * k1[i];
+        for ((o, &xi), &k) in tmp.iter_mut().zip(x).zip(&k1[..n]) {
+            *o = xi + 0.5 * h * k;
         }
         f(t + 0.5 * h, tmp, k2)?;
-        for i in 0..x.len() {
-            tmp[i] = x[i] + 0.5 * h * k2[i];
+        for ((o, &xi), &k) in tmp.iter_mut().zip(x).zip(&k2[..n]) {
+            *o = xi + 0.5 * h * k;
         }
         f(t + 0.5 * h, tmp, k3)?;
-        for i in 0..x.len() {
-            tmp[i] = x[i] + h * k3[i];
+        for ((o, &xi), &k) in tmp.iter_mut().zip(x).zip(&k3[..n]) {
+            *o = xi + h * k;
         }
         f(t + h, tmp, k4)?;
-        for i in 0..x.len() {
+        let (k1, k2, k3, k4) = (&k1[..n], &k2[..n], &k3[..n], &k4[..n]);
+        let x_new = &mut x_new[..n];
+        for i in 0..n {
             x_new[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
         }
         Ok(())

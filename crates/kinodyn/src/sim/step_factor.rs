@@ -43,9 +43,21 @@ pub(crate) fn exp2(y: f64) -> f64 {
     let y = y.clamp(-1000.0, 1000.0);
     let i = y.floor();
     let w = (y - i - 0.5) * std::f64::consts::LN_2;
-    let mut e = 1.0;
-    for j in (1..=8).rev() {
-        e = 1.0 + e * w / f64::from(j);
+    // e^w = Σ wʲ/j!, j ≤ 8, by Horner's rule
+    const INV_FACTORIAL: [f64; 9] = [
+        1.0,
+        1.0,
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5040.0,
+        1.0 / 40320.0,
+    ];
+    let mut e = INV_FACTORIAL[8];
+    for c in INV_FACTORIAL[..8].iter().rev() {
+        e = e * w + c;
     }
     let two_i = f64::from_bits(((i as i64 + 1023) as u64) << 52);
     std::f64::consts::SQRT_2 * e * two_i
