@@ -25,6 +25,7 @@ mod extension;
 mod factored;
 mod input;
 mod kinematic;
+mod plot_units;
 mod report;
 mod stdout;
 mod xdot_code;

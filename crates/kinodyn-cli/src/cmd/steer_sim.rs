@@ -52,7 +52,7 @@ pub fn plot(
     wheelbase: Option<f64>,
     title: String,
 ) -> anyhow::Result<Drawing> {
-    let data = super::simulate::with_model_units(
+    let data = crate::plot_units::with_model_units(
         Data::from_trajectory(&sim.trajectory, &sim.states, &sim.inputs),
         model,
     );

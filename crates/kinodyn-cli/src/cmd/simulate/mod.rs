@@ -19,7 +19,6 @@ mod inputs;
 mod output;
 mod parametric;
 mod picture;
-pub use picture::with_model_units;
 mod progress;
 mod system;
 

@@ -6,7 +6,8 @@
 //! model has a steering angle `phi` and a wheelbase `l`, an arrow otherwise) and the
 //! motion in configuration space (x, y, θ).
 
-use kinodyn::model::{CoordinateKind, Model};
+use crate::plot_units::with_model_units;
+use kinodyn::model::Model;
 use kinodyn::plot::{self, Data, Drawing, TrajectoryOptions, Vehicle};
 use kinodyn::sim::Trajectory;
 
@@ -41,20 +42,4 @@ pub fn draw(
     std::fs::write(file, &drawing.svg)
         .map_err(|e| anyhow::anyhow!("--plot {}: cannot write: {e}", file.display()))?;
     Ok(drawing)
-}
-
-/// `data` with the units of the model's coordinates: the file's `unit`, else rad
-/// for an angle; their velocities `<name>_dot` in that unit per second.
-pub fn with_model_units(mut data: Data, model: &Model) -> Data {
-    for c in model.coordinates() {
-        let unit = c.unit.clone().or_else(|| match c.kind {
-            CoordinateKind::Angle => Some("rad".to_string()),
-            CoordinateKind::Length => None,
-        });
-        if let Some(u) = unit {
-            data = data.with_unit(&c.name, &u);
-            data = data.with_unit(&format!("{}_dot", c.name), &format!("{u}/s"));
-        }
-    }
-    data
 }
