@@ -140,11 +140,25 @@ impl Dopri5 {
     /// ```
     pub fn step<E>(
         &mut self,
+        f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<(), E> {
+        self.step_n::<0, E>(f, t, x, h)
+    }
+
+    /// [`step`](Dopri5::step) for N = n states known at compile time (N = 0: n
+    /// from `x`), so that the loops over the states unroll.
+    #[inline]
+    fn step_n<const N: usize, E>(
+        &mut self,
         mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
         t: f64,
         x: &[f64],
         h: f64,
     ) -> Result<(), E> {
+        let x = &x[..size::<N>(x.len())];
         let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
         let (tmp, y) = (&mut self.tmp, &mut self.y);
         axpy_sum(tmp, x, h, [A21], [k1]);
@@ -170,7 +184,15 @@ impl Dopri5 {
     /// eᵢ = h Σⱼ Eⱼ kⱼ,ᵢ (fifth- minus fourth-order solution) and
     /// scᵢ = atol + rtol·max(|xᵢ|, |x̂ᵢ|). Non-finite if a value overflowed.
     pub fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
-        let n = x.len();
+        self.error_norm_n::<0>(x, h, rtol, atol)
+    }
+
+    /// [`error_norm`](Dopri5::error_norm) for N = n states known at compile
+    /// time (N = 0: n from `x`).
+    #[inline]
+    fn error_norm_n<const N: usize>(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
+        let n = size::<N>(x.len());
+        let x = &x[..n];
         let [k1, _, k3, k4, k5, k6, k7] = &self.k;
         let (k1, k3, k4, k5, k6, k7) = (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
         let y = &self.y[..n];
@@ -181,7 +203,7 @@ impl Dopri5 {
             let sc = atol + rtol * x[i].abs().max(y[i].abs());
             sum += (e / sc) * (e / sc);
         }
-        (sum / x.len().max(1) as f64).sqrt()
+        (sum / n.max(1) as f64).sqrt()
     }
 
     /// Prepares the dense output of the last step h from x (call before
@@ -221,6 +243,12 @@ impl Dopri5 {
     pub fn accept(&mut self) {
         self.k.swap(0, 6);
     }
+}
+
+/// n = N where N > 0 (the number of states fixed at compile time), else `n`.
+#[inline(always)]
+const fn size<const N: usize>(n: usize) -> usize {
+    if N == 0 { n } else { N }
 }
 
 /// out = x + h Σⱼ aⱼ kⱼ (n values each): one stage's argument, or the step's
@@ -285,8 +313,30 @@ fn initial_step<S: System + ?Sized>(
     (100.0 * h).min(h1).min(h_max)
 }
 
-/// Runs DOPRI5 from (t₀, x₀) to t_f.
+/// Runs DOPRI5 from (t₀, x₀) to t_f; compiled for each n ≤ 8 so that the
+/// loops over the states unroll.
 pub(crate) fn run<S: System + ?Sized>(
+    rhs: &mut Rhs<'_, S>,
+    x0: &[f64],
+    opts: &Options,
+    o: &Dopri5Options,
+    breakpoints: &[f64],
+) -> Trajectory {
+    match x0.len() {
+        1 => run_n::<1, S>(rhs, x0, opts, o, breakpoints),
+        2 => run_n::<2, S>(rhs, x0, opts, o, breakpoints),
+        3 => run_n::<3, S>(rhs, x0, opts, o, breakpoints),
+        4 => run_n::<4, S>(rhs, x0, opts, o, breakpoints),
+        5 => run_n::<5, S>(rhs, x0, opts, o, breakpoints),
+        6 => run_n::<6, S>(rhs, x0, opts, o, breakpoints),
+        7 => run_n::<7, S>(rhs, x0, opts, o, breakpoints),
+        8 => run_n::<8, S>(rhs, x0, opts, o, breakpoints),
+        _ => run_n::<0, S>(rhs, x0, opts, o, breakpoints),
+    }
+}
+
+/// [`run`] for N = n states (N = 0: any n).
+fn run_n<const N: usize, S: System + ?Sized>(
     rhs: &mut Rhs<'_, S>,
     x0: &[f64],
     opts: &Options,
@@ -337,7 +387,7 @@ pub(crate) fn run<S: System + ?Sized>(
                 let st = failure.unwrap_or(Status::StepUnderflow);
                 return rec.finish(t, &x, st, rhs);
             }
-            if let Err(st) = dp.step(|s, y, dy| rhs.eval(s, y, dy), t, &x, h) {
+            if let Err(st) = dp.step_n::<N, _>(|s, y, dy| rhs.eval(s, y, dy), t, &x, h) {
                 rec.rejected();
                 failure = Some(st);
                 rejected = true;
@@ -345,7 +395,7 @@ pub(crate) fn run<S: System + ?Sized>(
                 continue;
             }
             failure = None;
-            let err = dp.error_norm(&x, h, o.rtol, o.atol);
+            let err = dp.error_norm_n::<N>(&x, h, o.rtol, o.atol);
             if !err.is_finite() {
                 rec.rejected();
                 rejected = true;
