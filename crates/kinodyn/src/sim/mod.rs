@@ -4,7 +4,7 @@
 //!   [`FnSystem`] adapts a closure).
 //! - [`Input`]: u(t, x), constant, piecewise, tabulated, expressions, closures.
 //! - Methods ([`Method`]): [`rk4`] at a fixed step, [`dopri5`] adaptive with
-//!   dense output and event location ([`Event`]).
+//!   dense output and event location ([`Event`]), [`dop853`] likewise at order 8.
 //! - [`simulate`] returns a [`Trajectory`] whose [`Status`] tells how the run
 //!   ended; failures (step underflow, non-finite values, a singular mass matrix)
 //!   end the run with the trajectory so far, never a panic.
@@ -28,6 +28,8 @@
 
 pub mod batch;
 mod brent;
+pub mod dop853;
+mod dop853_tableau;
 pub mod dopri5;
 mod event;
 mod input;
@@ -39,6 +41,7 @@ mod trajectory;
 pub mod xoshiro;
 
 pub use brent::brent;
+pub use dop853::{Dop853, Dop853Options};
 pub use dopri5::{Dopri5, Dopri5Options};
 pub use event::{Direction, Event};
 pub use input::{
@@ -59,6 +62,8 @@ pub enum Method {
     },
     /// Dormand–Prince 5(4), adaptive.
     Dopri5(Dopri5Options),
+    /// Dormand–Prince 8(5,3) (Hairer's DOP853), adaptive, order 8.
+    Dop853(Dop853Options),
 }
 
 /// When samples are recorded.
@@ -156,7 +161,24 @@ fn check(opts: &Options) -> Result<(), SimError> {
         Method::Rk4 { dt } if !(dt.is_finite() && dt > 0.0) => {
             return bad("dt", "the step must be positive");
         }
-        Method::Dopri5(o) => {
+        Method::Dopri5(Dopri5Options {
+            rtol,
+            atol,
+            h0,
+            h_max,
+        })
+        | Method::Dop853(Dop853Options {
+            rtol,
+            atol,
+            h0,
+            h_max,
+        }) => {
+            let o = Dopri5Options {
+                rtol,
+                atol,
+                h0,
+                h_max,
+            };
             if !(o.rtol.is_finite() && o.rtol > 0.0) {
                 return bad("rtol", "must be positive");
             }
@@ -219,5 +241,6 @@ pub fn simulate<S: System + ?Sized>(
     Ok(match opts.method {
         Method::Rk4 { dt } => rk4::run(&mut rhs, x0, opts, dt, &breakpoints),
         Method::Dopri5(o) => dopri5::run(&mut rhs, x0, opts, &o, &breakpoints),
+        Method::Dop853(o) => dop853::run(&mut rhs, x0, opts, &o, &breakpoints),
     })
 }
