@@ -1,4 +1,4 @@
-//! `kinodyn simulate MODEL --x0 … [--u EXPR,…] --tf T [--method rk4|dopri5] …`: the
+//! `kinodyn simulate MODEL --x0 … [--u EXPR,…] --tf T [--method rk4|dopri5|dop853] …`: the
 //! trajectory of a model from an initial state under inputs given as expressions of
 //! the time `t`, the state names and the parameters.
 //!
@@ -8,7 +8,8 @@
 //! - Constrained dynamic models are simulated in a `--form` (see [`system::build`]).
 //!
 //! The run starts at t = 0. Defaults: `--method dopri5` with `--rtol 1e-9 --atol
-//! 1e-9`; without `--u`, u = 0. A run that ends with a status other than `finished`
+//! 1e-9` (also the tolerances of `--method dop853`, Dormand–Prince 8(5,3)); without
+//! `--u`, u = 0. A run that ends with a status other than `finished`
 //! or `event` writes the trajectory so far (to `--out`, and to stdout with `--json`)
 //! and exits with code 1.
 //!
@@ -28,13 +29,15 @@ use crate::input::BadInput;
 use clap::{Args, ValueEnum};
 use kinodyn::compiled::Baumgarte;
 use kinodyn::model::Model;
-use kinodyn::sim::{Dopri5Options, Input, Method, Options, Output, SimError, System, simulate};
+use kinodyn::sim::{
+    Dop853Options, Dopri5Options, Input, Method, Options, Output, SimError, System, simulate,
+};
 use output::OutFormat;
 use std::cell::Cell;
 use std::path::PathBuf;
 use system::{Family, Form};
 
-/// The default relative and absolute tolerances of `--method dopri5`.
+/// The default relative and absolute tolerances of `--method dopri5` and `dop853`.
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 
 /// The integrators `simulate` offers.
@@ -44,6 +47,9 @@ enum MethodArg {
     Rk4,
     /// Dormand–Prince 5(4), adaptive (`--rtol`, `--atol`).
     Dopri5,
+    /// Dormand–Prince 8(5,3) (Hairer's DOP853), adaptive (`--rtol`, `--atol`):
+    /// order 8, fewer evaluations than dopri5 at tight tolerances.
+    Dop853,
 }
 
 impl MethodArg {
@@ -51,6 +57,7 @@ impl MethodArg {
         match self {
             MethodArg::Rk4 => "rk4",
             MethodArg::Dopri5 => "dopri5",
+            MethodArg::Dop853 => "dop853",
         }
     }
 }
@@ -92,14 +99,14 @@ pub struct SimulateArgs {
     /// The integrator.
     #[arg(long, value_enum, default_value_t = MethodArg::Dopri5)]
     method: MethodArg,
-    /// Relative tolerance of dopri5 (default 1e-9).
+    /// Relative tolerance of dopri5 and dop853 (default 1e-9).
     #[arg(long, value_name = "R", allow_hyphen_values = true)]
     rtol: Option<String>,
-    /// Absolute tolerance of dopri5 (default 1e-9).
+    /// Absolute tolerance of dopri5 and dop853 (default 1e-9).
     #[arg(long, value_name = "A", allow_hyphen_values = true)]
     atol: Option<String>,
-    /// The step of rk4 (needed), or the output spacing of dopri5 (absent: its
-    /// accepted steps) (s).
+    /// The step of rk4 (needed), or the output spacing of dopri5 and dop853
+    /// (absent: their accepted steps) (s).
     #[arg(long, value_name = "H", allow_hyphen_values = true)]
     dt: Option<String>,
     /// How a constrained dynamic model is simulated (default reduced).
@@ -310,7 +317,8 @@ fn options(args: &SimulateArgs) -> Result<Options, BadInput> {
         match given {
             None => Ok(DEFAULT_TOLERANCE),
             Some(_) if args.method == MethodArg::Rk4 => Err(BadInput(format!(
-                "--{flag}: rk4 takes a fixed step (--dt) and no tolerance; use --method dopri5"
+                "--{flag}: rk4 takes a fixed step (--dt) and no tolerance; use --method dopri5 \
+                 or dop853"
             ))),
             Some(s) => positive(flag, s, "the tolerance"),
         }
@@ -335,13 +343,20 @@ fn options(args: &SimulateArgs) -> Result<Options, BadInput> {
             })?;
             Options::new(0.0, tf, Method::Rk4 { dt })
         }
-        MethodArg::Dopri5 => {
-            let o = Dopri5Options {
-                rtol,
-                atol,
-                ..Dopri5Options::default()
+        adaptive => {
+            let method = match adaptive {
+                MethodArg::Dop853 => Method::Dop853(Dop853Options {
+                    rtol,
+                    atol,
+                    ..Dop853Options::default()
+                }),
+                _ => Method::Dopri5(Dopri5Options {
+                    rtol,
+                    atol,
+                    ..Dopri5Options::default()
+                }),
             };
-            let opts = Options::new(0.0, tf, Method::Dopri5(o));
+            let opts = Options::new(0.0, tf, method);
             match dt {
                 Some(dt) => opts.with_output(Output::Every(dt)),
                 None => opts,
