@@ -4,7 +4,9 @@
 //!   (SciPy RK45: 28.6 ms, 1892 RHS evaluations, final error 1.5e-9);
 //! - the 2-link arm of uniform rods, q0 = (π/4, 0), q̇0 = 0, u = 0, 10 s, DOPRI5 at
 //!   rtol = atol = 1e-9 (SciPy RK45: 184 ms, 9014 evaluations, energy drift 1.8e-7 J);
-//! - the same arm with RK4 at dt = 1e-4 over 10 s (hand-written C: 20–23 ms).
+//! - the same arm with RK4 at dt = 1e-4 over 10 s (hand-written C: 20–23 ms);
+//! - the unicycle and the arm with DOP853 at rtol = atol = 1e-9 (`…_dop853_1e-9`;
+//!   SciPy's DOP853 is measured by `peers/scipy_sim.py` beside its RK45).
 //!
 //! Each case runs twice on the same integrator: with a hand-written Rust right-hand
 //! side (`common/two_link.rs`, `hand/…`) and with the model derived and compiled by
@@ -24,7 +26,9 @@ mod two_link;
 use criterion::{Criterion, black_box, criterion_group, criterion_main};
 use kinodyn::compiled::{DynamicSystem, KinematicSystem};
 use kinodyn::model::Model;
-use kinodyn::sim::{Dopri5Options, FnSystem, Input, Method, Options, System, Trajectory, simulate};
+use kinodyn::sim::{
+    Dop853Options, Dopri5Options, FnSystem, Input, Method, Options, System, Trajectory, simulate,
+};
 use std::f64::consts::FRAC_PI_4;
 use std::time::Duration;
 use two_link::RODS;
@@ -70,6 +74,14 @@ fn dopri5_1e9() -> Method {
     })
 }
 
+fn dop853_1e9() -> Method {
+    Method::Dop853(Dop853Options {
+        rtol: 1e-9,
+        atol: 1e-9,
+        ..Default::default()
+    })
+}
+
 fn compiled_unicycle() -> KinematicSystem {
     KinematicSystem::from_model(&Model::load("unicycle").unwrap()).unwrap()
 }
@@ -78,14 +90,21 @@ fn compiled_arm() -> DynamicSystem {
     DynamicSystem::from_model(&Model::load("planar_2link").unwrap()).unwrap()
 }
 
-fn run_unicycle(sys: &dyn System) -> Trajectory {
-    let opts = Options::new(0.0, 100.0, dopri5_1e9());
+fn run_unicycle(sys: &dyn System, method: Method) -> Trajectory {
+    let opts = Options::new(0.0, 100.0, method);
     simulate(sys, &mut Input::constant(&[1.0, 0.5]), &[0.0; 3], &opts).unwrap()
 }
 
 fn run_arm(sys: &dyn System, method: Method) -> Trajectory {
+    run_arm_from(sys, method, FRAC_PI_4)
+}
+
+/// The arm at rest from q0 = (q1, 0) (q1 from the downward vertical) for 10 s.
+/// `peers/scipy_sim.py` measures its angles from the horizontal: its start
+/// q0 = (π/4, 0) is q1 = 3π/4 here.
+fn run_arm_from(sys: &dyn System, method: Method, q1: f64) -> Trajectory {
     let opts = Options::new(0.0, 10.0, method);
-    let x0 = [FRAC_PI_4, 0.0, 0.0, 0.0];
+    let x0 = [q1, 0.0, 0.0, 0.0];
     simulate(sys, &mut Input::constant(&[0.0, 0.0]), &x0, &opts).unwrap()
 }
 
@@ -117,18 +136,27 @@ fn report() {
         ("hand", &unicycle() as &dyn System),
         ("compiled", &compiled_unicycle()),
     ] {
-        let tr = run_unicycle(sys);
-        let (t, x) = tr.last().unwrap();
-        let exact = [
-            2.0 * (0.5 * t).sin(),
-            2.0 * (1.0 - (0.5 * t).cos()),
-            0.5 * t,
-        ];
-        let err = (0..3).map(|i| (x[i] - exact[i]).abs()).fold(0.0, f64::max);
-        println!(
-            "{label}: unicycle 100 s, DOPRI5 1e-9: {} RHS evaluations ({} accepted, {} rejected), final error {err:.2e} (SciPy: 1892, 1.5e-9)",
-            tr.stats.rhs_evaluations, tr.stats.accepted_steps, tr.stats.rejected_steps
-        );
+        for (name, method, scipy) in [
+            ("DOPRI5 1e-9", dopri5_1e9(), "SciPy RK45: 1892, 1.5e-9"),
+            (
+                "DOP853 1e-9",
+                dop853_1e9(),
+                "SciPy DOP853: peers/scipy_sim.py",
+            ),
+        ] {
+            let tr = run_unicycle(sys, method);
+            let (t, x) = tr.last().unwrap();
+            let exact = [
+                2.0 * (0.5 * t).sin(),
+                2.0 * (1.0 - (0.5 * t).cos()),
+                0.5 * t,
+            ];
+            let err = (0..3).map(|i| (x[i] - exact[i]).abs()).fold(0.0, f64::max);
+            println!(
+                "{label}: unicycle 100 s, {name}: {} RHS evaluations ({} accepted, {} rejected), final error {err:.2e} ({scipy})",
+                tr.stats.rhs_evaluations, tr.stats.accepted_steps, tr.stats.rejected_steps
+            );
+        }
     }
     for (label, sys) in [
         ("hand", &arm() as &dyn System),
@@ -136,6 +164,7 @@ fn report() {
     ] {
         for (name, method) in [
             ("DOPRI5 1e-9", dopri5_1e9()),
+            ("DOP853 1e-9", dop853_1e9()),
             ("RK4 dt=1e-4", Method::Rk4 { dt: 1e-4 }),
         ] {
             let tr = run_arm(sys, method);
@@ -149,6 +178,18 @@ fn report() {
                 drift / e[0].abs()
             );
         }
+    }
+    for (name, method) in [("DOPRI5 1e-9", dopri5_1e9()), ("DOP853 1e-9", dop853_1e9())] {
+        let tr = run_arm_from(&arm(), method, 3.0 * FRAC_PI_4);
+        let e = tr.energy.as_ref().unwrap();
+        let drift = e.iter().map(|v| (v - e[0]).abs()).fold(0.0, f64::max);
+        println!(
+            "hand: 2-link 10 s from SciPy's start q1 = 3π/4, {name}: {} RHS evaluations ({} accepted, {} rejected), energy drift {drift:.2e} J ({:.2e} relative)",
+            tr.stats.rhs_evaluations,
+            tr.stats.accepted_steps,
+            tr.stats.rejected_steps,
+            drift / e[0].abs()
+        );
     }
     let arm = compiled_arm();
     let (hand, compiled) = (
@@ -185,14 +226,26 @@ fn bench(c: &mut Criterion) {
         ("compiled", &compiled_uni, &arm_compiled),
     ] {
         g.bench_function(format!("{label}/unicycle_100s_dopri5_1e-9"), |b| {
-            b.iter(|| black_box(run_unicycle(u)))
+            b.iter(|| black_box(run_unicycle(u, dopri5_1e9())))
+        });
+        g.bench_function(format!("{label}/unicycle_100s_dop853_1e-9"), |b| {
+            b.iter(|| black_box(run_unicycle(u, dop853_1e9())))
         });
         g.bench_function(format!("{label}/two_link_10s_dopri5_1e-9"), |b| {
             b.iter(|| black_box(run_arm(a, dopri5_1e9())))
         });
+        g.bench_function(format!("{label}/two_link_10s_dop853_1e-9"), |b| {
+            b.iter(|| black_box(run_arm(a, dop853_1e9())))
+        });
         // every step recorded, with its energy
         g.bench_function(format!("{label}/two_link_10s_rk4_dt1e-4"), |b| {
             b.iter(|| black_box(run_arm(a, Method::Rk4 { dt: 1e-4 })))
+        });
+    }
+    // the start of `peers/scipy_sim.py`
+    for (name, method) in [("dopri5", dopri5_1e9()), ("dop853", dop853_1e9())] {
+        g.bench_function(format!("hand/two_link_scipy_start_10s_{name}_1e-9"), |b| {
+            b.iter(|| black_box(run_arm_from(&arm_hand, method, 3.0 * FRAC_PI_4)))
         });
     }
     // the bare RK4 step loop keeping only the final state
