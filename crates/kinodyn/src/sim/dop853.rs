@@ -10,7 +10,7 @@
 //!   e₃ = h (Σ bⱼkⱼ − b̂₁k₁ − b̂₉k₉ − b̂₁₂k₁₂) (third order), combined as
 //!   ‖e‖ = |h| · E₅ / √(n (E₅ + 0.01 E₃)), with E₅ = Σᵢ (e₅ᵢ/(h scᵢ))²,
 //!   E₃ = Σᵢ (e₃ᵢ/(h scᵢ))², scᵢ = atol + rtol·max(|xᵢ|, |x̂ᵢ|) (the denominator
-//!   taken as n where it is 0). Asymptotically ‖e‖ ~ |e₅|²/|e₃| = O(h⁸).
+//!   taken as n where it is 0). Where e₃ dominates, ‖e‖ ≈ 10‖e₅‖²/‖e₃‖ = O(h⁸).
 //! - A step is accepted where ‖e‖ ≤ 1. The next step is h / fac with
 //!   fac = clamp(‖e‖^expo₁ / ‖e_prev‖^β / 0.9, 1/6, 1/0.333), expo₁ = 1/8 − 0.2β,
 //!   β = 0 (DOP853's default: no PI stabilisation, so expo₁ = 1/8); not larger

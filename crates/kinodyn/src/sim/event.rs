@@ -3,7 +3,8 @@
 //! After each accepted step [tₖ, tₖ₊₁] the sign of g at the step's ends is
 //! compared; on a crossing, the time is located by Brent's method on the
 //! integrator's dense output x̃(t) (the 4th-order continuous extension for
-//! DOPRI5, the cubic Hermite interpolant for RK4), to within the event's
+//! DOPRI5, the 7th-order one for DOP853, the cubic Hermite interpolant for RK4),
+//! to within the event's
 //! tolerance in t. A zero of g at the initial time is not an event. An event
 //! between two steps where g touches zero without changing sign is missed.
 
