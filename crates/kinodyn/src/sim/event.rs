@@ -4,9 +4,9 @@
 //! compared; on a crossing, the time is located by Brent's method on the
 //! integrator's dense output x̃(t) (the 4th-order continuous extension for
 //! DOPRI5, the 7th-order one for DOP853, the cubic Hermite interpolant for RK4),
-//! to within the event's
-//! tolerance in t. A zero of g at the initial time is not an event. An event
-//! between two steps where g touches zero without changing sign is missed.
+//! to within the event's tolerance in t. A zero of g at the initial time is not
+//! an event. An event between two steps where g touches zero without changing
+//! sign is missed.
 
 use super::brent::brent;
 use std::fmt;
