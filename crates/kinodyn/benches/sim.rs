@@ -2,16 +2,19 @@
 //!
 //! - the kinematic unicycle, v = 1, ω = 0.5, 100 s, DOPRI5 at rtol = atol = 1e-9
 //!   (SciPy RK45: 28.6 ms, 1892 RHS evaluations, final error 1.5e-9);
-//! - the 2-link arm of uniform rods, q0 = (π/4, 0), q̇0 = 0, u = 0, 10 s, DOPRI5 at
-//!   rtol = atol = 1e-9 (SciPy RK45: 184 ms, 9014 evaluations, energy drift 1.8e-7 J);
+//! - the 2-link arm of uniform rods, q̇0 = 0, u = 0, 10 s, DOPRI5 at rtol = atol =
+//!   1e-9 (SciPy RK45: 184 ms, 9014 evaluations, energy drift 1.8e-7 J), from the
+//!   start of `peers/scipy_sim.py`: q0 = (π/4, 0) from the horizontal there, so
+//!   q1 = 3π/4 from the downward vertical of `planar_2link`;
 //! - the same arm with RK4 at dt = 1e-4 over 10 s (hand-written C: 20–23 ms);
 //! - the unicycle and the arm with DOP853 at rtol = atol = 1e-9 (`…_dop853_1e-9`;
 //!   SciPy's DOP853 is measured by `peers/scipy_sim.py` beside its RK45).
 //!
-//! Each case runs twice on the same integrator: with a hand-written Rust right-hand
-//! side (`common/two_link.rs`, `hand/…`) and with the model derived and compiled by
-//! kinodyn (`compiled/…`: `KinematicSystem` of `unicycle`, `DynamicSystem` of
-//! `planar_2link`, whose parameters are the same rods). Before timing, each case
+//! Each case runs on the same integrator with a hand-written Rust right-hand side
+//! (`common/two_link.rs`, `hand/…`), with the model derived and compiled by kinodyn
+//! at run time (`compiled/…`: `KinematicSystem` of `unicycle`, `DynamicSystem` of
+//! `planar_2link`, whose parameters are the same rods) and, for the arm, with the
+//! Rust code kinodyn generates ahead of time (`generated/…`). Before timing, each case
 //! prints its RHS evaluations and its error or energy drift. Run with
 //! `cargo bench -p kinodyn --bench sim`.
 
@@ -95,16 +98,14 @@ fn run_unicycle(sys: &dyn System, method: Method) -> Trajectory {
     simulate(sys, &mut Input::constant(&[1.0, 0.5]), &[0.0; 3], &opts).unwrap()
 }
 
-fn run_arm(sys: &dyn System, method: Method) -> Trajectory {
-    run_arm_from(sys, method, FRAC_PI_4)
-}
+/// q1 of the start of `peers/scipy_sim.py`: π/4 from the horizontal there is
+/// 3π/4 from the downward vertical of `planar_2link`.
+const SCIPY_Q1: f64 = 3.0 * FRAC_PI_4;
 
-/// The arm at rest from q0 = (q1, 0) (q1 from the downward vertical) for 10 s.
-/// `peers/scipy_sim.py` measures its angles from the horizontal: its start
-/// q0 = (π/4, 0) is q1 = 3π/4 here.
-fn run_arm_from(sys: &dyn System, method: Method, q1: f64) -> Trajectory {
+/// The arm at rest from q0 = (3π/4, 0) for 10 s.
+fn run_arm(sys: &dyn System, method: Method) -> Trajectory {
     let opts = Options::new(0.0, 10.0, method);
-    let x0 = [q1, 0.0, 0.0, 0.0];
+    let x0 = [SCIPY_Q1, 0.0, 0.0, 0.0];
     simulate(sys, &mut Input::constant(&[0.0, 0.0]), &x0, &opts).unwrap()
 }
 
@@ -112,7 +113,7 @@ fn run_arm_from(sys: &dyn System, method: Method, q1: f64) -> Trajectory {
 /// only the final state.
 fn rk4_final_state(rhs: impl Fn(&[f64], &mut [f64])) -> [f64; 4] {
     let mut rk = kinodyn::sim::Rk4::new(4);
-    let mut x = [FRAC_PI_4, 0.0, 0.0, 0.0];
+    let mut x = [SCIPY_Q1, 0.0, 0.0, 0.0];
     let mut y = [0.0; 4];
     for k in 0..100_000 {
         rk.step(
@@ -161,6 +162,7 @@ fn report() {
     for (label, sys) in [
         ("hand", &arm() as &dyn System),
         ("compiled", &compiled_arm()),
+        ("generated", &generated_arm()),
     ] {
         for (name, method) in [
             ("DOPRI5 1e-9", dopri5_1e9()),
@@ -178,18 +180,6 @@ fn report() {
                 drift / e[0].abs()
             );
         }
-    }
-    for (name, method) in [("DOPRI5 1e-9", dopri5_1e9()), ("DOP853 1e-9", dop853_1e9())] {
-        let tr = run_arm_from(&arm(), method, 3.0 * FRAC_PI_4);
-        let e = tr.energy.as_ref().unwrap();
-        let drift = e.iter().map(|v| (v - e[0]).abs()).fold(0.0, f64::max);
-        println!(
-            "hand: 2-link 10 s from SciPy's start q1 = 3π/4, {name}: {} RHS evaluations ({} accepted, {} rejected), energy drift {drift:.2e} J ({:.2e} relative)",
-            tr.stats.rhs_evaluations,
-            tr.stats.accepted_steps,
-            tr.stats.rejected_steps,
-            drift / e[0].abs()
-        );
     }
     let arm = compiled_arm();
     let (hand, compiled) = (
@@ -218,19 +208,22 @@ fn generated_rhs(x: &[f64], dx: &mut [f64]) {
 fn bench(c: &mut Criterion) {
     report();
     let (uni, arm_hand, arm_compiled) = (unicycle(), arm(), compiled_arm());
-    let compiled_uni = compiled_unicycle();
+    let (compiled_uni, generated) = (compiled_unicycle(), generated_arm());
     let mut g = c.benchmark_group("simulate");
     g.sample_size(20).measurement_time(Duration::from_secs(5));
-    for (label, u, a) in [
-        ("hand", &uni as &dyn System, &arm_hand as &dyn System),
-        ("compiled", &compiled_uni, &arm_compiled),
-    ] {
+    for (label, u) in [("hand", &uni as &dyn System), ("compiled", &compiled_uni)] {
         g.bench_function(format!("{label}/unicycle_100s_dopri5_1e-9"), |b| {
             b.iter(|| black_box(run_unicycle(u, dopri5_1e9())))
         });
         g.bench_function(format!("{label}/unicycle_100s_dop853_1e-9"), |b| {
             b.iter(|| black_box(run_unicycle(u, dop853_1e9())))
         });
+    }
+    for (label, a) in [
+        ("hand", &arm_hand as &dyn System),
+        ("compiled", &arm_compiled),
+        ("generated", &generated),
+    ] {
         g.bench_function(format!("{label}/two_link_10s_dopri5_1e-9"), |b| {
             b.iter(|| black_box(run_arm(a, dopri5_1e9())))
         });
@@ -240,12 +233,6 @@ fn bench(c: &mut Criterion) {
         // every step recorded, with its energy
         g.bench_function(format!("{label}/two_link_10s_rk4_dt1e-4"), |b| {
             b.iter(|| black_box(run_arm(a, Method::Rk4 { dt: 1e-4 })))
-        });
-    }
-    // the start of `peers/scipy_sim.py`
-    for (name, method) in [("dopri5", dopri5_1e9()), ("dop853", dop853_1e9())] {
-        g.bench_function(format!("hand/two_link_scipy_start_10s_{name}_1e-9"), |b| {
-            b.iter(|| black_box(run_arm_from(&arm_hand, method, 3.0 * FRAC_PI_4)))
         });
     }
     // the bare RK4 step loop keeping only the final state
@@ -259,13 +246,6 @@ fn bench(c: &mut Criterion) {
                 dynamics.xdot(x, &[0.0, 0.0], dx).unwrap()
             }))
         })
-    });
-    let generated = generated_arm();
-    g.bench_function("generated/two_link_10s_dopri5_1e-9", |b| {
-        b.iter(|| black_box(run_arm(&generated, dopri5_1e9())))
-    });
-    g.bench_function("generated/two_link_10s_rk4_dt1e-4", |b| {
-        b.iter(|| black_box(run_arm(&generated, Method::Rk4 { dt: 1e-4 })))
     });
     g.bench_function("generated/two_link_10s_rk4_dt1e-4_final_state", |b| {
         b.iter(|| black_box(rk4_final_state(generated_rhs)))

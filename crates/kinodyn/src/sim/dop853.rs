@@ -15,7 +15,8 @@
 //!   fac = clamp(‖e‖^expo₁ / ‖e_prev‖^β / 0.9, 1/6, 1/0.333), expo₁ = 1/8 − 0.2β,
 //!   β = 0 (DOP853's default: no PI stabilisation, so expo₁ = 1/8); not larger
 //!   than the rejected step after a rejection. A rejected step is retried with
-//!   h / min(1/0.333, ‖e‖^expo₁/0.9).
+//!   h / min(1/0.333, ‖e‖^expo₁/0.9). The powers come from fast base-2
+//!   logarithms and exponentials (`step_factor`), as in DOPRI5.
 //! - The initial step from Hairer's HINIT estimate for order 8 unless given.
 //! - Dense output: the seventh-order continuous extension of DOP853 (CONTD8),
 //!   which costs three more evaluations (stages 14–16) at each accepted step where
@@ -33,6 +34,7 @@ use super::Options;
 use super::dop853_tableau::{A, B, BHH, C, D, ER};
 use super::record::Recorder;
 use super::rhs::Rhs;
+use super::step_factor;
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
 
@@ -304,7 +306,9 @@ pub(crate) fn run<S: System + ?Sized>(
     let mut x = x0.to_vec();
     let mut t = t0;
     let mut h = 0.0;
-    let mut fac_old: f64 = 1e-4;
+    // log₂ of the last accepted error norm, not below log₂ 1e-4
+    const LOG2_1E_MINUS_4: f64 = -13.287_712_379_549_449;
+    let mut log_fac_old = LOG2_1E_MINUS_4;
     let mut ends: Vec<f64> = breakpoints.to_vec();
     ends.push(tf);
     for (interval, &b) in ends.iter().enumerate() {
@@ -344,7 +348,7 @@ pub(crate) fn run<S: System + ?Sized>(
                 h *= 0.25;
                 continue;
             }
-            let fac11 = err.powf(EXPO1);
+            let log_err = step_factor::log2(err);
             if err <= 1.0 {
                 // the slope at the end, and the dense output's stages where needed:
                 // a failure there rejects the step as a failing stage does
@@ -364,12 +368,13 @@ pub(crate) fn run<S: System + ?Sized>(
                     h *= 0.25;
                     continue;
                 }
-                let fac = (fac11 / fac_old.powf(BETA) / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                let fac = (step_factor::exp2(EXPO1 * log_err - BETA * log_fac_old) / SAFE)
+                    .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
                 let mut h_new = (h / fac).min(h_max);
                 if rejected {
                     h_new = h_new.min(h);
                 }
-                fac_old = err.max(1e-4);
+                log_fac_old = log_err.max(LOG2_1E_MINUS_4);
                 rec.accepted();
                 let t_new = if last { b } else { t + h };
                 let (t_old, h_step) = (t, h);
@@ -380,14 +385,14 @@ pub(crate) fn run<S: System + ?Sized>(
                 {
                     return rec.finish(te, &xe, Status::Event, rhs);
                 }
-                x.copy_from_slice(dp.solution());
+                std::mem::swap(&mut x, &mut dp.y);
                 t = t_new;
                 dp.accept();
                 h = h_new;
                 rejected = false;
             } else {
                 rec.rejected();
-                h /= (fac11 / SAFE).min(1.0 / FAC_MIN);
+                h /= (step_factor::exp2(EXPO1 * log_err) / SAFE).min(1.0 / FAC_MIN);
                 rejected = true;
             }
         }
