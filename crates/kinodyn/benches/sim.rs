@@ -109,7 +109,7 @@ fn run_arm(sys: &dyn System, method: Method) -> Trajectory {
     simulate(sys, &mut Input::constant(&[0.0, 0.0]), &x0, &opts).unwrap()
 }
 
-/// The bare RK4 loop, 100,000 steps of 1e-4 s from q0 = (π/4, 0) at rest, keeping
+/// The bare RK4 loop, 100,000 steps of 1e-4 s from q0 = (3π/4, 0) at rest, keeping
 /// only the final state.
 fn rk4_final_state(rhs: impl Fn(&[f64], &mut [f64])) -> [f64; 4] {
     let mut rk = kinodyn::sim::Rk4::new(4);
