@@ -17,7 +17,7 @@ use std::sync::{Arc, OnceLock};
 ///
 /// Derefs to the n × n matrix of expressions in normal form, so `&eom.coriolis` reads as
 /// `&[Vec<Expr>]`. Deriving M and b does not need C (b comes from the Christoffel
-/// symbols directly, [`velocity_terms`]), and C is the largest output (n² entries, at
+/// symbols directly, `velocity_terms`), and C is the largest output (n² entries, at
 /// n = 12 about twice the terms of b), so it is converted only when asked for.
 #[derive(Clone)]
 pub struct CoriolisMatrix {
