@@ -1,7 +1,7 @@
 //! Numeric evaluation of M(q)q̈ + b(q, q̇) = B(q)u and of its control form.
 
+use super::acceleration::{self, AccelerationTape};
 use super::cholesky::{self, NotPositiveDefinite};
-use super::cholesky_fixed;
 use super::constants::fold;
 use crate::mechanics::{EquationsOfMotion, MechanicsError, equations_of_motion};
 use crate::model::Model;
@@ -34,6 +34,8 @@ pub struct CompiledDynamics {
     m: usize,
     parameters: Vec<Symbol>,
     values: Arc<Tape>,
+    /// The lower triangle of M, b and the non-constant entries of B, for q̈.
+    acceleration: Arc<AccelerationTape>,
     jacobian: Arc<Tape>,
     energy: Arc<Tape>,
     scratch: RefCell<Scratch>,
@@ -46,6 +48,8 @@ struct Scratch {
     ws: Workspace,
     /// Registers of the Jacobian and energy tapes.
     ws_other: Workspace,
+    /// Registers and outputs of the acceleration tape.
+    accel: acceleration::Buffers,
     vals: Vec<f64>,
     jac: Vec<f64>,
     factor: Vec<f64>,
@@ -113,6 +117,7 @@ impl CompiledDynamics {
         let mut inputs = state.clone();
         inputs.extend_from_slice(&parameters);
         let values_tape = compile(exprs, &inputs)?;
+        let accel = AccelerationTape::new(exprs, &inputs, n, m)?;
         let jacobian = compile_with_jacobian(exprs, &inputs, &state)?;
         let energy_tape = compile(energy, &inputs)?;
         let mut input = vec![0.0; 2 * n];
@@ -121,6 +126,7 @@ impl CompiledDynamics {
             input,
             ws: values_tape.workspace(),
             ws_other: Workspace::new(),
+            accel: accel.buffers(),
             vals: vec![0.0; values_tape.n_outputs()],
             jac: vec![0.0; jacobian.n_outputs()],
             factor: vec![0.0; n * n],
@@ -133,6 +139,7 @@ impl CompiledDynamics {
             m,
             parameters,
             values: Arc::new(values_tape),
+            acceleration: Arc::new(accel),
             jacobian: Arc::new(jacobian),
             energy: Arc::new(energy_tape),
             scratch: RefCell::new(scratch),
@@ -194,8 +201,9 @@ impl CompiledDynamics {
 
     /// q̈ solving M(q) q̈ = B(q)u − b(q, q̇) by Cholesky, into `qddot` (n).
     ///
-    /// For n ≤ 8 the factorisation runs on the stack at a size fixed at compile time
-    /// (unrolled); larger n use the run-time sized [`cholesky`] routines.
+    /// For n ≤ 8 the factorisation M = L D Lᵀ runs on the stack at a size fixed at
+    /// compile time (unrolled); larger n use the run-time sized [`cholesky`]
+    /// routines.
     ///
     /// Fails when M(q) is not positive definite.
     pub fn acceleration(
@@ -204,36 +212,10 @@ impl CompiledDynamics {
         u: &[f64],
         qddot: &mut [f64],
     ) -> Result<(), NotPositiveDefinite> {
-        let (n, m) = (self.n, self.m);
-        assert_eq!(u.len(), m, "u has m = {m} entries");
-        assert_eq!(qddot.len(), n, "q_ddot has n = {n} entries");
+        assert_eq!(x.len(), 2 * self.n, "state x = (q, q_dot) has 2n entries");
         let s = &mut *self.scratch.borrow_mut();
-        self.eval_values(s, x);
-        let (mass, rest) = s.vals.split_at(n * n);
-        let (b, bm) = rest.split_at(n);
-        for i in 0..n {
-            let mut r = -b[i];
-            for l in 0..m {
-                r += bm[i * m + l] * u[l];
-            }
-            qddot[i] = r;
-        }
-        match n {
-            1 => cholesky_fixed::solve::<1>(mass, qddot),
-            2 => cholesky_fixed::solve::<2>(mass, qddot),
-            3 => cholesky_fixed::solve::<3>(mass, qddot),
-            4 => cholesky_fixed::solve::<4>(mass, qddot),
-            5 => cholesky_fixed::solve::<5>(mass, qddot),
-            6 => cholesky_fixed::solve::<6>(mass, qddot),
-            7 => cholesky_fixed::solve::<7>(mass, qddot),
-            8 => cholesky_fixed::solve::<8>(mass, qddot),
-            _ => {
-                s.factor.copy_from_slice(mass);
-                cholesky::factor(&mut s.factor, n)?;
-                cholesky::solve(&s.factor, n, qddot);
-                Ok(())
-            }
-        }
+        s.input[..2 * self.n].copy_from_slice(x);
+        self.acceleration.eval(&s.input, u, qddot, &mut s.accel)
     }
 
     /// From values [M, b, B] (as laid out by the tapes): factor M into `factor`,

@@ -14,6 +14,7 @@
 //! allocates; a mass matrix that is not positive definite is reported as
 //! [`NotPositiveDefinite`], never a panic.
 
+mod acceleration;
 pub mod cholesky;
 mod cholesky_fixed;
 mod constants;
