@@ -9,8 +9,10 @@
 //! - **Constant folding**: a node without symbols (numbers, π, functions of them) is
 //!   evaluated once, at compile time, exactly as [`crate::eval()`] would; the symbol-free
 //!   terms of a sum and factors of a product are folded into one constant.
-//! - **Sums**: the constant term first, then `a + (−c)·b` becomes `a − c·b`; a sum of only negative terms is one
-//!   negation of the sum of their magnitudes. n-ary sums become chains of binary ops.
+//! - **Sums**: the constant term first, then `a + (−c)·b` becomes `a − c·b`; a sum of
+//!   only negative terms is one negation of the sum of their magnitudes, and as a
+//!   factor of a product its sign goes to the product's (so that `a − b·(−s)` is
+//!   `a + b·s`, one multiply-add, no negation). n-ary sums become chains of binary ops.
 //! - **Products**: the numeric coefficient multiplies once; `−1` is a negation (or a
 //!   subtraction in the enclosing sum); factors with negative integer or half-integer
 //!   exponents form one denominator, so `a·b⁻¹` is `a / b`.
@@ -245,6 +247,17 @@ impl Lowerer {
     }
 
     fn sum(&mut self, terms: &[Expr]) -> Result<Reg, CompileError> {
+        let (v, negative) = self.signed_sum(terms)?;
+        Ok(if negative {
+            self.emit(Instr::Neg(0, v))
+        } else {
+            v
+        })
+    }
+
+    /// (value, false) of the sum of `terms`, or (magnitude, true) for a sum of only
+    /// negative terms, whose negation a product or an enclosing sum takes over.
+    fn signed_sum(&mut self, terms: &[Expr]) -> Result<(Reg, bool), CompileError> {
         let mut c = 0.0;
         let (mut pos, mut neg) = (Vec::new(), Vec::new());
         for t in terms {
@@ -262,9 +275,9 @@ impl Lowerer {
         }
         let Some((&first, rest)) = pos.split_first() else {
             let Some(total) = self.chain(&neg, |a, b| Instr::Add(0, a, b)) else {
-                return Ok(self.constant(c));
+                return Ok((self.constant(c), false));
             };
-            return Ok(self.emit(Instr::Neg(0, total)));
+            return Ok((total, true));
         };
         let mut acc = first;
         for &p in rest {
@@ -273,7 +286,7 @@ impl Lowerer {
         for &n in &neg {
             acc = self.emit(Instr::Sub(0, acc, n));
         }
-        Ok(acc)
+        Ok((acc, false))
     }
 
     /// Left-to-right chain of a binary operation; `None` for no operands.
@@ -301,10 +314,18 @@ impl Lowerer {
             return Ok(r);
         }
         let mut c = 1.0;
+        let mut flipped = false;
         let (mut num, mut den) = (Vec::new(), Vec::new());
         for f in factors {
             if let Some(k) = self.fold(f) {
                 c *= k;
+                continue;
+            }
+            if let Node::Add(ts) = f.node() {
+                // (−s)·rest = −(s·rest) exactly: the product carries the sign.
+                let (v, negative) = self.signed_sum(ts)?;
+                flipped ^= negative;
+                num.push(v);
                 continue;
             }
             if let Node::Pow(b, p) = f.node() {
@@ -320,7 +341,7 @@ impl Lowerer {
             }
             num.push(self.value(f)?);
         }
-        let negative = c < 0.0;
+        let negative = (c < 0.0) ^ flipped;
         let m = c.abs();
         let mul = |a, b| Instr::Mul(0, a, b);
         let mut n = self.chain(&num, mul);

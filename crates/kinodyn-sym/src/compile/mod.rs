@@ -25,6 +25,9 @@
 //! 4. **Register allocation** (`regalloc.rs`): unread results dropped, then linear
 //!    scan by liveness, so that registers are reused and the working set stays in
 //!    cache.
+//! 5. **Dot products** (`exec.rs`): in the executable form, a chain of multiply-adds
+//!    into one register runs as one operation with its accumulator held in a
+//!    machine register (same operations, same roundings).
 //!
 //! Otherwise the operation count is that of the given (factored) form with shared
 //! subtrees computed once. The value equals the tree's ([`crate::eval()`]) up to rounding: sums
@@ -55,6 +58,7 @@
 //! assert!((out[1] - 2.0 * 0.5f64.cos()).abs() < 1e-15);
 //! ```
 
+mod exec;
 mod factor;
 mod fuse;
 mod instr;
@@ -111,6 +115,7 @@ pub fn compile(exprs: &[Expr], inputs: &[Symbol]) -> Result<Tape, CompileError> 
         id: tape::next_id(),
         n_inputs: ssa.n_inputs,
         consts: ssa.consts,
+        program: exec::Program::new(&alloc.code),
         code: alloc.code,
         outputs: alloc.outputs,
         n_registers: alloc.n_registers,

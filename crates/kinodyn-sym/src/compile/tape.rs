@@ -3,8 +3,10 @@
 //! A [`Tape`] is immutable (`Send + Sync`, share it between threads); the register
 //! file is the caller's [`Workspace`], sized once, so evaluation allocates nothing.
 //! Evaluation copies the inputs and constants into the first registers, runs the
-//! instructions in order and copies the output registers out.
+//! instructions in order (as the executable form of `exec.rs`) and copies the
+//! output registers out.
 
+use super::exec::Program;
 use super::instr::{Instr, Reg};
 use super::scalar::Scalar;
 use std::fmt;
@@ -21,6 +23,8 @@ pub struct Tape {
     pub(super) n_inputs: usize,
     pub(super) consts: Vec<f64>,
     pub(super) code: Vec<Instr>,
+    /// `code` as it is run (chains of multiply-adds joined).
+    pub(super) program: Program,
     pub(super) outputs: Vec<Reg>,
     pub(super) n_registers: usize,
 }
@@ -119,12 +123,23 @@ impl Tape {
     /// # Panics
     /// If `x` or `out` has the wrong length (programmer misuse).
     pub fn eval<S: Scalar>(&self, x: &[S], out: &mut [S], ws: &mut Workspace<S>) {
+        self.eval_split(x, &[], out, ws);
+    }
+
+    /// out = f(x, y): the outputs with the inputs given in two parts, `x` the first
+    /// `x.len()` of them and `y` the rest (a state and the parameters, say), so that
+    /// the caller need not join them into one buffer first.
+    ///
+    /// # Panics
+    /// If `x.len() + y.len()` is not [`n_inputs`](Tape::n_inputs) or `out` has the
+    /// wrong length (programmer misuse).
+    pub fn eval_split<S: Scalar>(&self, x: &[S], y: &[S], out: &mut [S], ws: &mut Workspace<S>) {
         assert_eq!(
-            x.len(),
+            x.len() + y.len(),
             self.n_inputs,
             "tape input: expected {} values, got {}",
             self.n_inputs,
-            x.len()
+            x.len() + y.len()
         );
         assert_eq!(
             out.len(),
@@ -139,14 +154,16 @@ impl Tape {
         let r = &mut ws.registers[..self.n_registers];
         let (fixed, _) = r.split_at_mut(self.n_inputs + self.consts.len());
         let (ins, cs) = fixed.split_at_mut(self.n_inputs);
-        ins.copy_from_slice(x);
+        let (first, rest) = ins.split_at_mut(x.len());
+        first.copy_from_slice(x);
+        rest.copy_from_slice(y);
         if ws.loaded != self.id {
             for (slot, &c) in cs.iter_mut().zip(&self.consts) {
                 *slot = S::from_f64(c);
             }
             ws.loaded = self.id;
         }
-        run(&self.code, r);
+        self.program.run(r);
         for (o, &k) in out.iter_mut().zip(&self.outputs) {
             *o = r[k as usize];
         }
@@ -183,56 +200,6 @@ impl Tape {
                 &mut outs[p * no..(p + 1) * no],
                 ws,
             );
-        }
-    }
-}
-
-/// Runs `code` on the register file `r`.
-///
-/// Indexing is bounds-checked; the checks are predicted branches, and removing them
-/// (a fixed-size register array indexed modulo its power-of-two length) measured no
-/// faster: the cost is the dispatch and the store-to-load latency between
-/// dependent instructions.
-fn run<S: Scalar>(code: &[Instr], r: &mut [S]) {
-    for ins in code {
-        match *ins {
-            Instr::Add(d, a, b) => r[d as usize] = r[a as usize] + r[b as usize],
-            Instr::Sub(d, a, b) => r[d as usize] = r[a as usize] - r[b as usize],
-            Instr::Mul(d, a, b) => r[d as usize] = r[a as usize] * r[b as usize],
-            Instr::Div(d, a, b) => r[d as usize] = r[a as usize] / r[b as usize],
-            Instr::MulAdd(d, a, b, c) => {
-                r[d as usize] = r[a as usize] * r[b as usize] + r[c as usize]
-            }
-            Instr::MulSub(d, a, b, c) => {
-                r[d as usize] = r[a as usize] * r[b as usize] - r[c as usize]
-            }
-            Instr::NegMulAdd(d, a, b, c) => {
-                r[d as usize] = r[c as usize] - r[a as usize] * r[b as usize]
-            }
-            Instr::Neg(d, a) => r[d as usize] = -r[a as usize],
-            Instr::Square(d, a) => {
-                let v = r[a as usize];
-                r[d as usize] = v * v
-            }
-            Instr::Powi(d, a, n) => r[d as usize] = r[a as usize].powi(n),
-            Instr::Pow(d, a, b) => r[d as usize] = r[a as usize].powf(r[b as usize]),
-            Instr::Sin(d, a) => r[d as usize] = r[a as usize].sin(),
-            Instr::Cos(d, a) => r[d as usize] = r[a as usize].cos(),
-            Instr::SinCos(s, c, a) => {
-                let (sv, cv) = r[a as usize].sin_cos();
-                r[s as usize] = sv;
-                r[c as usize] = cv;
-            }
-            Instr::Tan(d, a) => r[d as usize] = r[a as usize].tan(),
-            Instr::Sqrt(d, a) => r[d as usize] = r[a as usize].sqrt(),
-            Instr::Exp(d, a) => r[d as usize] = r[a as usize].exp(),
-            Instr::Ln(d, a) => r[d as usize] = r[a as usize].ln(),
-            Instr::Abs(d, a) => r[d as usize] = r[a as usize].abs(),
-            Instr::Sign(d, a) => r[d as usize] = r[a as usize].sign(),
-            Instr::Atan2(d, y, x) => r[d as usize] = r[y as usize].atan2(r[x as usize]),
-            Instr::Tanh(d, a) => r[d as usize] = r[a as usize].tanh(),
-            Instr::Asin(d, a) => r[d as usize] = r[a as usize].asin(),
-            Instr::Acos(d, a) => r[d as usize] = r[a as usize].acos(),
         }
     }
 }

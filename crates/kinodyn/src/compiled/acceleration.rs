@@ -98,12 +98,14 @@ impl AccelerationTape {
         }
     }
 
-    /// q̈ into `qddot` (n), the tape's inputs being `input` = (q, q̇, parameters).
+    /// q̈ into `qddot` (n) at x = (q, q̇), with the values of the parameter inputs
+    /// (if any).
     ///
     /// Fails when M(q) is not positive definite.
     pub fn eval(
         &self,
-        input: &[f64],
+        x: &[f64],
+        parameters: &[f64],
         u: &[f64],
         qddot: &mut [f64],
         buf: &mut Buffers,
@@ -111,7 +113,8 @@ impl AccelerationTape {
         let (n, m) = (self.n, self.m);
         assert_eq!(u.len(), m, "u has m = {m} entries");
         assert_eq!(qddot.len(), n, "q_ddot has n = {n} entries");
-        self.tape.eval(input, &mut buf.outputs, &mut buf.ws);
+        self.tape
+            .eval_split(x, parameters, &mut buf.outputs, &mut buf.ws);
         let (mass, rest) = buf.outputs.split_at(n * (n + 1) / 2);
         let (b, bm) = rest.split_at(n);
         for (i, (qi, bi)) in qddot.iter_mut().zip(b).enumerate() {

@@ -8,7 +8,7 @@ use crate::model::Model;
 use kinodyn_sym::compile::{Workspace, compile, compile_with_jacobian};
 use kinodyn_sym::{Expr, Symbol, Tape};
 use std::cell::RefCell;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// Compiled M(q), b(q, q̇), B(q), their Jacobians and the energy T + V.
 ///
@@ -18,7 +18,10 @@ use std::sync::Arc;
 /// [`CompiledDynamics::set_parameters`]).
 ///
 /// Evaluation allocates nothing: the scratch buffers live inside (so the value is
-/// `Send` but not `Sync`; clone it per thread, the tapes are shared).
+/// `Send` but not `Sync`; clone it per thread, the tapes are shared). The tape of
+/// the Jacobians is compiled on the first call of
+/// [`jacobians`](CompiledDynamics::jacobians), so that a simulation, which needs ẋ
+/// only, does not pay for it.
 ///
 /// ```
 /// use kinodyn::compiled::CompiledDynamics;
@@ -36,9 +39,21 @@ pub struct CompiledDynamics {
     values: Arc<Tape>,
     /// The lower triangle of M, b and the non-constant entries of B, for q̈.
     acceleration: Arc<AccelerationTape>,
-    jacobian: Arc<Tape>,
+    /// Values and ∂/∂x of [M, b, B]: compiled on the first call of
+    /// [`jacobians`](Self::jacobians), shared by the clones.
+    jacobian: Arc<OnceLock<Tape>>,
+    /// [M, b, B] (parameters folded or not), the tape inputs and x, to build
+    /// `jacobian` from.
+    source: Arc<JacobianSource>,
     energy: Arc<Tape>,
     scratch: RefCell<Scratch>,
+}
+
+/// What the Jacobian tape is compiled from.
+struct JacobianSource {
+    exprs: Vec<Expr>,
+    inputs: Vec<Symbol>,
+    state: Vec<Symbol>,
 }
 
 #[derive(Clone)]
@@ -118,7 +133,6 @@ impl CompiledDynamics {
         inputs.extend_from_slice(&parameters);
         let values_tape = compile(exprs, &inputs)?;
         let accel = AccelerationTape::new(exprs, &inputs, n, m)?;
-        let jacobian = compile_with_jacobian(exprs, &inputs, &state)?;
         let energy_tape = compile(energy, &inputs)?;
         let mut input = vec![0.0; 2 * n];
         input.extend_from_slice(values);
@@ -128,7 +142,7 @@ impl CompiledDynamics {
             ws_other: Workspace::new(),
             accel: accel.buffers(),
             vals: vec![0.0; values_tape.n_outputs()],
-            jac: vec![0.0; jacobian.n_outputs()],
+            jac: vec![0.0; exprs.len() * (1 + 2 * n)],
             factor: vec![0.0; n * n],
             rhs: vec![0.0; n],
             qdd: vec![0.0; n],
@@ -140,7 +154,12 @@ impl CompiledDynamics {
             parameters,
             values: Arc::new(values_tape),
             acceleration: Arc::new(accel),
-            jacobian: Arc::new(jacobian),
+            jacobian: Arc::new(OnceLock::new()),
+            source: Arc::new(JacobianSource {
+                exprs: exprs.to_vec(),
+                inputs,
+                state,
+            }),
             energy: Arc::new(energy_tape),
             scratch: RefCell::new(scratch),
         })
@@ -214,8 +233,9 @@ impl CompiledDynamics {
     ) -> Result<(), NotPositiveDefinite> {
         assert_eq!(x.len(), 2 * self.n, "state x = (q, q_dot) has 2n entries");
         let s = &mut *self.scratch.borrow_mut();
-        s.input[..2 * self.n].copy_from_slice(x);
-        self.acceleration.eval(&s.input, u, qddot, &mut s.accel)
+        let parameters = &s.input[2 * self.n..];
+        self.acceleration
+            .eval(x, parameters, u, qddot, &mut s.accel)
     }
 
     /// From values [M, b, B] (as laid out by the tapes): factor M into `factor`,
@@ -318,7 +338,17 @@ impl CompiledDynamics {
         assert_eq!(x.len(), w, "state x = (q, q_dot) has 2n entries");
         let s = &mut *self.scratch.borrow_mut();
         s.input[..w].copy_from_slice(x);
-        self.jacobian.eval(&s.input, &mut s.jac, &mut s.ws_other);
+        let tape = self.jacobian.get_or_init(|| {
+            let JacobianSource {
+                exprs,
+                inputs,
+                state,
+            } = &*self.source;
+            // The values compiled over the same inputs, and the derivatives have no
+            // symbols the values lack.
+            compile_with_jacobian(exprs, inputs, state).expect("compiled before")
+        });
+        tape.eval(&s.input, &mut s.jac, &mut s.ws_other);
         let n_vals = n * n + n + n * m;
         let (vals, d) = s.jac.split_at(n_vals);
         self.solve_acceleration(vals, Some(u), &mut s.factor, &mut s.qdd)?;
@@ -361,8 +391,9 @@ impl CompiledDynamics {
     pub fn energies(&self, x: &[f64]) -> (f64, f64) {
         let s = &mut *self.scratch.borrow_mut();
         assert_eq!(x.len(), 2 * self.n, "state x = (q, q_dot) has 2n entries");
-        s.input[..2 * self.n].copy_from_slice(x);
-        self.energy.eval(&s.input, &mut s.energy, &mut s.ws_other);
+        let parameters = &s.input[2 * self.n..];
+        self.energy
+            .eval_split(x, parameters, &mut s.energy, &mut s.ws_other);
         (s.energy[0], s.energy[1])
     }
 

@@ -6,9 +6,13 @@ use crate::model::Model;
 use kinodyn_sym::compile::{Workspace, compile, compile_with_jacobian};
 use kinodyn_sym::{Expr, Symbol, Tape};
 use std::cell::RefCell;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// Compiled G(q) (n × m) of q̇ = G(q)v, with ∂/∂q; parameters folded in.
+///
+/// The tape of ∂G/∂q is compiled on the first call of
+/// [`jacobians`](CompiledKinematics::jacobians) (and then shared by the clones), so
+/// that a simulation, which needs q̇ only, does not pay for it.
 ///
 /// ```
 /// use kinodyn::compiled::CompiledKinematics;
@@ -24,8 +28,10 @@ pub struct CompiledKinematics {
     m: usize,
     /// G(q) alone, for q̇ = G(q)v.
     values: Arc<Tape>,
-    /// G(q) and ∂G/∂q, for the Jacobians.
-    tape: Arc<Tape>,
+    /// G(q) and ∂G/∂q, for the Jacobians: built on first use.
+    tape: Arc<OnceLock<Tape>>,
+    /// G(q) flattened row-major (parameters folded) and q, to build `tape` from.
+    source: Arc<(Vec<Expr>, Vec<Symbol>)>,
     scratch: RefCell<Scratch>,
 }
 
@@ -69,16 +75,16 @@ impl CompiledKinematics {
         let flat: Vec<Expr> = g.iter().flatten().cloned().collect();
         let flat = fold(&flat, values)?;
         let values = compile(&flat, q)?;
-        let tape = compile_with_jacobian(&flat, q, q)?;
         let scratch = Scratch {
             values: (Workspace::new(), vec![0.0; values.n_outputs()]),
-            jacobian: (Workspace::new(), vec![0.0; tape.n_outputs()]),
+            jacobian: (Workspace::new(), vec![0.0; n * m * (1 + n)]),
         };
         Ok(CompiledKinematics {
             n,
             m,
             values: Arc::new(values),
-            tape: Arc::new(tape),
+            tape: Arc::new(OnceLock::new()),
+            source: Arc::new((flat, q.to_vec())),
             scratch: RefCell::new(scratch),
         })
     }
@@ -99,8 +105,14 @@ impl CompiledKinematics {
         let (n, m) = (self.n, self.m);
         assert_eq!(dfdq.len(), n * n, "df/dq is n × n");
         assert_eq!(dfdv.len(), n * m, "df/dv is n × m");
+        let tape = self.tape.get_or_init(|| {
+            let (flat, q) = &*self.source;
+            // The values compiled over the same inputs, so the derivatives (whose
+            // symbols are among theirs) do too.
+            compile_with_jacobian(flat, q, q).expect("the symbols of G are among q")
+        });
         let (ws, buf) = &mut self.scratch.borrow_mut().jacobian;
-        self.tape.eval(q, buf, ws);
+        tape.eval(q, buf, ws);
         let (g, d) = buf.split_at(n * m);
         dfdv.copy_from_slice(g);
         for i in 0..n {
