@@ -22,8 +22,10 @@ use super::scalar::Scalar;
 struct Term {
     a: Reg,
     b: Reg,
-    /// Subtracted (`NegMulAdd`) rather than added (`MulAdd`).
-    negative: bool,
+    /// −1 where the product is subtracted (`NegMulAdd`), 1 where it is added
+    /// (`MulAdd`): acc + (−1)·p is acc − p exactly, and a multiplication off the
+    /// accumulator's chain is cheaper than a branch on the sign.
+    sign: f64,
 }
 
 /// An executable operation.
@@ -44,10 +46,10 @@ pub(super) struct Program {
 }
 
 /// (d, a, b, c, negative) of a multiply-add `r[d] = r[c] ± r[a]·r[b]`.
-fn link(ins: &Instr) -> Option<(Reg, Reg, Reg, Reg, bool)> {
+fn link(ins: &Instr) -> Option<(Reg, Reg, Reg, Reg, f64)> {
     match *ins {
-        Instr::MulAdd(d, a, b, c) => Some((d, a, b, c, false)),
-        Instr::NegMulAdd(d, a, b, c) => Some((d, a, b, c, true)),
+        Instr::MulAdd(d, a, b, c) => Some((d, a, b, c, 1.0)),
+        Instr::NegMulAdd(d, a, b, c) => Some((d, a, b, c, -1.0)),
         _ => None,
     }
 }
@@ -58,23 +60,19 @@ impl Program {
         let mut p = Program::default();
         let mut i = 0;
         while i < code.len() {
-            let Some((d, a, b, c, negative)) = link(&code[i]) else {
+            let Some((d, a, b, c, sign)) = link(&code[i]) else {
                 p.ops.push(Op::Single(code[i]));
                 i += 1;
                 continue;
             };
             let start = p.terms.len();
-            p.terms.push(Term { a, b, negative });
+            p.terms.push(Term { a, b, sign });
             let mut j = i + 1;
-            while let Some((d2, a2, b2, c2, negative)) = code.get(j).and_then(link) {
+            while let Some((d2, a2, b2, c2, sign)) = code.get(j).and_then(link) {
                 if d2 != d || c2 != d || a2 == d || b2 == d {
                     break;
                 }
-                p.terms.push(Term {
-                    a: a2,
-                    b: b2,
-                    negative,
-                });
+                p.terms.push(Term { a: a2, b: b2, sign });
                 j += 1;
             }
             if j == i + 1 {
@@ -103,8 +101,7 @@ impl Program {
                 Op::Dot(d, c, start, end) => {
                     let mut acc = r[c as usize];
                     for t in &self.terms[start as usize..end as usize] {
-                        let p = r[t.a as usize] * r[t.b as usize];
-                        acc = if t.negative { acc - p } else { acc + p };
+                        acc = acc + r[t.a as usize] * r[t.b as usize] * S::from_f64(t.sign);
                     }
                     r[d as usize] = acc;
                 }
