@@ -1,14 +1,14 @@
 //! Numeric evaluation of M(q)q̈ + b(q, q̇) = B(q)u and of its control form.
 
+use super::acceleration::{self, AccelerationTape};
 use super::cholesky::{self, NotPositiveDefinite};
-use super::cholesky_fixed;
 use super::constants::fold;
 use crate::mechanics::{EquationsOfMotion, MechanicsError, equations_of_motion};
 use crate::model::Model;
 use kinodyn_sym::compile::{Workspace, compile, compile_with_jacobian};
 use kinodyn_sym::{Expr, Symbol, Tape};
 use std::cell::RefCell;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// Compiled M(q), b(q, q̇), B(q), their Jacobians and the energy T + V.
 ///
@@ -18,7 +18,10 @@ use std::sync::Arc;
 /// [`CompiledDynamics::set_parameters`]).
 ///
 /// Evaluation allocates nothing: the scratch buffers live inside (so the value is
-/// `Send` but not `Sync`; clone it per thread, the tapes are shared).
+/// `Send` but not `Sync`; clone it per thread, the tapes are shared). The tape of
+/// the Jacobians is compiled on the first call of
+/// [`jacobians`](CompiledDynamics::jacobians), so that a simulation, which needs ẋ
+/// only, does not pay for it.
 ///
 /// ```
 /// use kinodyn::compiled::CompiledDynamics;
@@ -34,9 +37,23 @@ pub struct CompiledDynamics {
     m: usize,
     parameters: Vec<Symbol>,
     values: Arc<Tape>,
-    jacobian: Arc<Tape>,
+    /// The lower triangle of M, b and the non-constant entries of B, for q̈.
+    acceleration: Arc<AccelerationTape>,
+    /// Values and ∂/∂x of [M, b, B]: compiled on the first call of
+    /// [`jacobians`](Self::jacobians), shared by the clones.
+    jacobian: Arc<OnceLock<Tape>>,
+    /// [M, b, B] (parameters folded or not), the tape inputs and x, to build
+    /// `jacobian` from.
+    source: Arc<JacobianSource>,
     energy: Arc<Tape>,
     scratch: RefCell<Scratch>,
+}
+
+/// What the Jacobian tape is compiled from.
+struct JacobianSource {
+    exprs: Vec<Expr>,
+    inputs: Vec<Symbol>,
+    state: Vec<Symbol>,
 }
 
 #[derive(Clone)]
@@ -46,6 +63,8 @@ struct Scratch {
     ws: Workspace,
     /// Registers of the Jacobian and energy tapes.
     ws_other: Workspace,
+    /// Registers and outputs of the acceleration tape.
+    accel: acceleration::Buffers,
     vals: Vec<f64>,
     jac: Vec<f64>,
     factor: Vec<f64>,
@@ -113,7 +132,7 @@ impl CompiledDynamics {
         let mut inputs = state.clone();
         inputs.extend_from_slice(&parameters);
         let values_tape = compile(exprs, &inputs)?;
-        let jacobian = compile_with_jacobian(exprs, &inputs, &state)?;
+        let accel = AccelerationTape::new(exprs, &inputs, n, m)?;
         let energy_tape = compile(energy, &inputs)?;
         let mut input = vec![0.0; 2 * n];
         input.extend_from_slice(values);
@@ -121,8 +140,9 @@ impl CompiledDynamics {
             input,
             ws: values_tape.workspace(),
             ws_other: Workspace::new(),
+            accel: accel.buffers(),
             vals: vec![0.0; values_tape.n_outputs()],
-            jac: vec![0.0; jacobian.n_outputs()],
+            jac: vec![0.0; exprs.len() * (1 + 2 * n)],
             factor: vec![0.0; n * n],
             rhs: vec![0.0; n],
             qdd: vec![0.0; n],
@@ -133,7 +153,13 @@ impl CompiledDynamics {
             m,
             parameters,
             values: Arc::new(values_tape),
-            jacobian: Arc::new(jacobian),
+            acceleration: Arc::new(accel),
+            jacobian: Arc::new(OnceLock::new()),
+            source: Arc::new(JacobianSource {
+                exprs: exprs.to_vec(),
+                inputs,
+                state,
+            }),
             energy: Arc::new(energy_tape),
             scratch: RefCell::new(scratch),
         })
@@ -194,8 +220,9 @@ impl CompiledDynamics {
 
     /// q̈ solving M(q) q̈ = B(q)u − b(q, q̇) by Cholesky, into `qddot` (n).
     ///
-    /// For n ≤ 8 the factorisation runs on the stack at a size fixed at compile time
-    /// (unrolled); larger n use the run-time sized [`cholesky`] routines.
+    /// For n ≤ 8 the factorisation M = L D Lᵀ runs on the stack at a size fixed at
+    /// compile time (unrolled); larger n use the run-time sized [`cholesky`]
+    /// routines.
     ///
     /// Fails when M(q) is not positive definite.
     pub fn acceleration(
@@ -204,36 +231,11 @@ impl CompiledDynamics {
         u: &[f64],
         qddot: &mut [f64],
     ) -> Result<(), NotPositiveDefinite> {
-        let (n, m) = (self.n, self.m);
-        assert_eq!(u.len(), m, "u has m = {m} entries");
-        assert_eq!(qddot.len(), n, "q_ddot has n = {n} entries");
+        assert_eq!(x.len(), 2 * self.n, "state x = (q, q_dot) has 2n entries");
         let s = &mut *self.scratch.borrow_mut();
-        self.eval_values(s, x);
-        let (mass, rest) = s.vals.split_at(n * n);
-        let (b, bm) = rest.split_at(n);
-        for i in 0..n {
-            let mut r = -b[i];
-            for l in 0..m {
-                r += bm[i * m + l] * u[l];
-            }
-            qddot[i] = r;
-        }
-        match n {
-            1 => cholesky_fixed::solve::<1>(mass, qddot),
-            2 => cholesky_fixed::solve::<2>(mass, qddot),
-            3 => cholesky_fixed::solve::<3>(mass, qddot),
-            4 => cholesky_fixed::solve::<4>(mass, qddot),
-            5 => cholesky_fixed::solve::<5>(mass, qddot),
-            6 => cholesky_fixed::solve::<6>(mass, qddot),
-            7 => cholesky_fixed::solve::<7>(mass, qddot),
-            8 => cholesky_fixed::solve::<8>(mass, qddot),
-            _ => {
-                s.factor.copy_from_slice(mass);
-                cholesky::factor(&mut s.factor, n)?;
-                cholesky::solve(&s.factor, n, qddot);
-                Ok(())
-            }
-        }
+        let parameters = &s.input[2 * self.n..];
+        self.acceleration
+            .eval(x, parameters, u, qddot, &mut s.accel)
     }
 
     /// From values [M, b, B] (as laid out by the tapes): factor M into `factor`,
@@ -336,7 +338,17 @@ impl CompiledDynamics {
         assert_eq!(x.len(), w, "state x = (q, q_dot) has 2n entries");
         let s = &mut *self.scratch.borrow_mut();
         s.input[..w].copy_from_slice(x);
-        self.jacobian.eval(&s.input, &mut s.jac, &mut s.ws_other);
+        let tape = self.jacobian.get_or_init(|| {
+            let JacobianSource {
+                exprs,
+                inputs,
+                state,
+            } = &*self.source;
+            // The values compiled over the same inputs, and the derivatives have no
+            // symbols the values lack.
+            compile_with_jacobian(exprs, inputs, state).expect("compiled before")
+        });
+        tape.eval(&s.input, &mut s.jac, &mut s.ws_other);
         let n_vals = n * n + n + n * m;
         let (vals, d) = s.jac.split_at(n_vals);
         self.solve_acceleration(vals, Some(u), &mut s.factor, &mut s.qdd)?;
@@ -379,8 +391,9 @@ impl CompiledDynamics {
     pub fn energies(&self, x: &[f64]) -> (f64, f64) {
         let s = &mut *self.scratch.borrow_mut();
         assert_eq!(x.len(), 2 * self.n, "state x = (q, q_dot) has 2n entries");
-        s.input[..2 * self.n].copy_from_slice(x);
-        self.energy.eval(&s.input, &mut s.energy, &mut s.ws_other);
+        let parameters = &s.input[2 * self.n..];
+        self.energy
+            .eval_split(x, parameters, &mut s.energy, &mut s.ws_other);
         (s.energy[0], s.energy[1])
     }
 
