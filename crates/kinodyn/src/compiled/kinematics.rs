@@ -26,8 +26,9 @@ use std::sync::{Arc, OnceLock};
 pub struct CompiledKinematics {
     n: usize,
     m: usize,
-    /// G(q) alone, for q̇ = G(q)v.
-    values: Arc<Tape>,
+    /// q̇ = G(q)v with inputs (q, v), for [`xdot`](CompiledKinematics::xdot):
+    /// the products with the zero entries of G never run.
+    qdot: Arc<Tape>,
     /// G(q) and ∂G/∂q, for the Jacobians: built on first use.
     tape: Arc<OnceLock<Tape>>,
     /// G(q) flattened row-major (parameters folded) and q, to build `tape` from.
@@ -39,7 +40,7 @@ pub struct CompiledKinematics {
 /// constants loaded between calls).
 #[derive(Clone)]
 struct Scratch {
-    values: (Workspace, Vec<f64>),
+    qdot: Workspace,
     jacobian: (Workspace, Vec<f64>),
 }
 
@@ -74,15 +75,26 @@ impl CompiledKinematics {
         let m = g.first().map_or(0, Vec::len);
         let flat: Vec<Expr> = g.iter().flatten().cloned().collect();
         let flat = fold(&flat, values)?;
-        let values = compile(&flat, q)?;
+        // v by names no model file can give a symbol
+        let v: Vec<Symbol> = (0..m)
+            .map(|c| Symbol::new(&format!("kinodyn#v{c}")))
+            .collect();
+        let qdot: Vec<Expr> = (0..n)
+            .map(|i| {
+                Expr::add_all(
+                    (0..m).map(|c| Expr::mul_all([flat[i * m + c].clone(), Expr::symbol(v[c])])),
+                )
+            })
+            .collect();
+        let qdot = compile(&qdot, &[q, &v].concat())?;
         let scratch = Scratch {
-            values: (Workspace::new(), vec![0.0; values.n_outputs()]),
+            qdot: Workspace::new(),
             jacobian: (Workspace::new(), vec![0.0; n * m * (1 + n)]),
         };
         Ok(CompiledKinematics {
             n,
             m,
-            values: Arc::new(values),
+            qdot: Arc::new(qdot),
             tape: Arc::new(OnceLock::new()),
             source: Arc::new((flat, q.to_vec())),
             scratch: RefCell::new(scratch),
@@ -91,13 +103,9 @@ impl CompiledKinematics {
 
     /// q̇ = G(q)v into `out` (n).
     pub fn xdot(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
-        let (n, m) = (self.n, self.m);
-        assert_eq!(v.len(), m, "v has m = {m} entries");
-        let (ws, buf) = &mut self.scratch.borrow_mut().values;
-        self.values.eval(q, buf, ws);
-        for i in 0..n {
-            out[i] = (0..m).map(|c| buf[i * m + c] * v[c]).sum();
-        }
+        assert_eq!(v.len(), self.m, "v has m = {} entries", self.m);
+        let ws = &mut self.scratch.borrow_mut().qdot;
+        self.qdot.eval_split(q, v, out, ws);
     }
 
     /// ∂q̇/∂q (n × n, entries Σ_c ∂G_ic/∂q_j v_c) and ∂q̇/∂v = G (n × m), row-major.
