@@ -31,6 +31,7 @@ mod brent;
 pub mod dop853;
 mod dop853_tableau;
 pub mod dopri5;
+mod dopri5_run;
 mod event;
 mod input;
 mod record;
@@ -243,7 +244,7 @@ pub fn simulate<S: System + ?Sized>(
     let mut rhs = rhs::Rhs::new(sys, input);
     Ok(match opts.method {
         Method::Rk4 { dt } => rk4::run(&mut rhs, x0, opts, dt, &breakpoints),
-        Method::Dopri5(o) => dopri5::run(&mut rhs, x0, opts, &o, &breakpoints),
+        Method::Dopri5(o) => dopri5_run::run(&mut rhs, x0, opts, &o, &breakpoints),
         Method::Dop853(o) => dop853::run(&mut rhs, x0, opts, &o, &breakpoints),
     })
 }
