@@ -66,6 +66,7 @@ mod lower;
 mod regalloc;
 mod rewrite;
 mod scalar;
+mod sincos;
 mod tape;
 mod trig;
 

@@ -54,7 +54,7 @@ pub trait Scalar:
 }
 
 macro_rules! float_scalar {
-    ($t:ty) => {
+    ($t:ty, $sin_cos:path) => {
         impl Scalar for $t {
             #[inline]
             fn from_f64(c: f64) -> Self {
@@ -70,7 +70,7 @@ macro_rules! float_scalar {
             }
             #[inline]
             fn sin_cos(self) -> (Self, Self) {
-                <$t>::sin_cos(self)
+                $sin_cos(self)
             }
             #[inline]
             fn tan(self) -> Self {
@@ -132,5 +132,6 @@ macro_rules! float_scalar {
     };
 }
 
-float_scalar!(f64);
-float_scalar!(f32);
+// f64: the tapes' own sin_cos (super::sincos), about half the standard library's time
+float_scalar!(f64, super::sincos::sin_cos);
+float_scalar!(f32, f32::sin_cos);
