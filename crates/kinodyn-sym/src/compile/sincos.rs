@@ -20,7 +20,7 @@
 /// (sin x, cos x).
 #[inline]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() <= 1.0e5) {
+    if x.is_nan() || x.abs() > 1.0e5 {
         return x.sin_cos();
     }
     if x.abs() < 7.45e-9 {
