@@ -54,7 +54,7 @@ pub trait Scalar:
 }
 
 macro_rules! float_scalar {
-    ($t:ty, $sin_cos:path) => {
+    ($t:ty, $sin:path, $cos:path, $sin_cos:path) => {
         impl Scalar for $t {
             #[inline]
             fn from_f64(c: f64) -> Self {
@@ -62,11 +62,11 @@ macro_rules! float_scalar {
             }
             #[inline]
             fn sin(self) -> Self {
-                <$t>::sin(self)
+                $sin(self)
             }
             #[inline]
             fn cos(self) -> Self {
-                <$t>::cos(self)
+                $cos(self)
             }
             #[inline]
             fn sin_cos(self) -> (Self, Self) {
@@ -132,6 +132,7 @@ macro_rules! float_scalar {
     };
 }
 
-// f64: the tapes' own sin_cos (super::sincos), about half the standard library's time
-float_scalar!(f64, super::sincos::sin_cos);
-float_scalar!(f32, f32::sin_cos);
+// f64: the tapes' own sine and cosine (super::sincos), about half the standard
+// library's time
+float_scalar!(f64, super::sincos::sin, super::sincos::cos, super::sincos::sin_cos);
+float_scalar!(f32, f32::sin, f32::cos, f32::sin_cos);

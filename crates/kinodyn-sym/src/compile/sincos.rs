@@ -74,6 +74,19 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// sin x, from [`sin_cos`] (as fast as the standard library's `sin` or faster, and
+/// consistent with the pair).
+#[inline]
+pub(crate) fn sin(x: f64) -> f64 {
+    sin_cos(x).0
+}
+
+/// cos x, from [`sin_cos`].
+#[inline]
+pub(crate) fn cos(x: f64) -> f64 {
+    sin_cos(x).1
+}
+
 #[cfg(test)]
 mod tests {
     use super::sin_cos;
