@@ -134,5 +134,10 @@ macro_rules! float_scalar {
 
 // f64: the tapes' own sine and cosine (super::sincos), about half the standard
 // library's time
-float_scalar!(f64, super::sincos::sin, super::sincos::cos, super::sincos::sin_cos);
+float_scalar!(
+    f64,
+    super::sincos::sin,
+    super::sincos::cos,
+    super::sincos::sin_cos
+);
 float_scalar!(f32, f32::sin, f32::cos, f32::sin_cos);

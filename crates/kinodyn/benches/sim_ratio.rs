@@ -1,0 +1,124 @@
+//! The compiled right-hand side against the hand-written one on the same
+//! integrator, measured interleaved: on a shared machine whose speed drifts
+//! between (and within) benchmark runs, a ratio of two criterion medians taken
+//! minutes apart says little. Here each round times the hand-written and the
+//! compiled system back to back, fifteen rounds per case, and the ratio of the
+//! medians is printed.
+//!
+//! Cases as in `benches/sim.rs`: the unicycle 100 s and the 2-link arm 10 s from
+//! the SciPy peer's start (q1 = 3π/4 from the vertical), DOPRI5 and DOP853 at
+//! rtol = atol = 1e-9, and RK4 at dt = 1e-4 with every step recorded. Run with
+//! `cargo bench -p kinodyn --bench sim_ratio`.
+
+#![allow(missing_docs)]
+
+#[path = "common/two_link.rs"]
+mod two_link;
+
+use kinodyn::compiled::{DynamicSystem, KinematicSystem};
+use kinodyn::model::Model;
+use kinodyn::sim::{
+    Dop853Options, Dopri5Options, FnSystem, Input, Method, Options, System, simulate,
+};
+use std::f64::consts::FRAC_PI_4;
+use std::hint::black_box;
+use std::time::Instant;
+use two_link::RODS;
+
+/// Mean wall time of `reps` runs, in µs.
+fn time(sys: &dyn System, method: Method, tf: f64, x0: &[f64], u: &[f64], reps: usize) -> f64 {
+    let opts = Options::new(0.0, tf, method);
+    let start = Instant::now();
+    for _ in 0..reps {
+        black_box(simulate(sys, &mut Input::constant(u), x0, &opts).unwrap());
+    }
+    start.elapsed().as_secs_f64() / reps as f64 * 1e6
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median times of `hand` and `compiled` over `rounds` interleaved rounds.
+fn interleaved(
+    (hand, compiled): (&dyn System, &dyn System),
+    method: Method,
+    (tf, x0, u): (f64, &[f64], &[f64]),
+    rounds: usize,
+    reps: usize,
+) -> (f64, f64) {
+    let (mut h, mut c) = (Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        h.push(time(hand, method, tf, x0, u, reps));
+        c.push(time(compiled, method, tf, x0, u, reps));
+    }
+    (median(h), median(c))
+}
+
+fn main() {
+    let uni = FnSystem::new(3, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
+        let (s, c) = x[2].sin_cos();
+        dx[0] = u[0] * c;
+        dx[1] = u[0] * s;
+        dx[2] = u[1];
+    });
+    let arm = FnSystem::new(4, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
+        RODS.rhs(x, u, dx)
+    })
+    .with_energy(|x| RODS.energy(x));
+    let compiled_uni = KinematicSystem::from_model(&Model::load("unicycle").unwrap()).unwrap();
+    let compiled_arm = DynamicSystem::from_model(&Model::load("planar_2link").unwrap()).unwrap();
+    let tol = 1e-9;
+    let methods = [
+        (
+            "DOPRI5 1e-9",
+            Method::Dopri5(Dopri5Options {
+                rtol: tol,
+                atol: tol,
+                ..Default::default()
+            }),
+        ),
+        (
+            "DOP853 1e-9",
+            Method::Dop853(Dop853Options {
+                rtol: tol,
+                atol: tol,
+                ..Default::default()
+            }),
+        ),
+    ];
+    let arm_start = [3.0 * FRAC_PI_4, 0.0, 0.0, 0.0];
+    println!("case: hand-written, compiled (medians of 15 interleaved rounds), compiled / hand");
+    for (name, method) in methods {
+        let (h, c) = interleaved(
+            (&uni, &compiled_uni),
+            method,
+            (100.0, &[0.0; 3], &[1.0, 0.5]),
+            15,
+            200,
+        );
+        println!("unicycle 100 s, {name}: {h:.1} µs, {c:.1} µs, {:.2}", c / h);
+        let (h, c) = interleaved(
+            (&arm, &compiled_arm),
+            method,
+            (10.0, &arm_start, &[0.0, 0.0]),
+            15,
+            30,
+        );
+        println!("2-link 10 s, {name}: {h:.0} µs, {c:.0} µs, {:.2}", c / h);
+    }
+    let (h, c) = interleaved(
+        (&arm, &compiled_arm),
+        Method::Rk4 { dt: 1e-4 },
+        (10.0, &arm_start, &[0.0, 0.0]),
+        7,
+        1,
+    );
+    println!(
+        "2-link 10 s, RK4 dt = 1e-4, every step recorded: {:.1} ms, {:.1} ms, {:.2}",
+        h / 1e3,
+        c / 1e3,
+        c / h
+    );
+}
