@@ -31,10 +31,9 @@
 //! there (a new first stage).
 
 use super::Options;
+use super::adaptive::{self, Control, EmbeddedPair, Tolerances};
 use super::dop853_tableau::{A, B, BHH, C, D, ER};
-use super::record::Recorder;
 use super::rhs::Rhs;
-use super::step_factor;
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
 
@@ -242,43 +241,75 @@ impl Dop853 {
     }
 }
 
-/// Hairer's initial step estimate (HINIT) for order 8, given f0 = f(t, x): h
-/// with h⁸·max(‖f0‖, ‖f″‖) = 0.01 in the scaled norm, ‖f″‖ from an Euler step.
-fn initial_step<S: System + ?Sized>(
-    rhs: &mut Rhs<'_, S>,
-    t: f64,
-    x: &[f64],
-    f0: &[f64],
-    o: &Dop853Options,
-    h_max: f64,
-) -> f64 {
-    let n = x.len();
-    let sc = |i: usize| o.atol + o.rtol * x[i].abs();
-    let dnf: f64 = (0..n).map(|i| (f0[i] / sc(i)).powi(2)).sum();
-    let dny: f64 = (0..n).map(|i| (x[i] / sc(i)).powi(2)).sum();
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-        1e-6
-    } else {
-        (dny / dnf).sqrt() * 0.01
+impl EmbeddedPair for Dop853 {
+    /// β = 0 (no PI stabilisation), expo₁ = 1/8, fac clamped to [1/6, 1/0.333].
+    const CONTROL: Control = Control {
+        safe: 0.9,
+        beta: 0.0,
+        expo1: 1.0 / 8.0,
+        fac_max: 6.0,
+        fac_min: 0.333,
+        order: 8.0,
     };
-    h = h.min(h_max);
-    let y1: Vec<f64> = (0..n).map(|i| x[i] + h * f0[i]).collect();
-    let mut f1 = vec![0.0; n];
-    if rhs.eval(t + h, &y1, &mut f1).is_err() {
-        return h * 1e-3;
+
+    fn first_stage<S: System + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<'_, S>,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), Status> {
+        Dop853::first_stage(self, |s, y, dy| rhs.eval(s, y, dy), t, x)
     }
-    let der2 = (0..n)
-        .map(|i| ((f1[i] - f0[i]) / sc(i)).powi(2))
-        .sum::<f64>()
-        .sqrt()
-        / h;
-    let der12 = der2.max(dnf.sqrt());
-    let h1 = if der12 <= 1e-15 {
-        (h * 1e-3).max(1e-6)
-    } else {
-        (0.01 / der12).powf(1.0 / 8.0)
-    };
-    (100.0 * h).min(h1).min(h_max)
+
+    fn first_slope(&self) -> &[f64] {
+        &self.k[0]
+    }
+
+    fn step<S: System + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<'_, S>,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<(), Status> {
+        Dop853::step(self, |s, y, dy| rhs.eval(s, y, dy), t, x, h)
+    }
+
+    fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
+        Dop853::error_norm(self, x, h, rtol, atol)
+    }
+
+    /// The slope at the end (k₁₃), and the dense output's stages where needed.
+    fn complete<S: System + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<'_, S>,
+        t: f64,
+        x: &[f64],
+        h: f64,
+        dense_needed: bool,
+    ) -> Result<(), Status> {
+        self.last_stage(|s, y, dy| rhs.eval(s, y, dy), t, h)?;
+        if dense_needed {
+            self.prepare_dense(|s, y, dy| rhs.eval(s, y, dy), t, x, h)?;
+        }
+        Ok(())
+    }
+
+    fn dense(&self, t: f64, h: f64, s: f64, out: &mut [f64]) {
+        Dop853::dense(self, t, h, s, out);
+    }
+
+    fn solution(&self) -> &[f64] {
+        Dop853::solution(self)
+    }
+
+    fn take_solution(&mut self, x: &mut Vec<f64>) {
+        std::mem::swap(x, &mut self.y);
+    }
+
+    fn accept(&mut self) {
+        Dop853::accept(self);
+    }
 }
 
 /// Runs DOP853 from (t₀, x₀) to t_f.
@@ -289,113 +320,11 @@ pub(crate) fn run<S: System + ?Sized>(
     o: &Dop853Options,
     breakpoints: &[f64],
 ) -> Trajectory {
-    const SAFE: f64 = 0.9;
-    const BETA: f64 = 0.0;
-    const EXPO1: f64 = 1.0 / 8.0 - BETA * 0.2;
-    const FAC_MAX: f64 = 6.0;
-    const FAC_MIN: f64 = 0.333;
-    let n = x0.len();
-    let (t0, tf) = (opts.t0, opts.tf);
-    let h_max = o.h_max.unwrap_or(tf - t0);
-    let h_min = |t: f64| 1e-14 * t.abs().max(tf - t0);
-    let (mut rec, mut watch, dense_needed) = match Recorder::start(opts, x0, rhs) {
-        Ok(started) => started,
-        Err(traj) => return *traj,
+    let tol = Tolerances {
+        rtol: o.rtol,
+        atol: o.atol,
+        h0: o.h0,
+        h_max: o.h_max,
     };
-    let mut dp = Dop853::new(n);
-    let mut x = x0.to_vec();
-    let mut t = t0;
-    let mut h = 0.0;
-    // log₂ of the last accepted error norm, not below log₂ 1e-4
-    const LOG2_1E_MINUS_4: f64 = -13.287_712_379_549_449;
-    let mut log_fac_old = LOG2_1E_MINUS_4;
-    let mut ends: Vec<f64> = breakpoints.to_vec();
-    ends.push(tf);
-    for (interval, &b) in ends.iter().enumerate() {
-        rhs.interval_end = b;
-        if let Err(st) = dp.first_stage(|s, y, dy| rhs.eval(s, y, dy), t, &x) {
-            return rec.finish(t, &x, st, rhs);
-        }
-        if interval == 0 {
-            h = match o.h0 {
-                Some(h0) => h0,
-                None => initial_step(rhs, t, &x, &dp.k[0], o, h_max),
-            };
-        }
-        let mut rejected = false;
-        let mut failure: Option<Status> = None;
-        while t < b {
-            let last = t + 1.01 * h >= b;
-            if last {
-                h = b - t;
-            }
-            if h < h_min(t) {
-                let st = failure.unwrap_or(Status::StepUnderflow);
-                return rec.finish(t, &x, st, rhs);
-            }
-            if let Err(st) = dp.step(|s, y, dy| rhs.eval(s, y, dy), t, &x, h) {
-                rec.rejected();
-                failure = Some(st);
-                rejected = true;
-                h *= 0.25;
-                continue;
-            }
-            failure = None;
-            let err = dp.error_norm(&x, h, o.rtol, o.atol);
-            if !err.is_finite() {
-                rec.rejected();
-                rejected = true;
-                h *= 0.25;
-                continue;
-            }
-            let log_err = step_factor::log2(err);
-            if err <= 1.0 {
-                // the slope at the end, and the dense output's stages where needed:
-                // a failure there rejects the step as a failing stage does
-                let ends_well = dp
-                    .last_stage(|s, y, dy| rhs.eval(s, y, dy), t, h)
-                    .and_then(|()| {
-                        if dense_needed {
-                            dp.prepare_dense(|s, y, dy| rhs.eval(s, y, dy), t, &x, h)
-                        } else {
-                            Ok(())
-                        }
-                    });
-                if let Err(st) = ends_well {
-                    rec.rejected();
-                    failure = Some(st);
-                    rejected = true;
-                    h *= 0.25;
-                    continue;
-                }
-                let fac = (step_factor::exp2(EXPO1 * log_err - BETA * log_fac_old) / SAFE)
-                    .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-                let mut h_new = (h / fac).min(h_max);
-                if rejected {
-                    h_new = h_new.min(h);
-                }
-                log_fac_old = log_err.max(LOG2_1E_MINUS_4);
-                rec.accepted();
-                let t_new = if last { b } else { t + h };
-                let (t_old, h_step) = (t, h);
-                let dense = |s: f64, out: &mut [f64]| dp.dense(t_old, h_step, s, out);
-                let reached = (t, t_new);
-                if let Some((te, xe)) =
-                    rec.step_or_event(watch.as_mut(), reached, dp.solution(), dense, rhs)
-                {
-                    return rec.finish(te, &xe, Status::Event, rhs);
-                }
-                std::mem::swap(&mut x, &mut dp.y);
-                t = t_new;
-                dp.accept();
-                h = h_new;
-                rejected = false;
-            } else {
-                rec.rejected();
-                h /= (step_factor::exp2(EXPO1 * log_err) / SAFE).min(1.0 / FAC_MIN);
-                rejected = true;
-            }
-        }
-    }
-    rec.finish(t, &x, Status::Finished, rhs)
+    adaptive::run(Dop853::new(x0.len()), rhs, x0, opts, &tol, breakpoints)
 }

@@ -26,6 +26,7 @@
 //! assert!((x[0] - 2.0 * 1.0f64.sin()).abs() < 1e-8); // (v/ω) sin ωt
 //! ```
 
+mod adaptive;
 pub mod batch;
 mod brent;
 pub mod dop853;

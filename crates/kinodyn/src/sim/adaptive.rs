@@ -1,0 +1,237 @@
+//! The adaptive driver shared by the embedded Runge–Kutta pairs (DOPRI5, DOP853):
+//! step-size control, breakpoints, failures and recording around a stepper.
+//!
+//! - A step is accepted where its error norm ‖e‖ ≤ 1. The next step is h / fac
+//!   with fac = clamp(‖e‖^expo₁ · ‖e_prev‖^−β / safety, 1/fac_max, 1/fac_min)
+//!   (PI control; ‖e_prev‖, of the last accepted step, not below 1e-4), not
+//!   larger than the rejected step after a rejection; a rejected step is retried
+//!   with h / min(1/fac_min, ‖e‖^expo₁ / safety). The powers come from fast
+//!   base-2 logarithms and exponentials (`step_factor`). Each pair gives its
+//!   constants ([`Control`]).
+//! - The initial step from Hairer's HINIT estimate for the pair's order unless
+//!   given.
+//! - A stage that is NaN or infinite, or where the system fails (a singular mass
+//!   matrix), rejects the step (h /= 4); so does a non-finite error norm. The run
+//!   ends with `step_underflow` where h < 10⁻¹⁴·max(|t|, |t_f − t₀|), or with the
+//!   failing stage's status if the last attempt failed in a stage.
+//! - The run stops at each input breakpoint and restarts there (a new first
+//!   stage).
+
+use super::Options;
+use super::record::Recorder;
+use super::rhs::Rhs;
+use super::step_factor;
+use super::system::System;
+use super::trajectory::{Status, Trajectory};
+
+/// The step-size controller's constants of a pair.
+pub(crate) struct Control {
+    /// Safety factor.
+    pub(crate) safe: f64,
+    /// β of the PI controller.
+    pub(crate) beta: f64,
+    /// expo₁, the power of ‖e‖.
+    pub(crate) expo1: f64,
+    /// Largest growth of the step.
+    pub(crate) fac_max: f64,
+    /// Smallest factor of the step: h_new ≥ fac_min·h after an accepted step,
+    /// and a rejected step shrinks at most to fac_min·h.
+    pub(crate) fac_min: f64,
+    /// The order q of the initial step estimate: h^q·max(‖f0‖, ‖f″‖) = 0.01.
+    pub(crate) order: f64,
+}
+
+/// The tolerances and step limits of a run (the fields common to the pairs'
+/// options).
+#[derive(Clone, Copy)]
+pub(crate) struct Tolerances {
+    pub(crate) rtol: f64,
+    pub(crate) atol: f64,
+    pub(crate) h0: Option<f64>,
+    pub(crate) h_max: Option<f64>,
+}
+
+/// What the driver needs of an embedded pair's stepper; `f` is always the run's
+/// right-hand side.
+pub(crate) trait EmbeddedPair {
+    /// The controller's constants.
+    const CONTROL: Control;
+    /// k₁ = f(t, x).
+    fn first_stage<S: System + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<'_, S>,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), Status>;
+    /// k₁ of the current step.
+    fn first_slope(&self) -> &[f64];
+    /// The stages of the step h from (t, x) and its solution.
+    fn step<S: System + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<'_, S>,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<(), Status>;
+    /// ‖e‖ of the last step.
+    fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64;
+    /// The work after ‖e‖ ≤ 1 before the step is taken (stages at its end, dense
+    /// output where `dense_needed`); a failure rejects the step.
+    fn complete<S: System + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<'_, S>,
+        t: f64,
+        x: &[f64],
+        h: f64,
+        dense_needed: bool,
+    ) -> Result<(), Status>;
+    /// The dense output of the step h from t at s.
+    fn dense(&self, t: f64, h: f64, s: f64, out: &mut [f64]);
+    /// The solution of the last step.
+    fn solution(&self) -> &[f64];
+    /// Moves the solution into `x` (the old x may be left in its place).
+    fn take_solution(&mut self, x: &mut Vec<f64>);
+    /// Makes the last slope the next step's k₁ (first same as last).
+    fn accept(&mut self);
+}
+
+/// Hairer's initial step estimate (HINIT) for order q, given f0 = f(t, x): h
+/// with h^q·max(‖f0‖, ‖f″‖) = 0.01 in the scaled norm, ‖f″‖ from an Euler step.
+fn initial_step<S: System + ?Sized>(
+    rhs: &mut Rhs<'_, S>,
+    (t, x, f0): (f64, &[f64], &[f64]),
+    tol: &Tolerances,
+    h_max: f64,
+    order: f64,
+) -> f64 {
+    let n = x.len();
+    let sc = |i: usize| tol.atol + tol.rtol * x[i].abs();
+    let dnf: f64 = (0..n).map(|i| (f0[i] / sc(i)).powi(2)).sum();
+    let dny: f64 = (0..n).map(|i| (x[i] / sc(i)).powi(2)).sum();
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(h_max);
+    let y1: Vec<f64> = (0..n).map(|i| x[i] + h * f0[i]).collect();
+    let mut f1 = vec![0.0; n];
+    if rhs.eval(t + h, &y1, &mut f1).is_err() {
+        return h * 1e-3;
+    }
+    let der2 = (0..n)
+        .map(|i| ((f1[i] - f0[i]) / sc(i)).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        / h;
+    let der12 = der2.max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / order)
+    };
+    (100.0 * h).min(h1).min(h_max)
+}
+
+/// Runs the pair `dp` (work space for n = x0.len() states) from (t₀, x₀) to t_f.
+pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
+    mut dp: P,
+    rhs: &mut Rhs<'_, S>,
+    x0: &[f64],
+    opts: &Options,
+    tol: &Tolerances,
+    breakpoints: &[f64],
+) -> Trajectory {
+    let c = &P::CONTROL;
+    // log₂ of the last accepted error norm, not below log₂ 1e-4
+    const LOG2_1E_MINUS_4: f64 = -13.287_712_379_549_449;
+    let (t0, tf) = (opts.t0, opts.tf);
+    let h_max = tol.h_max.unwrap_or(tf - t0);
+    let h_min = |t: f64| 1e-14 * t.abs().max(tf - t0);
+    let (mut rec, mut watch, dense_needed) = match Recorder::start(opts, x0, rhs) {
+        Ok(started) => started,
+        Err(traj) => return *traj,
+    };
+    let mut x = x0.to_vec();
+    let mut t = t0;
+    let mut h = 0.0;
+    let mut log_fac_old = LOG2_1E_MINUS_4;
+    let mut ends: Vec<f64> = breakpoints.to_vec();
+    ends.push(tf);
+    for (interval, &b) in ends.iter().enumerate() {
+        rhs.interval_end = b;
+        if let Err(st) = dp.first_stage(rhs, t, &x) {
+            return rec.finish(t, &x, st, rhs);
+        }
+        if interval == 0 {
+            h = match tol.h0 {
+                Some(h0) => h0,
+                None => initial_step(rhs, (t, &x, dp.first_slope()), tol, h_max, c.order),
+            };
+        }
+        let mut rejected = false;
+        let mut failure: Option<Status> = None;
+        while t < b {
+            let last = t + 1.01 * h >= b;
+            if last {
+                h = b - t;
+            }
+            if h < h_min(t) {
+                let st = failure.unwrap_or(Status::StepUnderflow);
+                return rec.finish(t, &x, st, rhs);
+            }
+            if let Err(st) = dp.step(rhs, t, &x, h) {
+                rec.rejected();
+                failure = Some(st);
+                rejected = true;
+                h *= 0.25;
+                continue;
+            }
+            failure = None;
+            let err = dp.error_norm(&x, h, tol.rtol, tol.atol);
+            if !err.is_finite() {
+                rec.rejected();
+                rejected = true;
+                h *= 0.25;
+                continue;
+            }
+            let log_err = step_factor::log2(err);
+            if err <= 1.0 {
+                if let Err(st) = dp.complete(rhs, t, &x, h, dense_needed) {
+                    rec.rejected();
+                    failure = Some(st);
+                    rejected = true;
+                    h *= 0.25;
+                    continue;
+                }
+                let fac = (step_factor::exp2(c.expo1 * log_err - c.beta * log_fac_old) / c.safe)
+                    .clamp(1.0 / c.fac_max, 1.0 / c.fac_min);
+                let mut h_new = (h / fac).min(h_max);
+                if rejected {
+                    h_new = h_new.min(h);
+                }
+                log_fac_old = log_err.max(LOG2_1E_MINUS_4);
+                rec.accepted();
+                let t_new = if last { b } else { t + h };
+                let (t_old, h_step) = (t, h);
+                let dense = |s: f64, out: &mut [f64]| dp.dense(t_old, h_step, s, out);
+                let reached = (t, t_new);
+                if let Some((te, xe)) =
+                    rec.step_or_event(watch.as_mut(), reached, dp.solution(), dense, rhs)
+                {
+                    return rec.finish(te, &xe, Status::Event, rhs);
+                }
+                dp.take_solution(&mut x);
+                t = t_new;
+                dp.accept();
+                h = h_new;
+                rejected = false;
+            } else {
+                rec.rejected();
+                h /= (step_factor::exp2(c.expo1 * log_err) / c.safe).min(1.0 / c.fac_min);
+                rejected = true;
+            }
+        }
+    }
+    rec.finish(t, &x, Status::Finished, rhs)
+}
