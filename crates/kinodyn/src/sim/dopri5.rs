@@ -89,33 +89,23 @@ impl Default for Dopri5Options {
 /// The stages of one DOPRI5 step for n states, with the step's solution, error
 /// estimate and dense output (allocated once per run).
 #[derive(Clone, Debug)]
-pub struct Dopri5 {
-    pub(super) k: [Vec<f64>; 7],
-    tmp: Vec<f64>,
-    pub(super) y: Vec<f64>,
-    cont: [Vec<f64>; 5],
-}
+pub struct Dopri5(pub(super) Stages<Vec<f64>>);
 
 impl Dopri5 {
     /// Work space for n states.
     pub fn new(n: usize) -> Self {
-        Dopri5 {
-            k: std::array::from_fn(|_| vec![0.0; n]),
-            tmp: vec![0.0; n],
-            y: vec![0.0; n],
-            cont: std::array::from_fn(|_| vec![0.0; n]),
-        }
+        Dopri5(Stages::new(n))
     }
 
     /// k₁ = f(t, x), the first stage (needed before the first [`step`](Dopri5::step)
     /// and after a restart).
     pub fn first_stage<E>(
         &mut self,
-        mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
         t: f64,
         x: &[f64],
     ) -> Result<(), E> {
-        f(t, x, &mut self.k[0])
+        self.0.first_stage(f, t, x)
     }
 
     /// The stages k₂ … k₇ of the step h from (t, x), given k₁ = f(t, x); the
@@ -138,63 +128,146 @@ impl Dopri5 {
         x: &[f64],
         h: f64,
     ) -> Result<(), E> {
-        self.step_n::<0, E>(f, t, x, h)
-    }
-
-    /// [`step`](Dopri5::step) for N = n states known at compile time (N = 0: n
-    /// from `x`), so that the loops over the states unroll.
-    #[inline]
-    pub(super) fn step_n<const N: usize, E>(
-        &mut self,
-        mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
-        t: f64,
-        x: &[f64],
-        h: f64,
-    ) -> Result<(), E> {
-        let x = &x[..size::<N>(x.len())];
-        let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-        let (tmp, y) = (&mut self.tmp, &mut self.y);
-        axpy_sum(tmp, x, h, [A21], [k1]);
-        f(t + C2 * h, tmp, k2)?;
-        axpy_sum(tmp, x, h, [A31, A32], [k1, k2]);
-        f(t + C3 * h, tmp, k3)?;
-        axpy_sum(tmp, x, h, [A41, A42, A43], [k1, k2, k3]);
-        f(t + C4 * h, tmp, k4)?;
-        axpy_sum(tmp, x, h, [A51, A52, A53, A54], [k1, k2, k3, k4]);
-        f(t + C5 * h, tmp, k5)?;
-        axpy_sum(tmp, x, h, [A61, A62, A63, A64, A65], [k1, k2, k3, k4, k5]);
-        f(t + h, tmp, k6)?;
-        axpy_sum(y, x, h, [A71, A73, A74, A75, A76], [k1, k3, k4, k5, k6]);
-        f(t + h, y, k7)
+        self.0.step(f, t, x, h)
     }
 
     /// The fifth-order solution x̂ of the last step.
     pub fn solution(&self) -> &[f64] {
-        &self.y
+        &self.0.y
     }
 
     /// ‖e‖ = √(1/n Σ (eᵢ/scᵢ)²) of the last step h from x, with
     /// eᵢ = h Σⱼ Eⱼ kⱼ,ᵢ (fifth- minus fourth-order solution) and
     /// scᵢ = atol + rtol·max(|xᵢ|, |x̂ᵢ|). Non-finite if a value overflowed.
     pub fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
-        self.error_norm_n::<0>(x, h, rtol, atol)
+        self.0.error_norm(x, h, rtol, atol)
     }
 
-    /// [`error_norm`](Dopri5::error_norm) for N = n states known at compile
-    /// time (N = 0: n from `x`).
+    /// Prepares the dense output of the last step h from x (call before
+    /// [`dense`](Dopri5::dense), and before [`accept`](Dopri5::accept)).
+    pub fn prepare_dense(&mut self, x: &[f64], h: f64) {
+        self.0.prepare_dense(x, h);
+    }
+
+    /// out = x̃(t + θh), the fourth-order continuous extension of the step at
+    /// θ = (s − t)/h ∈ [0, 1]: x̃ = c₀ + θ(c₁ + (1−θ)(c₂ + θ(c₃ + (1−θ)c₄))).
+    pub fn dense(&self, t: f64, h: f64, s: f64, out: &mut [f64]) {
+        self.0.dense(t, h, s, out);
+    }
+
+    /// Makes k₇ the next step's k₁ (first same as last).
+    pub fn accept(&mut self) {
+        self.0.accept();
+    }
+}
+
+/// The n values of one stage, solution or dense-output coefficient: a
+/// `Vec<f64>` for any n, or `[f64; N]` where n = N is known at compile time, so
+/// that the loops over the states unroll and need no bounds checks.
+pub(super) trait Lanes: AsRef<[f64]> + AsMut<[f64]> + Clone {
+    /// n zeros.
+    fn zeros(n: usize) -> Self;
+}
+
+impl Lanes for Vec<f64> {
+    fn zeros(n: usize) -> Self {
+        vec![0.0; n]
+    }
+}
+
+impl<const N: usize> Lanes for [f64; N] {
+    fn zeros(n: usize) -> Self {
+        debug_assert_eq!(n, N);
+        [0.0; N]
+    }
+}
+
+/// The work space of [`Dopri5`] in the storage `V`.
+#[derive(Clone, Debug)]
+pub(super) struct Stages<V> {
+    k: [V; 7],
+    tmp: V,
+    pub(super) y: V,
+    cont: [V; 5],
+}
+
+impl<V: Lanes> Stages<V> {
+    /// Work space for n states.
+    pub(super) fn new(n: usize) -> Self {
+        Stages {
+            k: std::array::from_fn(|_| V::zeros(n)),
+            tmp: V::zeros(n),
+            y: V::zeros(n),
+            cont: std::array::from_fn(|_| V::zeros(n)),
+        }
+    }
+
+    /// k₁ = f(t, x).
     #[inline]
-    pub(super) fn error_norm_n<const N: usize>(
-        &self,
+    pub(super) fn first_stage<E>(
+        &mut self,
+        mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), E> {
+        f(t, x, self.k[0].as_mut())
+    }
+
+    /// k₁ of the current step.
+    pub(super) fn first_slope(&self) -> &[f64] {
+        self.k[0].as_ref()
+    }
+
+    /// The stages k₂ … k₇ of the step h from (t, x) (see [`Dopri5::step`]).
+    #[inline]
+    pub(super) fn step<E>(
+        &mut self,
+        mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        t: f64,
         x: &[f64],
         h: f64,
-        rtol: f64,
-        atol: f64,
-    ) -> f64 {
-        let n = size::<N>(x.len());
+    ) -> Result<(), E> {
+        let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
+        let (tmp, y) = (self.tmp.as_mut(), self.y.as_mut());
+        axpy_sum(tmp, x, h, [A21], [k1.as_ref()]);
+        f(t + C2 * h, tmp, k2.as_mut())?;
+        axpy_sum(tmp, x, h, [A31, A32], [k1.as_ref(), k2.as_ref()]);
+        f(t + C3 * h, tmp, k3.as_mut())?;
+        let k123 = [k1.as_ref(), k2.as_ref(), k3.as_ref()];
+        axpy_sum(tmp, x, h, [A41, A42, A43], k123);
+        f(t + C4 * h, tmp, k4.as_mut())?;
+        let k1234 = [k1.as_ref(), k2.as_ref(), k3.as_ref(), k4.as_ref()];
+        axpy_sum(tmp, x, h, [A51, A52, A53, A54], k1234);
+        f(t + C5 * h, tmp, k5.as_mut())?;
+        let k12345 = [
+            k1.as_ref(),
+            k2.as_ref(),
+            k3.as_ref(),
+            k4.as_ref(),
+            k5.as_ref(),
+        ];
+        axpy_sum(tmp, x, h, [A61, A62, A63, A64, A65], k12345);
+        f(t + h, tmp, k6.as_mut())?;
+        let k13456 = [
+            k1.as_ref(),
+            k3.as_ref(),
+            k4.as_ref(),
+            k5.as_ref(),
+            k6.as_ref(),
+        ];
+        axpy_sum(y, x, h, [A71, A73, A74, A75, A76], k13456);
+        f(t + h, y, k7.as_mut())
+    }
+
+    /// ‖e‖ of the last step (see [`Dopri5::error_norm`]).
+    #[inline]
+    pub(super) fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
+        let y = self.y.as_ref();
+        let n = y.len();
         let x = &x[..n];
         let [k1, _, k3, k4, k5, k6, k7] = &self.k;
-        let (k1, k3, k4, k5, k6, k7) = (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
-        let y = &self.y[..n];
+        let (k1, k3, k4) = (&k1.as_ref()[..n], &k3.as_ref()[..n], &k4.as_ref()[..n]);
+        let (k5, k6, k7) = (&k5.as_ref()[..n], &k6.as_ref()[..n], &k7.as_ref()[..n]);
         let mut sum = 0.0;
         for i in 0..n {
             let e =
@@ -205,13 +278,21 @@ impl Dopri5 {
         (sum / n.max(1) as f64).sqrt()
     }
 
-    /// Prepares the dense output of the last step h from x (call before
-    /// [`dense`](Dopri5::dense), and before [`accept`](Dopri5::accept)).
-    pub fn prepare_dense(&mut self, x: &[f64], h: f64) {
-        let k = &self.k;
+    /// The dense output's coefficients of the last step h from x (see
+    /// [`Dopri5::prepare_dense`]).
+    pub(super) fn prepare_dense(&mut self, x: &[f64], h: f64) {
+        let k: [&[f64]; 7] = std::array::from_fn(|j| self.k[j].as_ref());
+        let y = self.y.as_ref();
         let [c0, c1, c2, c3, c4] = &mut self.cont;
+        let (c0, c1, c2, c3, c4) = (
+            c0.as_mut(),
+            c1.as_mut(),
+            c2.as_mut(),
+            c3.as_mut(),
+            c4.as_mut(),
+        );
         for i in 0..x.len() {
-            let dy = self.y[i] - x[i];
+            let dy = y[i] - x[i];
             let bspl = h * k[0][i] - dy;
             c0[i] = x[i];
             c1[i] = dy;
@@ -227,43 +308,38 @@ impl Dopri5 {
         }
     }
 
-    /// out = x̃(t + θh), the fourth-order continuous extension of the step at
-    /// θ = (s − t)/h ∈ [0, 1]: x̃ = c₀ + θ(c₁ + (1−θ)(c₂ + θ(c₃ + (1−θ)c₄))).
-    pub fn dense(&self, t: f64, h: f64, s: f64, out: &mut [f64]) {
+    /// x̃(t + θh) (see [`Dopri5::dense`]).
+    pub(super) fn dense(&self, t: f64, h: f64, s: f64, out: &mut [f64]) {
         let th = (s - t) / h;
         let th1 = 1.0 - th;
         let [c0, c1, c2, c3, c4] = &self.cont;
+        let (c0, c1, c2, c3, c4) = (
+            c0.as_ref(),
+            c1.as_ref(),
+            c2.as_ref(),
+            c3.as_ref(),
+            c4.as_ref(),
+        );
         for i in 0..out.len() {
             out[i] = c0[i] + th * (c1[i] + th1 * (c2[i] + th * (c3[i] + th1 * c4[i])));
         }
     }
 
     /// Makes k₇ the next step's k₁ (first same as last).
-    pub fn accept(&mut self) {
+    #[inline]
+    pub(super) fn accept(&mut self) {
         self.k.swap(0, 6);
     }
 }
 
-/// n = N where N > 0 (the number of states fixed at compile time), else `n`.
+/// out = x + h Σⱼ aⱼ kⱼ (n = out.len() values each): one stage's argument, or
+/// the step's solution. The coefficients and slopes are fixed-size arrays so
+/// that the sum over j unrolls, and the slices are cut to n so that the loop
+/// over i runs without bounds checks (and unrolls where n is a constant).
 #[inline(always)]
-const fn size<const N: usize>(n: usize) -> usize {
-    if N == 0 { n } else { N }
-}
-
-/// out = x + h Σⱼ aⱼ kⱼ (n values each): one stage's argument, or the step's
-/// solution. The coefficients and slopes are fixed-size arrays so that the sum
-/// over j unrolls, and the slices are cut to n so that the loop over i runs
-/// without bounds checks.
-#[inline(always)]
-fn axpy_sum<const J: usize>(
-    out: &mut [f64],
-    x: &[f64],
-    h: f64,
-    a: [f64; J],
-    k: [&mut Vec<f64>; J],
-) {
-    let n = x.len();
-    let out = &mut out[..n];
+fn axpy_sum<const J: usize>(out: &mut [f64], x: &[f64], h: f64, a: [f64; J], k: [&[f64]; J]) {
+    let n = out.len();
+    let x = &x[..n];
     let k: [&[f64]; J] = std::array::from_fn(|j| &k[j][..n]);
     for i in 0..n {
         let mut s = a[0] * k[0][i];

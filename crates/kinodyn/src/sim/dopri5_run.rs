@@ -2,20 +2,21 @@
 //! control with β = 0.04 (fac = ‖e‖^0.17 · ‖e_prev‖^−0.04 / 0.9, clamped to
 //! [0.1, 5]), and the HINIT estimate for order 5.
 //!
-//! The stepper is compiled for each n ≤ 8 (and once for any n), so that the stage
-//! sums and the error norm over the states unroll.
+//! The stepper is compiled for each n ≤ 8 with its stages in arrays `[f64; n]`
+//! (and once for any n, in vectors), so that the stage sums and the error norm
+//! over the states unroll and need no bounds checks.
 
 use super::Options;
 use super::adaptive::{self, Control, EmbeddedPair, Tolerances};
-use super::dopri5::{Dopri5, Dopri5Options};
+use super::dopri5::{Dopri5Options, Lanes, Stages};
 use super::rhs::Rhs;
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
 
-/// [`Dopri5`] for N = n states known at compile time (N = 0: any n).
-struct Fixed<const N: usize>(Dopri5);
+/// DOPRI5's stages stored in `V` (`[f64; N]` for n = N known at compile time).
+struct Fixed<V>(Stages<V>);
 
-impl<const N: usize> EmbeddedPair for Fixed<N> {
+impl<V: Lanes> EmbeddedPair for Fixed<V> {
     const CONTROL: Control = Control {
         safe: 0.9,
         beta: 0.04,
@@ -35,7 +36,7 @@ impl<const N: usize> EmbeddedPair for Fixed<N> {
     }
 
     fn first_slope(&self) -> &[f64] {
-        &self.0.k[0]
+        self.0.first_slope()
     }
 
     fn step<S: System + ?Sized>(
@@ -45,12 +46,11 @@ impl<const N: usize> EmbeddedPair for Fixed<N> {
         x: &[f64],
         h: f64,
     ) -> Result<(), Status> {
-        self.0
-            .step_n::<N, _>(|s, y, dy| rhs.eval(s, y, dy), t, x, h)
+        self.0.step(|s, y, dy| rhs.eval(s, y, dy), t, x, h)
     }
 
     fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
-        self.0.error_norm_n::<N>(x, h, rtol, atol)
+        self.0.error_norm(x, h, rtol, atol)
     }
 
     /// k₇ is already the slope at the end (FSAL): only the dense output's
@@ -74,11 +74,11 @@ impl<const N: usize> EmbeddedPair for Fixed<N> {
     }
 
     fn solution(&self) -> &[f64] {
-        self.0.solution()
+        self.0.y.as_ref()
     }
 
     fn take_solution(&mut self, x: &mut Vec<f64>) {
-        std::mem::swap(x, &mut self.0.y);
+        x.copy_from_slice(self.0.y.as_ref());
     }
 
     fn accept(&mut self) {
@@ -100,17 +100,17 @@ pub(crate) fn run<S: System + ?Sized>(
         h0: o.h0,
         h_max: o.h_max,
     };
-    let dp = Dopri5::new(x0.len());
+    let n = x0.len();
     let b = breakpoints;
-    match x0.len() {
-        1 => adaptive::run(Fixed::<1>(dp), rhs, x0, opts, &tol, b),
-        2 => adaptive::run(Fixed::<2>(dp), rhs, x0, opts, &tol, b),
-        3 => adaptive::run(Fixed::<3>(dp), rhs, x0, opts, &tol, b),
-        4 => adaptive::run(Fixed::<4>(dp), rhs, x0, opts, &tol, b),
-        5 => adaptive::run(Fixed::<5>(dp), rhs, x0, opts, &tol, b),
-        6 => adaptive::run(Fixed::<6>(dp), rhs, x0, opts, &tol, b),
-        7 => adaptive::run(Fixed::<7>(dp), rhs, x0, opts, &tol, b),
-        8 => adaptive::run(Fixed::<8>(dp), rhs, x0, opts, &tol, b),
-        _ => adaptive::run(Fixed::<0>(dp), rhs, x0, opts, &tol, b),
+    match n {
+        1 => adaptive::run(Fixed(Stages::<[f64; 1]>::new(n)), rhs, x0, opts, &tol, b),
+        2 => adaptive::run(Fixed(Stages::<[f64; 2]>::new(n)), rhs, x0, opts, &tol, b),
+        3 => adaptive::run(Fixed(Stages::<[f64; 3]>::new(n)), rhs, x0, opts, &tol, b),
+        4 => adaptive::run(Fixed(Stages::<[f64; 4]>::new(n)), rhs, x0, opts, &tol, b),
+        5 => adaptive::run(Fixed(Stages::<[f64; 5]>::new(n)), rhs, x0, opts, &tol, b),
+        6 => adaptive::run(Fixed(Stages::<[f64; 6]>::new(n)), rhs, x0, opts, &tol, b),
+        7 => adaptive::run(Fixed(Stages::<[f64; 7]>::new(n)), rhs, x0, opts, &tol, b),
+        8 => adaptive::run(Fixed(Stages::<[f64; 8]>::new(n)), rhs, x0, opts, &tol, b),
+        _ => adaptive::run(Fixed(Stages::<Vec<f64>>::new(n)), rhs, x0, opts, &tol, b),
     }
 }

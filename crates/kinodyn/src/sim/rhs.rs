@@ -56,7 +56,9 @@ impl<'a, S: System + ?Sized> Rhs<'a, S> {
             SystemError::SingularMassMatrix => Status::SingularMassMatrix,
             SystemError::NonFinite(_) => Status::NonFinite,
         })?;
-        if dx.iter().all(|v| v.is_finite()) {
+        // Σ 0·dxᵢ is ±0 exactly where every dxᵢ is finite (0·∞ and 0·NaN are
+        // NaN): one branch instead of one per component.
+        if dx.iter().fold(0.0, |s, &v| s + 0.0 * v) == 0.0 {
             Ok(())
         } else {
             Err(Status::NonFinite)

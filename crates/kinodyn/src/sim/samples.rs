@@ -56,7 +56,10 @@ impl Samples {
             self.width = row.len();
         }
         assert_eq!(row.len(), self.width, "Samples::push: row width");
-        self.data.extend_from_slice(row);
+        // element by element after one reservation: for the short rows of a
+        // trajectory this is cheaper than the call to `memcpy` of
+        // `extend_from_slice`
+        self.data.extend(row.iter().copied());
         self.rows += 1;
     }
 
