@@ -4,7 +4,8 @@
 //! The constant entries of B (the common B = I, or a selection of actuated joints)
 //! are taken out at construction: f_i = −b_i + Σ_l B_il u_l keeps the terms with
 //! B_il ≠ 0 only, in the order of l, with u_l itself where B_il = 1 (the order and
-//! the roundings of a dense loop over l, whose zero terms add nothing). Then
+//! the roundings of a dense loop over l, whose zero terms add nothing); where
+//! B = I, f = u − b with no table. Then
 //! M q̈ = f by the unrolled M = L D Lᵀ of [`super::cholesky_fixed`] for n ≤ 8, by
 //! [`super::cholesky`] above.
 
@@ -14,7 +15,7 @@ use kinodyn_sym::compile::{CompileError, Workspace, compile};
 use kinodyn_sym::{Expr, Symbol, Tape};
 
 /// B_il of one term of f_i.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Coefficient {
     /// B_il = 1: the term is u_l.
     One,
@@ -36,6 +37,8 @@ pub(super) struct AccelerationTape {
     /// `terms[rows[i]..rows[i + 1]]`.
     terms: Vec<(usize, Coefficient)>,
     rows: Vec<usize>,
+    /// Whether B = I (m = n): then f = u − b.
+    identity: bool,
 }
 
 /// Per-call buffers of an [`AccelerationTape`].
@@ -79,7 +82,10 @@ impl AccelerationTape {
             }
             rows.push(terms.len());
         }
+        let identity =
+            m == n && (0..n).all(|i| terms[rows[i]..rows[i + 1]] == [(i, Coefficient::One)]);
         Ok(AccelerationTape {
+            identity,
             n,
             m,
             tape: compile(&outputs, inputs)?,
@@ -117,16 +123,22 @@ impl AccelerationTape {
             .eval_split(x, parameters, &mut buf.outputs, &mut buf.ws);
         let (mass, rest) = buf.outputs.split_at(n * (n + 1) / 2);
         let (b, bm) = rest.split_at(n);
-        for (i, (qi, bi)) in qddot.iter_mut().zip(b).enumerate() {
-            let mut f = -bi;
-            for &(l, c) in &self.terms[self.rows[i]..self.rows[i + 1]] {
-                f += match c {
-                    Coefficient::One => u[l],
-                    Coefficient::Constant(k) => k * u[l],
-                    Coefficient::Output(k) => bm[k] * u[l],
-                };
+        if self.identity {
+            for ((qi, bi), ui) in qddot.iter_mut().zip(b).zip(u) {
+                *qi = -bi + ui;
             }
-            *qi = f;
+        } else {
+            for (i, (qi, bi)) in qddot.iter_mut().zip(b).enumerate() {
+                let mut f = -bi;
+                for &(l, c) in &self.terms[self.rows[i]..self.rows[i + 1]] {
+                    f += match c {
+                        Coefficient::One => u[l],
+                        Coefficient::Constant(k) => k * u[l],
+                        Coefficient::Output(k) => bm[k] * u[l],
+                    };
+                }
+                *qi = f;
+            }
         }
         match n {
             1 => cholesky_fixed::solve::<1>(mass, qddot),

@@ -30,12 +30,8 @@
 //! `singular_mass_matrix`). The run stops at each input breakpoint and restarts
 //! there (a new first stage).
 
-use super::Options;
-use super::adaptive::{self, Control, EmbeddedPair, Tolerances};
 use super::dop853_tableau::{A, B, BHH, C, D, ER};
-use super::rhs::Rhs;
-use super::system::System;
-use super::trajectory::{Status, Trajectory};
+use super::dopri5::Lanes;
 
 /// Tolerances and step limits of DOP853 (the fields of
 /// [`Dopri5Options`](super::Dopri5Options), in a type of its own so that a
@@ -67,49 +63,23 @@ impl Default for Dop853Options {
 /// The stages of one DOP853 step for n states, with the step's solution, error
 /// estimate and dense output (allocated once per run).
 #[derive(Clone, Debug)]
-pub struct Dop853 {
-    /// k₁ … k₁₆ (index s − 1).
-    k: [Vec<f64>; 16],
-    tmp: Vec<f64>,
-    /// Σ bⱼkⱼ, the step's mean slope.
-    incr: Vec<f64>,
-    y: Vec<f64>,
-    cont: [Vec<f64>; 8],
-}
-
-/// out = x + h Σⱼ aⱼ kⱼ over the (j, aⱼ) of `row`.
-#[inline]
-fn combine(x: &[f64], h: f64, row: &[(usize, f64)], k: &[Vec<f64>], out: &mut [f64]) {
-    out.copy_from_slice(x);
-    for &(j, a) in row {
-        let ha = h * a;
-        for (o, kj) in out.iter_mut().zip(&k[j]) {
-            *o += ha * kj;
-        }
-    }
-}
+pub struct Dop853(Stages<Vec<f64>>);
 
 impl Dop853 {
     /// Work space for n states.
     pub fn new(n: usize) -> Self {
-        Dop853 {
-            k: std::array::from_fn(|_| vec![0.0; n]),
-            tmp: vec![0.0; n],
-            incr: vec![0.0; n],
-            y: vec![0.0; n],
-            cont: std::array::from_fn(|_| vec![0.0; n]),
-        }
+        Dop853(Stages::new(n))
     }
 
     /// k₁ = f(t, x), the first stage (needed before the first [`step`](Dop853::step)
     /// and after a restart).
     pub fn first_stage<E>(
         &mut self,
-        mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
         t: f64,
         x: &[f64],
     ) -> Result<(), E> {
-        f(t, x, &mut self.k[0])
+        self.0.first_stage(f, t, x)
     }
 
     /// The stages k₂ … k₁₂ of the step h from (t, x), given k₁ = f(t, x), and the
@@ -127,25 +97,12 @@ impl Dop853 {
     /// ```
     pub fn step<E>(
         &mut self,
-        mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
         t: f64,
         x: &[f64],
         h: f64,
     ) -> Result<(), E> {
-        for s in 1..12 {
-            combine(x, h, A[s], &self.k, &mut self.tmp);
-            f(t + C[s] * h, &self.tmp, &mut self.k[s])?;
-        }
-        self.incr.fill(0.0);
-        for &(j, b) in B {
-            for (o, kj) in self.incr.iter_mut().zip(&self.k[j]) {
-                *o += b * kj;
-            }
-        }
-        for i in 0..x.len() {
-            self.y[i] = x[i] + h * self.incr[i];
-        }
-        Ok(())
+        self.0.step(f, t, x, h)
     }
 
     /// k₁₃ = f(t + h, x̂), the slope at the end of the accepted step h from t:
@@ -153,16 +110,16 @@ impl Dop853 {
     /// [`accept`](Dop853::accept). Fails with f's error.
     pub fn last_stage<E>(
         &mut self,
-        mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
         t: f64,
         h: f64,
     ) -> Result<(), E> {
-        f(t + h, &self.y, &mut self.k[12])
+        self.0.last_stage(f, t, h)
     }
 
     /// The eighth-order solution x̂ of the last step.
     pub fn solution(&self) -> &[f64] {
-        &self.y
+        self.0.y.as_ref()
     }
 
     /// ‖e‖ = |h| E₅ / √(n (E₅ + 0.01 E₃)) of the last step h from x (dimensionless;
@@ -171,18 +128,7 @@ impl Dop853 {
     /// scᵢ = atol + rtol·max(|xᵢ|, |x̂ᵢ|); the denominator is n where
     /// E₅ + 0.01 E₃ = 0. Non-finite if a value overflowed.
     pub fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
-        let k = &self.k;
-        let (mut err5, mut err3) = (0.0, 0.0);
-        for i in 0..x.len() {
-            let sc = atol + rtol * x[i].abs().max(self.y[i].abs());
-            let e3 = self.incr[i] - BHH.iter().map(|&(j, b)| b * k[j][i]).sum::<f64>();
-            let e5: f64 = ER.iter().map(|&(j, e)| e * k[j][i]).sum();
-            err3 += (e3 / sc) * (e3 / sc);
-            err5 += (e5 / sc) * (e5 / sc);
-        }
-        let deno = err5 + 0.01 * err3;
-        let deno = if deno > 0.0 { deno } else { 1.0 };
-        h.abs() * err5 * (1.0 / (x.len().max(1) as f64 * deno)).sqrt()
+        self.0.error_norm(x, h, rtol, atol)
     }
 
     /// Prepares the dense output of the accepted step h from (t, x), after
@@ -191,19 +137,154 @@ impl Dop853 {
     /// c₀ … c₇ of [`dense`](Dop853::dense). Fails with f's first error.
     pub fn prepare_dense<E>(
         &mut self,
+        f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<(), E> {
+        self.0.prepare_dense(f, t, x, h)
+    }
+
+    /// out = x̃(t + θh), the seventh-order continuous extension of the step at
+    /// θ = (s − t)/h ∈ [0, 1] (DOP853's CONTD8):
+    /// x̃ = c₀ + θ(c₁ + (1−θ)(c₂ + θ(c₃ + (1−θ)(c₄ + θ(c₅ + (1−θ)(c₆ + θc₇)))))).
+    pub fn dense(&self, t: f64, h: f64, s: f64, out: &mut [f64]) {
+        self.0.dense(t, h, s, out);
+    }
+
+    /// Makes k₁₃ the next step's k₁ (first same as last).
+    pub fn accept(&mut self) {
+        self.0.accept();
+    }
+}
+
+/// The work space of [`Dop853`] in the storage `V` (see
+/// [`Lanes`](super::dopri5::Lanes)).
+#[derive(Clone, Debug)]
+pub(super) struct Stages<V> {
+    /// k₁ … k₁₆ (index s − 1).
+    k: [V; 16],
+    tmp: V,
+    /// Σ bⱼkⱼ, the step's mean slope.
+    incr: V,
+    pub(super) y: V,
+    cont: [V; 8],
+}
+
+/// out = x + h Σⱼ aⱼ kⱼ over the (j, aⱼ) of `row` (n = out.len() values).
+#[inline(always)]
+fn combine<V: Lanes>(x: &[f64], h: f64, row: &[(usize, f64)], k: &[V; 16], out: &mut [f64]) {
+    out.copy_from_slice(&x[..out.len()]);
+    for &(j, a) in row {
+        let ha = h * a;
+        for (o, kj) in out.iter_mut().zip(k[j].as_ref()) {
+            *o += ha * kj;
+        }
+    }
+}
+
+impl<V: Lanes> Stages<V> {
+    /// Work space for n states.
+    pub(super) fn new(n: usize) -> Self {
+        Stages {
+            k: std::array::from_fn(|_| V::zeros(n)),
+            tmp: V::zeros(n),
+            incr: V::zeros(n),
+            y: V::zeros(n),
+            cont: std::array::from_fn(|_| V::zeros(n)),
+        }
+    }
+
+    /// k₁ = f(t, x).
+    #[inline]
+    pub(super) fn first_stage<E>(
+        &mut self,
+        mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), E> {
+        f(t, x, self.k[0].as_mut())
+    }
+
+    /// k₁ of the current step.
+    pub(super) fn first_slope(&self) -> &[f64] {
+        self.k[0].as_ref()
+    }
+
+    /// The stages k₂ … k₁₂ and x̂ (see [`Dop853::step`]).
+    #[inline]
+    pub(super) fn step<E>(
+        &mut self,
+        mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<(), E> {
+        for s in 1..12 {
+            combine(x, h, A[s], &self.k, self.tmp.as_mut());
+            f(t + C[s] * h, self.tmp.as_ref(), self.k[s].as_mut())?;
+        }
+        let incr = self.incr.as_mut();
+        incr.fill(0.0);
+        for &(j, b) in B {
+            for (o, kj) in incr.iter_mut().zip(self.k[j].as_ref()) {
+                *o += b * kj;
+            }
+        }
+        for (yi, (xi, di)) in self.y.as_mut().iter_mut().zip(x.iter().zip(&*incr)) {
+            *yi = xi + h * di;
+        }
+        Ok(())
+    }
+
+    /// k₁₃ = f(t + h, x̂) (see [`Dop853::last_stage`]).
+    #[inline]
+    pub(super) fn last_stage<E>(
+        &mut self,
+        mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        t: f64,
+        h: f64,
+    ) -> Result<(), E> {
+        f(t + h, self.y.as_ref(), self.k[12].as_mut())
+    }
+
+    /// ‖e‖ of the last step (see [`Dop853::error_norm`]).
+    #[inline]
+    pub(super) fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
+        let k: [&[f64]; 13] = std::array::from_fn(|j| self.k[j].as_ref());
+        let (y, incr) = (self.y.as_ref(), self.incr.as_ref());
+        let n = y.len();
+        let (mut err5, mut err3) = (0.0, 0.0);
+        for i in 0..n {
+            let sc = atol + rtol * x[i].abs().max(y[i].abs());
+            let e3 = incr[i] - BHH.iter().map(|&(j, b)| b * k[j][i]).sum::<f64>();
+            let e5: f64 = ER.iter().map(|&(j, e)| e * k[j][i]).sum();
+            err3 += (e3 / sc) * (e3 / sc);
+            err5 += (e5 / sc) * (e5 / sc);
+        }
+        let deno = err5 + 0.01 * err3;
+        let deno = if deno > 0.0 { deno } else { 1.0 };
+        h.abs() * err5 * (1.0 / (n.max(1) as f64 * deno)).sqrt()
+    }
+
+    /// The dense output's stages and coefficients (see [`Dop853::prepare_dense`]).
+    pub(super) fn prepare_dense<E>(
+        &mut self,
         mut f: impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
         t: f64,
         x: &[f64],
         h: f64,
     ) -> Result<(), E> {
         for s in 13..16 {
-            combine(x, h, A[s], &self.k, &mut self.tmp);
-            f(t + C[s] * h, &self.tmp, &mut self.k[s])?;
+            combine(x, h, A[s], &self.k, self.tmp.as_mut());
+            f(t + C[s] * h, self.tmp.as_ref(), self.k[s].as_mut())?;
         }
-        let k = &self.k;
+        let k: [&[f64]; 16] = std::array::from_fn(|j| self.k[j].as_ref());
+        let y = self.y.as_ref();
         let [c0, c1, c2, c3, rest @ ..] = &mut self.cont;
-        for i in 0..x.len() {
-            let dy = self.y[i] - x[i];
+        let (c0, c1, c2, c3) = (c0.as_mut(), c1.as_mut(), c2.as_mut(), c3.as_mut());
+        for i in 0..y.len() {
+            let dy = y[i] - x[i];
             let bspl = h * k[0][i] - dy;
             c0[i] = x[i];
             c1[i] = dy;
@@ -211,10 +292,11 @@ impl Dop853 {
             c3[i] = dy - h * k[12][i] - bspl;
         }
         for (c, row) in rest.iter_mut().zip(D) {
+            let c = c.as_mut();
             c.fill(0.0);
             for &(j, d) in row {
                 let hd = h * d;
-                for (o, kj) in c.iter_mut().zip(&k[j]) {
+                for (o, kj) in c.iter_mut().zip(k[j]) {
                     *o += hd * kj;
                 }
             }
@@ -222,13 +304,12 @@ impl Dop853 {
         Ok(())
     }
 
-    /// out = x̃(t + θh), the seventh-order continuous extension of the step at
-    /// θ = (s − t)/h ∈ [0, 1] (DOP853's CONTD8):
-    /// x̃ = c₀ + θ(c₁ + (1−θ)(c₂ + θ(c₃ + (1−θ)(c₄ + θ(c₅ + (1−θ)(c₆ + θc₇)))))).
-    pub fn dense(&self, t: f64, h: f64, s: f64, out: &mut [f64]) {
+    /// x̃(t + θh) (see [`Dop853::dense`]).
+    pub(super) fn dense(&self, t: f64, h: f64, s: f64, out: &mut [f64]) {
         let th = (s - t) / h;
         let th1 = 1.0 - th;
-        let [c0, c1, c2, c3, c4, c5, c6, c7] = &self.cont;
+        let c: [&[f64]; 8] = std::array::from_fn(|j| self.cont[j].as_ref());
+        let [c0, c1, c2, c3, c4, c5, c6, c7] = c;
         for i in 0..out.len() {
             let conv = c4[i] + th * (c5[i] + th1 * (c6[i] + th * c7[i]));
             out[i] = c0[i] + th * (c1[i] + th1 * (c2[i] + th * (c3[i] + th1 * conv)));
@@ -236,95 +317,8 @@ impl Dop853 {
     }
 
     /// Makes k₁₃ the next step's k₁ (first same as last).
-    pub fn accept(&mut self) {
+    #[inline]
+    pub(super) fn accept(&mut self) {
         self.k.swap(0, 12);
     }
-}
-
-impl EmbeddedPair for Dop853 {
-    /// β = 0 (no PI stabilisation), expo₁ = 1/8, fac clamped to [1/6, 1/0.333].
-    const CONTROL: Control = Control {
-        safe: 0.9,
-        beta: 0.0,
-        expo1: 1.0 / 8.0,
-        fac_max: 6.0,
-        fac_min: 0.333,
-        order: 8.0,
-    };
-
-    fn first_stage<S: System + ?Sized>(
-        &mut self,
-        rhs: &mut Rhs<'_, S>,
-        t: f64,
-        x: &[f64],
-    ) -> Result<(), Status> {
-        Dop853::first_stage(self, |s, y, dy| rhs.eval(s, y, dy), t, x)
-    }
-
-    fn first_slope(&self) -> &[f64] {
-        &self.k[0]
-    }
-
-    fn step<S: System + ?Sized>(
-        &mut self,
-        rhs: &mut Rhs<'_, S>,
-        t: f64,
-        x: &[f64],
-        h: f64,
-    ) -> Result<(), Status> {
-        Dop853::step(self, |s, y, dy| rhs.eval(s, y, dy), t, x, h)
-    }
-
-    fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
-        Dop853::error_norm(self, x, h, rtol, atol)
-    }
-
-    /// The slope at the end (k₁₃), and the dense output's stages where needed.
-    fn complete<S: System + ?Sized>(
-        &mut self,
-        rhs: &mut Rhs<'_, S>,
-        t: f64,
-        x: &[f64],
-        h: f64,
-        dense_needed: bool,
-    ) -> Result<(), Status> {
-        self.last_stage(|s, y, dy| rhs.eval(s, y, dy), t, h)?;
-        if dense_needed {
-            self.prepare_dense(|s, y, dy| rhs.eval(s, y, dy), t, x, h)?;
-        }
-        Ok(())
-    }
-
-    fn dense(&self, t: f64, h: f64, s: f64, out: &mut [f64]) {
-        Dop853::dense(self, t, h, s, out);
-    }
-
-    fn solution(&self) -> &[f64] {
-        Dop853::solution(self)
-    }
-
-    fn take_solution(&mut self, x: &mut Vec<f64>) {
-        std::mem::swap(x, &mut self.y);
-    }
-
-    fn accept(&mut self) {
-        Dop853::accept(self);
-    }
-}
-
-/// Runs DOP853 from (t₀, x₀) to t_f.
-pub(crate) fn run<S: System + ?Sized>(
-    rhs: &mut Rhs<'_, S>,
-    x0: &[f64],
-    opts: &Options,
-    o: &Dop853Options,
-    breakpoints: &[f64],
-) -> Trajectory {
-    let tol = Tolerances {
-        rtol: o.rtol,
-        atol: o.atol,
-        h0: o.h0,
-        h_max: o.h_max,
-    };
-    adaptive::run(Dop853::new(x0.len()), rhs, x0, opts, &tol, breakpoints)
 }

@@ -30,6 +30,7 @@ mod adaptive;
 pub mod batch;
 mod brent;
 pub mod dop853;
+mod dop853_run;
 mod dop853_tableau;
 pub mod dopri5;
 mod dopri5_run;
@@ -246,6 +247,6 @@ pub fn simulate<S: System + ?Sized>(
     Ok(match opts.method {
         Method::Rk4 { dt } => rk4::run(&mut rhs, x0, opts, dt, &breakpoints),
         Method::Dopri5(o) => dopri5_run::run(&mut rhs, x0, opts, &o, &breakpoints),
-        Method::Dop853(o) => dop853::run(&mut rhs, x0, opts, &o, &breakpoints),
+        Method::Dop853(o) => dop853_run::run(&mut rhs, x0, opts, &o, &breakpoints),
     })
 }

@@ -51,6 +51,7 @@ impl Samples {
     /// # Panics
     /// If rows are already present and `row` has a different width
     /// (programmer misuse).
+    #[inline]
     pub fn push(&mut self, row: &[f64]) {
         if self.rows == 0 {
             self.width = row.len();

@@ -1,0 +1,118 @@
+//! DOP853 in the adaptive driver (`adaptive`): its controller's constants
+//! (β = 0, expo₁ = 1/8, fac clamped to [1/6, 1/0.333]) and the HINIT estimate
+//! for order 8.
+//!
+//! The stepper is compiled for each n ≤ 8 with its stages in arrays `[f64; n]`
+//! (and once for any n, in vectors), as DOPRI5's.
+
+use super::Options;
+use super::adaptive::{self, Control, EmbeddedPair, Tolerances};
+use super::dop853::{Dop853Options, Stages};
+use super::dopri5::Lanes;
+use super::rhs::Rhs;
+use super::system::System;
+use super::trajectory::{Status, Trajectory};
+
+/// DOP853's stages stored in `V` (`[f64; N]` for n = N known at compile time).
+struct Fixed<V>(Stages<V>);
+
+impl<V: Lanes> EmbeddedPair for Fixed<V> {
+    /// β = 0 (no PI stabilisation), expo₁ = 1/8, fac clamped to [1/6, 1/0.333].
+    const CONTROL: Control = Control {
+        safe: 0.9,
+        beta: 0.0,
+        expo1: 1.0 / 8.0,
+        fac_max: 6.0,
+        fac_min: 0.333,
+        order: 8.0,
+    };
+
+    fn first_stage<S: System + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<'_, S>,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), Status> {
+        self.0.first_stage(|s, y, dy| rhs.eval(s, y, dy), t, x)
+    }
+
+    fn first_slope(&self) -> &[f64] {
+        self.0.first_slope()
+    }
+
+    fn step<S: System + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<'_, S>,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<(), Status> {
+        self.0.step(|s, y, dy| rhs.eval(s, y, dy), t, x, h)
+    }
+
+    fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
+        self.0.error_norm(x, h, rtol, atol)
+    }
+
+    /// The slope at the end (k₁₃), and the dense output's stages where needed.
+    fn complete<S: System + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<'_, S>,
+        t: f64,
+        x: &[f64],
+        h: f64,
+        dense_needed: bool,
+    ) -> Result<(), Status> {
+        self.0.last_stage(|s, y, dy| rhs.eval(s, y, dy), t, h)?;
+        if dense_needed {
+            self.0
+                .prepare_dense(|s, y, dy| rhs.eval(s, y, dy), t, x, h)?;
+        }
+        Ok(())
+    }
+
+    fn dense(&self, t: f64, h: f64, s: f64, out: &mut [f64]) {
+        self.0.dense(t, h, s, out);
+    }
+
+    fn solution(&self) -> &[f64] {
+        self.0.y.as_ref()
+    }
+
+    fn take_solution(&mut self, x: &mut Vec<f64>) {
+        x.copy_from_slice(self.0.y.as_ref());
+    }
+
+    fn accept(&mut self) {
+        self.0.accept();
+    }
+}
+
+/// Runs DOP853 from (t₀, x₀) to t_f.
+pub(crate) fn run<S: System + ?Sized>(
+    rhs: &mut Rhs<'_, S>,
+    x0: &[f64],
+    opts: &Options,
+    o: &Dop853Options,
+    breakpoints: &[f64],
+) -> Trajectory {
+    let tol = Tolerances {
+        rtol: o.rtol,
+        atol: o.atol,
+        h0: o.h0,
+        h_max: o.h_max,
+    };
+    let n = x0.len();
+    let b = breakpoints;
+    match n {
+        1 => adaptive::run(Fixed(Stages::<[f64; 1]>::new(n)), rhs, x0, opts, &tol, b),
+        2 => adaptive::run(Fixed(Stages::<[f64; 2]>::new(n)), rhs, x0, opts, &tol, b),
+        3 => adaptive::run(Fixed(Stages::<[f64; 3]>::new(n)), rhs, x0, opts, &tol, b),
+        4 => adaptive::run(Fixed(Stages::<[f64; 4]>::new(n)), rhs, x0, opts, &tol, b),
+        5 => adaptive::run(Fixed(Stages::<[f64; 5]>::new(n)), rhs, x0, opts, &tol, b),
+        6 => adaptive::run(Fixed(Stages::<[f64; 6]>::new(n)), rhs, x0, opts, &tol, b),
+        7 => adaptive::run(Fixed(Stages::<[f64; 7]>::new(n)), rhs, x0, opts, &tol, b),
+        8 => adaptive::run(Fixed(Stages::<[f64; 8]>::new(n)), rhs, x0, opts, &tol, b),
+        _ => adaptive::run(Fixed(Stages::<Vec<f64>>::new(n)), rhs, x0, opts, &tol, b),
+    }
+}
