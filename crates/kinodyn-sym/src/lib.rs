@@ -28,6 +28,7 @@ pub mod print;
 pub mod rational;
 pub mod subs;
 pub mod symbol;
+pub mod trig_kernel;
 
 pub use compile::{Tape, compile};
 pub use diff::{diff, jacobian};

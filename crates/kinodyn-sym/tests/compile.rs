@@ -95,7 +95,13 @@ fn angle_sums_come_from_the_sines_and_cosines_of_their_parts() {
     ];
     let tape = compile(&e, &syms(&["q1", "q2"])).unwrap();
     let code = tape.instructions();
-    assert_eq!(count(code, |i| matches!(i, Instr::SinCos(..))), 2, "{tape}");
+    // sin_cos(q1) and sin_cos(q2), as one two-lane call.
+    assert_eq!(
+        count(code, |i| matches!(i, Instr::SinCos2(..))),
+        1,
+        "{tape}"
+    );
+    assert_eq!(count(code, |i| matches!(i, Instr::SinCos(..))), 0, "{tape}");
     assert_eq!(
         count(code, |i| matches!(i, Instr::Sin(..) | Instr::Cos(..))),
         0,
@@ -340,4 +346,88 @@ fn a_tape_is_shared_between_threads() {
     let got = std::thread::scope(|s| s.spawn(|| tape.eval_vec(&[0.5])).join().unwrap());
     assert_eq!(got, want);
     assert!(close(want[0], 0.25 + 0.5f64.sin(), 1e-15));
+}
+
+/// The tape's sin and cos of `x`: the kernel's scalar `sin_cos`.
+fn kernel(x: f64) -> (f64, f64) {
+    kinodyn_sym::trig_kernel::sin_cos(x)
+}
+
+#[test]
+fn two_sin_cos_of_available_arguments_run_as_one_two_lane_call() {
+    // sin_cos of q1, of q2 and of q1·q3: the first two pair, the third stays
+    // alone; every value is the scalar kernel's bit for bit.
+    let e = [
+        p("sin(q1)*cos(q1)"),
+        p("sin(q2) + cos(q2)*q3"),
+        p("sin(q1*q3) - cos(q1*q3)"),
+    ];
+    let tape = compile(&e, &syms(&["q1", "q2", "q3"])).unwrap();
+    let code = tape.instructions();
+    assert_eq!(
+        count(code, |i| matches!(i, Instr::SinCos2(..))),
+        1,
+        "{tape}"
+    );
+    assert_eq!(count(code, |i| matches!(i, Instr::SinCos(..))), 1, "{tape}");
+    assert!(tape.to_string().contains("= sincos2(r0, r1)"), "{tape}");
+    for x in [[0.3, -1.7, 2.5], [4.0, 1e-12, -0.5], [1e6, 2.0, f64::NAN]] {
+        let out = tape.eval_vec(&x);
+        let ((s1, c1), (s2, c2), (s3, c3)) = (kernel(x[0]), kernel(x[1]), kernel(x[0] * x[2]));
+        let want = [s1 * c1, s2 + c2 * x[2], s3 - c3];
+        for (o, w) in out.iter().zip(want) {
+            assert!(
+                o.to_bits() == w.to_bits() || (o.is_nan() && w.is_nan()),
+                "{o} vs {w}"
+            );
+        }
+        // f32 evaluates the pair as two scalar calls.
+        let x32 = x.map(|v| v as f32);
+        let mut out32 = [0.0f32; 3];
+        tape.eval(&x32, &mut out32, &mut tape.workspace());
+        let (a, b) = (x32[0].sin_cos(), x32[1].sin_cos());
+        assert_eq!(out32[0].to_bits(), (a.0 * a.1).to_bits());
+        assert_eq!(out32[1].to_bits(), (b.0 + b.1 * x32[2]).to_bits());
+    }
+}
+
+#[test]
+fn a_sin_cos_of_an_argument_computed_later_is_not_paired() {
+    // cos(sin q) needs sin q, the result of the first call: two calls in order.
+    let e = [p("cos(q)*sin(q)"), p("sin(sin(q))*cos(sin(q))")];
+    let tape = compile(&e, &syms(&["q"])).unwrap();
+    let code = tape.instructions();
+    assert_eq!(count(code, |i| matches!(i, Instr::SinCos(..))), 2, "{tape}");
+    assert_eq!(
+        count(code, |i| matches!(i, Instr::SinCos2(..))),
+        0,
+        "{tape}"
+    );
+    let out = tape.eval_vec(&[0.8]);
+    let (s, c) = kernel(0.8);
+    let (ss, cs) = kernel(s);
+    assert_eq!(out, vec![c * s, ss * cs]);
+}
+
+#[test]
+fn the_later_call_moves_up_to_the_earlier_one() {
+    // q1·q3 is computed first (an output), then sin_cos(q2), then sin_cos(q1·q3):
+    // the second call's argument is available at the first, so they pair there.
+    let e = [
+        p("q1*q3"),
+        p("sin(q2)*cos(q2)"),
+        p("sin(q1*q3)*cos(q1*q3) + sin(q2)"),
+    ];
+    let tape = compile(&e, &syms(&["q1", "q2", "q3"])).unwrap();
+    let code = tape.instructions();
+    assert_eq!(
+        count(code, |i| matches!(i, Instr::SinCos2(..))),
+        1,
+        "{tape}"
+    );
+    assert_eq!(count(code, |i| matches!(i, Instr::SinCos(..))), 0, "{tape}");
+    let x = [0.9, -1.3, 0.4];
+    let ((s2, c2), (s3, c3)) = (kernel(x[1]), kernel(x[0] * x[2]));
+    let want = [x[0] * x[2], s2 * c2, s3 * c3 + s2];
+    assert_eq!(tape.eval_vec(&x), want.to_vec(), "{tape}");
 }

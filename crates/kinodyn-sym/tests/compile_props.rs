@@ -1,7 +1,7 @@
 //! Property tests: tapes of random expression trees against the tree evaluator.
 
-use kinodyn_sym::compile::{compile_jacobian, compile_with_jacobian};
-use kinodyn_sym::{Expr, Func, Rational, Symbol, compile, eval};
+use kinodyn_sym::compile::{Instr, compile_jacobian, compile_with_jacobian};
+use kinodyn_sym::{Expr, Func, Node, Rational, Symbol, compile, eval};
 use proptest::prelude::*;
 
 const NAMES: [&str; 3] = ["x", "y", "z"];
@@ -105,6 +105,33 @@ proptest! {
         for (p, x) in xs.iter().enumerate() {
             let single = tape.eval_vec(x);
             prop_assert_eq!(&outs[p * es.len()..(p + 1) * es.len()], &single[..]);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// Two angles computed before their sines and cosines (as outputs): the two
+    /// `sin_cos` run as one two-lane `SinCos2`, and the tape still equals the tree.
+    #[test]
+    fn paired_sin_cos_equal_the_tree(a in expr(), c in expr(), x in point()) {
+        // A two-term sum may be planned by angle addition instead of a call.
+        prop_assume!(!a.symbols().is_empty() && !matches!(a.node(), Node::Add(ts) if ts.len() == 2));
+        let y = Expr::sym("y");
+        let b = &a + &y * &y + Expr::int(1);
+        let es = [
+            a.clone(),
+            b.clone(),
+            a.sin() * b.cos() + a.cos() * b.sin() * (Expr::int(2) + c.powi(2)),
+        ];
+        let tape = compile(&es, &syms()).unwrap();
+        let pairs = tape.instructions().iter().filter(|i| matches!(i, Instr::SinCos2(..))).count();
+        prop_assert!(pairs >= 1, "no SinCos2 in\n{tape}");
+        let out = tape.eval_vec(&x);
+        for (e, o) in es.iter().zip(&out) {
+            let want = tree(e, &x);
+            prop_assert!(close(*o, want, 1e-12), "tape {o} vs tree {want} for {e}\n{tape}");
         }
     }
 }

@@ -137,6 +137,11 @@ fn single<S: Scalar>(ins: Instr, r: &mut [S]) {
             r[s as usize] = sv;
             r[c as usize] = cv;
         }
+        Instr::SinCos2(d, a, b) => {
+            let ([sa, sb], [ca, cb]) = S::sin_cos2([r[a as usize], r[b as usize]]);
+            let d = d as usize;
+            r[d..d + 4].copy_from_slice(&[sa, sb, ca, cb]);
+        }
         Instr::Tan(d, a) => r[d as usize] = r[a as usize].tan(),
         Instr::Sqrt(d, a) => r[d as usize] = r[a as usize].sqrt(),
         Instr::Exp(d, a) => r[d as usize] = r[a as usize].exp(),

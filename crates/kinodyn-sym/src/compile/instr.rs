@@ -41,6 +41,11 @@ pub enum Instr {
     Cos(Reg, Reg),
     /// `SinCos(s, c, a)`: `(r[s], r[c]) = (sin r[a], cos r[a])` in one evaluation.
     SinCos(Reg, Reg, Reg),
+    /// `SinCos2(d, a, b)`: `(r[d], r[d+1]) = (sin r[a], sin r[b])` and
+    /// `(r[d+2], r[d+3]) = (cos r[a], cos r[b])`, both arguments in one two-lane
+    /// evaluation ([`Scalar::sin_cos2`](super::Scalar::sin_cos2)); it writes the
+    /// four consecutive registers `d..d+4`.
+    SinCos2(Reg, Reg, Reg),
     /// `Tan(d, a)`: `r[d] = tan r[a]`
     Tan(Reg, Reg),
     /// `Sqrt(d, a)`: `r[d] = √r[a]`
@@ -82,6 +87,13 @@ impl fmt::Display for Instr {
             Instr::Powi(d, a, n) => write!(f, "r{d} = r{a}^{n}"),
             Instr::Pow(d, a, b) => write!(f, "r{d} = r{a}^r{b}"),
             Instr::SinCos(s, c, a) => write!(f, "r{s}, r{c} = sincos(r{a})"),
+            Instr::SinCos2(d, a, b) => write!(
+                f,
+                "(r{d}, r{}), (r{}, r{}) = sincos2(r{a}, r{b})",
+                d + 1,
+                d + 2,
+                d + 3
+            ),
             Instr::Atan2(d, y, x) => write!(f, "r{d} = atan2(r{y}, r{x})"),
             Instr::Sin(d, a) => unary(f, d, "sin", a),
             Instr::Cos(d, a) => unary(f, d, "cos", a),
@@ -110,7 +122,8 @@ impl Instr {
             | Instr::Mul(_, a, b)
             | Instr::Div(_, a, b)
             | Instr::Pow(_, a, b)
-            | Instr::Atan2(_, a, b) => ([a, b, b], 2),
+            | Instr::Atan2(_, a, b)
+            | Instr::SinCos2(_, a, b) => ([a, b, b], 2),
             Instr::SinCos(_, _, a) => ([a, a, a], 1),
             Instr::Neg(_, a)
             | Instr::Square(_, a)
@@ -130,10 +143,13 @@ impl Instr {
     }
 
     /// The registers written, in order, and how many there are.
-    pub(super) fn destinations(&self) -> ([Reg; 2], usize) {
+    pub(super) fn destinations(&self) -> ([Reg; 4], usize) {
         match *self {
-            Instr::SinCos(s, c, _) => ([s, c], 2),
-            Instr::MulAdd(d, ..) | Instr::MulSub(d, ..) | Instr::NegMulAdd(d, ..) => ([d, d], 1),
+            Instr::SinCos(s, c, _) => ([s, c, c, c], 2),
+            Instr::SinCos2(d, ..) => ([d, d + 1, d + 2, d + 3], 4),
+            Instr::MulAdd(d, ..) | Instr::MulSub(d, ..) | Instr::NegMulAdd(d, ..) => {
+                ([d, d, d, d], 1)
+            }
             Instr::Add(d, ..)
             | Instr::Sub(d, ..)
             | Instr::Mul(d, ..)
@@ -153,11 +169,12 @@ impl Instr {
             | Instr::Sign(d, _)
             | Instr::Tanh(d, _)
             | Instr::Asin(d, _)
-            | Instr::Acos(d, _) => ([d, d], 1),
+            | Instr::Acos(d, _) => ([d, d, d, d], 1),
         }
     }
 
-    /// The same instruction writing to `d` (the sine's register for `SinCos`).
+    /// The same instruction writing to `d` (the sine's register for `SinCos`, the
+    /// first of the four for `SinCos2`).
     pub(super) fn with_destination(self, d: Reg) -> Instr {
         use Instr::*;
         match self {
@@ -171,6 +188,7 @@ impl Instr {
             Pow(_, a, b) => Pow(d, a, b),
             Atan2(_, a, b) => Atan2(d, a, b),
             SinCos(_, c, a) => SinCos(d, c, a),
+            SinCos2(_, a, b) => SinCos2(d, a, b),
             Powi(_, a, n) => Powi(d, a, n),
             Neg(_, a) => Neg(d, a),
             Square(_, a) => Square(d, a),
@@ -188,7 +206,8 @@ impl Instr {
         }
     }
 
-    /// The same instruction with every register (destinations and operands) renamed.
+    /// The same instruction with every register (destinations and operands) renamed;
+    /// for `SinCos2` the renaming must keep its four destinations consecutive.
     pub(super) fn renamed(self, f: impl Fn(Reg) -> Reg) -> Instr {
         use Instr::*;
         match self {
@@ -202,6 +221,7 @@ impl Instr {
             Pow(d, a, b) => Pow(f(d), f(a), f(b)),
             Atan2(d, a, b) => Atan2(f(d), f(a), f(b)),
             SinCos(s, c, a) => SinCos(f(s), f(c), f(a)),
+            SinCos2(d, a, b) => SinCos2(f(d), f(a), f(b)),
             Powi(d, a, n) => Powi(f(d), f(a), n),
             Neg(d, a) => Neg(f(d), f(a)),
             Square(d, a) => Square(f(d), f(a)),

@@ -22,10 +22,13 @@
 //!    computed anyway (`trig.rs`).
 //! 3. **Fusion** (`fuse.rs`): a product read by a sum or difference joins it
 //!    (`a·b + c` is one instruction); a product no longer read is dropped.
-//! 4. **Register allocation** (`regalloc.rs`): unread results dropped, then linear
+//! 4. **Pairing** (`pair.rs`): two `sin_cos` whose arguments are both available at the
+//!    first one's position run as one two-lane `SinCos2`
+//!    ([`crate::trig_kernel::sin_cos2`]), each lane bit for bit the scalar call.
+//! 5. **Register allocation** (`regalloc.rs`): unread results dropped, then linear
 //!    scan by liveness, so that registers are reused and the working set stays in
 //!    cache.
-//! 5. **Dot products** (`exec.rs`): in the executable form, a chain of multiply-adds
+//! 6. **Dot products** (`exec.rs`): in the executable form, a chain of multiply-adds
 //!    into one register runs as one operation with its accumulator held in a
 //!    machine register (same operations, same roundings).
 //!
@@ -63,10 +66,10 @@ mod factor;
 mod fuse;
 mod instr;
 mod lower;
+mod pair;
 mod regalloc;
 mod rewrite;
 mod scalar;
-mod sincos;
 mod tape;
 mod trig;
 
@@ -111,6 +114,7 @@ pub fn compile(exprs: &[Expr], inputs: &[Symbol]) -> Result<Tape, CompileError> 
         .collect();
     let mut ssa = lower::lower(&rewritten, inputs)?;
     fuse::fuse_products(&mut ssa);
+    pair::pair_sin_cos(&mut ssa);
     let alloc = regalloc::allocate(&ssa);
     Ok(Tape {
         id: tape::next_id(),

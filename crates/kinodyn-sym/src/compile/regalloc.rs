@@ -7,7 +7,8 @@
 //! register returns to the list after the last instruction that reads its value.
 //! Expression outputs stay live to the end. Operands are freed before the result is
 //! allocated, so an instruction may write over its own operand (the evaluator reads
-//! operands first).
+//! operands first). The four results of a `SinCos2` get consecutive registers: a
+//! run of free ones if there is one, else fresh ones.
 
 use super::instr::{Instr, Reg};
 use super::lower::{Kind, Ssa};
@@ -75,11 +76,18 @@ pub(super) fn allocate(ssa: &Ssa) -> Allocation {
             }
         }
         let (dsts, nd) = ins.destinations();
-        for &d in &dsts[..nd] {
-            reg[d as usize] = free.pop().unwrap_or_else(|| {
-                next += 1;
-                next - 1
-            });
+        if let Instr::SinCos2(..) = ins {
+            let base = consecutive(&mut free, &mut next, nd as Reg);
+            for (k, &d) in dsts[..nd].iter().enumerate() {
+                reg[d as usize] = base + k as Reg;
+            }
+        } else {
+            for &d in &dsts[..nd] {
+                reg[d as usize] = free.pop().unwrap_or_else(|| {
+                    next += 1;
+                    next - 1
+                });
+            }
         }
         for &d in &dsts[..nd] {
             if last[d as usize].is_none() {
@@ -93,4 +101,21 @@ pub(super) fn allocate(ssa: &Ssa) -> Allocation {
         outputs: ssa.outputs.iter().map(|&o| reg[o as usize]).collect(),
         n_registers: next as usize,
     }
+}
+
+/// The first of `n` consecutive registers taken from `free` where it holds such a
+/// run, else `n` fresh ones from `next`.
+fn consecutive(free: &mut Vec<Reg>, next: &mut Reg, n: Reg) -> Reg {
+    let mut sorted = free.clone();
+    sorted.sort_unstable();
+    let run = sorted
+        .windows(n as usize)
+        .find(|w| w[n as usize - 1] - w[0] == n - 1)
+        .map(|w| w[0]);
+    if let Some(base) = run {
+        free.retain(|r| !(base..base + n).contains(r));
+        return base;
+    }
+    *next += n;
+    *next - n
 }

@@ -27,6 +27,14 @@ pub trait Scalar:
     fn cos(self) -> Self;
     /// (sin x, cos x) in one evaluation.
     fn sin_cos(self) -> (Self, Self);
+    /// ((sin a, sin b), (cos a, cos b)) for x = (a, b), each lane equal to
+    /// [`Scalar::sin_cos`] of its argument; a type may evaluate both lanes at once
+    /// (`f64`: [`crate::trig_kernel::sin_cos2`]). By default, two `sin_cos`.
+    #[inline]
+    fn sin_cos2(x: [Self; 2]) -> ([Self; 2], [Self; 2]) {
+        let (p, q) = (x[0].sin_cos(), x[1].sin_cos());
+        ([p.0, q.0], [p.1, q.1])
+    }
     /// tan x
     fn tan(self) -> Self;
     /// eˣ
@@ -54,7 +62,7 @@ pub trait Scalar:
 }
 
 macro_rules! float_scalar {
-    ($t:ty, $sin:path, $cos:path, $sin_cos:path) => {
+    ($t:ty, $sin:path, $cos:path, $sin_cos:path, $sin_cos2:path) => {
         impl Scalar for $t {
             #[inline]
             fn from_f64(c: f64) -> Self {
@@ -71,6 +79,10 @@ macro_rules! float_scalar {
             #[inline]
             fn sin_cos(self) -> (Self, Self) {
                 $sin_cos(self)
+            }
+            #[inline]
+            fn sin_cos2(x: [Self; 2]) -> ([Self; 2], [Self; 2]) {
+                $sin_cos2(x)
             }
             #[inline]
             fn tan(self) -> Self {
@@ -132,12 +144,19 @@ macro_rules! float_scalar {
     };
 }
 
-// f64: the tapes' own sine and cosine (super::sincos), about half the standard
-// library's time
+// f64: the tapes' own sine and cosine (crate::trig_kernel), about half the standard
+// library's time, and two of them in two lanes
 float_scalar!(
     f64,
-    super::sincos::sin,
-    super::sincos::cos,
-    super::sincos::sin_cos
+    crate::trig_kernel::sin,
+    crate::trig_kernel::cos,
+    crate::trig_kernel::sin_cos,
+    crate::trig_kernel::sin_cos2
 );
-float_scalar!(f32, f32::sin, f32::cos, f32::sin_cos);
+/// Two f32 `sin_cos` calls, lane by lane.
+#[inline]
+fn f32_sin_cos2(x: [f32; 2]) -> ([f32; 2], [f32; 2]) {
+    let (p, q) = (x[0].sin_cos(), x[1].sin_cos());
+    ([p.0, q.0], [p.1, q.1])
+}
+float_scalar!(f32, f32::sin, f32::cos, f32::sin_cos, f32_sin_cos2);
