@@ -30,6 +30,10 @@ pub mod subs;
 pub mod symbol;
 pub mod trig_kernel;
 
+/// The source text of [`trig_kernel`], self-contained, for generated Rust code to
+/// include as a private module (so that it computes what the tapes compute).
+pub const TRIG_KERNEL_SOURCE: &str = include_str!("trig_kernel.rs");
+
 pub use compile::{Tape, compile};
 pub use diff::{diff, jacobian};
 pub use eval::{Bindings, UnboundSymbol, eval};

@@ -54,12 +54,9 @@ pub fn xdot(x: &[f64; 12], u: &[f64; 6], p: &[f64; 25], out: &mut [f64; 12]) -> 
     let m6 = p[21];
     let I6 = p[22];
     let lc6 = p[24];
-    let (s_0, c_0) = f64::sin_cos(q1);
-    let (s_1, c_1) = f64::sin_cos(q2);
-    let (s_2, c_2) = f64::sin_cos(q3);
-    let (s_3, c_3) = f64::sin_cos(q4);
-    let (s_4, c_4) = f64::sin_cos(q5);
-    let (s_5, c_5) = f64::sin_cos(q6);
+    let ([s_0, s_1], [c_0, c_1]) = kinodyn_trig::sin_cos2([q1, q2]);
+    let ([s_2, s_3], [c_2, c_3]) = kinodyn_trig::sin_cos2([q3, q4]);
+    let ([s_4, s_5], [c_4, c_5]) = kinodyn_trig::sin_cos2([q5, q6]);
     let s_6 = s_1 * c_0 + c_1 * s_0;
     let s_7 = s_2 * c_1 + c_2 * s_1;
     let c_7 = c_2 * c_1 - s_2 * s_1;
@@ -478,5 +475,230 @@ pub fn xdot(x: &[f64; 12], u: &[f64; 6], p: &[f64; 25], out: &mut [f64; 12]) -> 
     out[9] = z_3;
     out[10] = z_4;
     out[11] = z_5;
+    // sin_cos, sin_cos2 (two angles in two lanes): kinodyn_sym::trig_kernel
+    #[allow(dead_code)]
+    mod kinodyn_trig {
+        //! sin x and cos x together, one argument ([`sin_cos`]) or two ([`sin_cos2`]):
+        //! Cody–Waite reduction by π/2 and Taylor polynomials evaluated by Estrin's scheme.
+        //!
+        //! - Reduction: k = round(2x/π), r = x − k·π/2 with π/2 = P₁ + P₂ + P₃ split so
+        //!   that P₁ and P₂ have 33 significant bits: for |x| ≤ 10⁵ (|k| < 2¹⁶) the
+        //!   products k·P₁ and k·P₂ are exact, x − k·P₁ is exact (Sterbenz), and r is
+        //!   within about an ulp of x − kπ/2, |r| ≤ π/4 (plus an ulp).
+        //! - Kernels on |r| ≤ π/4, z = r²: sin r = r + r z Σⱼ₌₁⁸ (−1)ʲ z^(j−1)/(2j+1)!,
+        //!   cos r = 1 − z/2 + z² Σⱼ₌₂⁹ (−1)ʲ z^(j−2)/(2j)!; the first omitted terms,
+        //!   r¹⁹/19! and r²⁰/20!, are below 2e-19 for |r| ≤ π/4. The sums are evaluated
+        //!   by Estrin's scheme (pairs in z, then z², then z⁴), so the dependency chain
+        //!   is three multiply-adds long rather than eight; 1 − z/2 keeps its rounding
+        //!   error ((1 − w) − z/2 with w = 1 − z/2) as in the classic cosine kernel.
+        //! - sin x, cos x from (sin r, cos r) by the quadrant k mod 4:
+        //!   (sin r, cos r), (cos r, −sin r), (−sin r, −cos r), (−cos r, sin r).
+        //!
+        //! Beyond |x| = 10⁵, and for NaN and ±∞, the standard library's `sin_cos`
+        //! answers; below 2⁻²⁷, (x, 1). Within 1.1 ulp of the standard library on ±10⁵
+        //! (tested, including arguments next to multiples of π/2); about half its time.
+        //!
+        //! [`sin_cos2`] evaluates two arguments in two lanes: the same operations in the
+        //! same order on each lane (IEEE arithmetic is exact per lane), with the quadrant
+        //! chosen by bit masks instead of a branch, so that the compiler vectorizes it
+        //! (SSE2 `mulpd`/`addpd`, no intrinsics) and each lane is bit for bit
+        //! [`sin_cos`] of its argument. Where a lane leaves the reduced range
+        //! (NaN, ±∞, |x| > 10⁵ or |x| < 2⁻²⁷) both lanes go through [`sin_cos`].
+        //!
+        //! This file is self-contained (no paths into a crate, only `std`), so that
+        //! generated code can include its text as a private module.
+
+        /// 1.5 · 2⁵²: adding and subtracting it rounds to the nearest integer, and the
+        /// sum's low mantissa bits hold that integer (two's complement).
+        const ROUND: f64 = 6_755_399_441_055_744.0;
+        /// π/2 = P1 + P2 + P3, P1 and P2 of 33 significant bits.
+        const P1: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
+        /// The second part of π/2.
+        const P2: f64 = f64::from_bits(0x3DD0_B461_1A60_0000);
+        /// The third part of π/2.
+        const P3: f64 = f64::from_bits(0x3BA3_198A_2E03_7073);
+        /// The reduced range: |x| ≤ 10⁵.
+        const LARGE: f64 = 1.0e5;
+        /// Below 2⁻²⁷ (about): sin x = x and cos x = 1 to rounding.
+        const TINY: f64 = 7.45e-9;
+        /// (−1)ʲ/(2j+1)!, j = 1..8.
+        const S: [f64; 8] = [
+            -1.0 / 6.0,
+            1.0 / 120.0,
+            -1.0 / 5040.0,
+            1.0 / 362_880.0,
+            -1.0 / 39_916_800.0,
+            1.0 / 6_227_020_800.0,
+            -1.0 / 1_307_674_368_000.0,
+            1.0 / 355_687_428_096_000.0,
+        ];
+        /// (−1)ʲ/(2j)!, j = 2..9.
+        const C: [f64; 8] = [
+            1.0 / 24.0,
+            -1.0 / 720.0,
+            1.0 / 40_320.0,
+            -1.0 / 3_628_800.0,
+            1.0 / 479_001_600.0,
+            -1.0 / 87_178_291_200.0,
+            1.0 / 20_922_789_888_000.0,
+            -1.0 / 6_402_373_705_728_000.0,
+        ];
+
+        /// (sin x, cos x), within 1.1 ulp of the standard library's.
+        #[inline]
+        pub fn sin_cos(x: f64) -> (f64, f64) {
+            if x.is_nan() || x.abs() > LARGE {
+                return x.sin_cos();
+            }
+            if x.abs() < TINY {
+                // sin x = x and cos x = 1 to rounding (keeps the sign of −0)
+                return (x, 1.0);
+            }
+            let kf = (x * std::f64::consts::FRAC_2_PI + ROUND) - ROUND;
+            let r = ((x - kf * P1) - kf * P2) - kf * P3;
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let estrin = |c: &[f64; 8]| {
+                ((c[0] + c[1] * z) + (c[2] + c[3] * z) * z2)
+                    + ((c[4] + c[5] * z) + (c[6] + c[7] * z) * z2) * z4
+            };
+            let s = r + r * z * estrin(&S);
+            let hz = 0.5 * z;
+            let w = 1.0 - hz;
+            let c = w + (((1.0 - w) - hz) + z2 * estrin(&C));
+            match (kf as i64) & 3 {
+                0 => (s, c),
+                1 => (c, -s),
+                2 => (-s, -c),
+                _ => (-c, s),
+            }
+        }
+
+        /// sin x, from [`sin_cos`].
+        #[inline]
+        pub fn sin(x: f64) -> f64 {
+            sin_cos(x).0
+        }
+
+        /// cos x, from [`sin_cos`].
+        #[inline]
+        pub fn cos(x: f64) -> f64 {
+            sin_cos(x).1
+        }
+
+        /// Two f64 lanes; every operation acts lane by lane.
+        #[derive(Clone, Copy)]
+        struct F2([f64; 2]);
+
+        /// Two u64 lanes: the bits of an [`F2`].
+        #[derive(Clone, Copy)]
+        struct U2([u64; 2]);
+
+        impl F2 {
+            /// Both lanes `v`.
+            #[inline(always)]
+            fn splat(v: f64) -> F2 {
+                F2([v, v])
+            }
+
+            /// The lanes' bits.
+            #[inline(always)]
+            fn bits(self) -> U2 {
+                U2([self.0[0].to_bits(), self.0[1].to_bits()])
+            }
+        }
+
+        impl U2 {
+            /// The lanes as f64.
+            #[inline(always)]
+            fn float(self) -> F2 {
+                F2([f64::from_bits(self.0[0]), f64::from_bits(self.0[1])])
+            }
+
+            /// Lane by lane f(k).
+            #[inline(always)]
+            fn map(self, f: impl Fn(u64) -> u64) -> U2 {
+                U2([f(self.0[0]), f(self.0[1])])
+            }
+
+            /// Lane by lane `self ^ o`.
+            #[inline(always)]
+            fn xor(self, o: U2) -> U2 {
+                U2([self.0[0] ^ o.0[0], self.0[1] ^ o.0[1]])
+            }
+
+            /// Lane by lane p where the mask m is all ones, q where it is zero.
+            #[inline(always)]
+            fn select(m: U2, p: U2, q: U2) -> U2 {
+                U2([
+                    (p.0[0] & m.0[0]) | (q.0[0] & !m.0[0]),
+                    (p.0[1] & m.0[1]) | (q.0[1] & !m.0[1]),
+                ])
+            }
+        }
+
+        macro_rules! lanewise {
+            ($tr:ident, $f:ident, $op:tt) => {
+                impl std::ops::$tr for F2 {
+                    type Output = F2;
+                    #[inline(always)]
+                    fn $f(self, o: F2) -> F2 {
+                        F2([self.0[0] $op o.0[0], self.0[1] $op o.0[1]])
+                    }
+                }
+            };
+        }
+        lanewise!(Add, add, +);
+        lanewise!(Sub, sub, -);
+        lanewise!(Mul, mul, *);
+
+        /// (sin a, sin b), (cos a, cos b) for x = (a, b): each lane bit for bit
+        /// [`sin_cos`] of its argument, so within 1.1 ulp of the standard library; about
+        /// the time of one [`sin_cos`] where both arguments are in ±10⁵.
+        #[inline]
+        pub fn sin_cos2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+            let a = [x[0].abs(), x[1].abs()];
+            // NaN fails both comparisons; `&` rather than `&&`: no branch per lane
+            let reduced = (a[0] >= TINY) & (a[0] <= LARGE) & (a[1] >= TINY) & (a[1] <= LARGE);
+            if !reduced {
+                return sin_cos2_by_lane(x);
+            }
+            let x = F2(x);
+            let t = x * F2::splat(std::f64::consts::FRAC_2_PI) + F2::splat(ROUND);
+            let kf = t - F2::splat(ROUND);
+            let r = ((x - kf * F2::splat(P1)) - kf * F2::splat(P2)) - kf * F2::splat(P3);
+            let z = r * r;
+            let z2 = z * z;
+            let z4 = z2 * z2;
+            let estrin = |c: &[f64; 8]| {
+                let c = |i: usize| F2::splat(c[i]);
+                ((c(0) + c(1) * z) + (c(2) + c(3) * z) * z2)
+                    + ((c(4) + c(5) * z) + (c(6) + c(7) * z) * z2) * z4
+            };
+            let s = r + r * z * estrin(&S);
+            let hz = F2::splat(0.5) * z;
+            let one = F2::splat(1.0);
+            let w = one - hz;
+            let c = w + (((one - w) - hz) + z2 * estrin(&C));
+            // k mod 4 from the low bits of t: odd k swaps sine and cosine, the sine's sign
+            // flips for k mod 4 ∈ {2, 3}, the cosine's for k mod 4 ∈ {1, 2}.
+            let k = t.bits();
+            let odd = k.map(|k| (k & 1).wrapping_neg());
+            let (sb, cb) = (s.bits(), c.bits());
+            let sin = U2::select(odd, cb, sb).xor(k.map(|k| (k & 2) << 62));
+            let cos = U2::select(odd, sb, cb).xor(k.map(|k| (k.wrapping_add(1) & 2) << 62));
+            let (sin, cos) = (sin.float(), cos.float());
+            (sin.0, cos.0)
+        }
+
+        /// [`sin_cos2`] outside the reduced range: [`sin_cos`] lane by lane.
+        #[cold]
+        #[inline(never)]
+        fn sin_cos2_by_lane(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+            let (p, q) = (sin_cos(x[0]), sin_cos(x[1]));
+            ([p.0, q.0], [p.1, q.1])
+        }
+    }
     Ok(())
 }

@@ -18,6 +18,16 @@
 //! - [`cholesky`]: the unrolled factorisation and substitutions.
 //! - [`trig`]: one `sin_cos` per angle, sums of angles by the addition formulas.
 //!
+//! Rust evaluates the angles' sines and cosines two at a time with the two-lane
+//! [`kinodyn_sym::trig_kernel::sin_cos2`] (the last one alone by its scalar
+//! `sin_cos` when their number is odd): about the time of one scalar call for both,
+//! each lane bit for bit the tapes' own `sin_cos`. The function carries the
+//! kernel's source ([`kinodyn_sym::TRIG_KERNEL_SOURCE`], the very file compiled
+//! into `kinodyn_sym`, so there is no second copy to drift) as a private module
+//! `kinodyn_trig` at the end of its body: the text stays self-contained, needs no
+//! dependency, and several generated functions can share a file. C calls libm's
+//! `sin` and `cos`.
+//!
 //! ```
 //! use kinodyn::codegen::{Parameters, Target, xdot_function};
 //! use kinodyn::mechanics::equations_of_motion;

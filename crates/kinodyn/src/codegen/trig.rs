@@ -5,8 +5,9 @@
 //! A another angle's argument (its terms a sub-multiset of a's) and r one remaining
 //! term, takes sin(A + r) = s_A c_r + c_A s_r and cos(A + r) = c_A c_r − s_A s_r from
 //! the angles of A and r (r becomes an angle if it is not one); every other angle is
-//! one `sin_cos` call. The chain's sums q_i + … + q_j so cost multiply-adds instead of
-//! calls. Results differ from direct calls by a few ulps of 1 (absolute).
+//! one `sin_cos` call (in Rust, two calls per two-lane `sin_cos2`: see the
+//! [module docs](super)). The chain's sums q_i + … + q_j so cost multiply-adds
+//! instead of calls. Results differ from direct calls by a few ulps of 1 (absolute).
 
 use kinodyn_sym::{Expr, Func, Node, Symbol};
 use rustc_hash::FxHashMap;

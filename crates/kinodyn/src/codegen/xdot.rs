@@ -9,6 +9,9 @@ use crate::model::ModelKind;
 use kinodyn_sym::print::statements;
 use kinodyn_sym::{Expr, Symbol};
 
+/// The module of the trigonometric kernel inside a generated Rust function.
+const TRIG: &str = "kinodyn_trig";
+
 /// The lints generated Rust may trip, allowed on the function.
 const RUST_ALLOWS: &str = "#[allow(non_snake_case, unused_parens, unused_variables, clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal, clippy::too_many_lines, clippy::neg_multiply, clippy::precedence)]";
 
@@ -106,45 +109,70 @@ pub fn xdot_function(
     for (t, v) in &args.temporaries {
         bind(&mut body, t, v);
     }
+    // The calls, in order: (angle, text of its argument, sine read, cosine read).
     let mut call_values = args.values.iter();
-    let (sin, cos) = if rust {
-        ("f64::sin", "f64::cos")
-    } else {
-        ("sin", "cos")
-    };
+    let mut called: Vec<(usize, &String, bool, bool)> = Vec::new();
     for (k, a) in angles.iter().enumerate() {
         let (ns, nc) = need[k];
-        match a {
-            trig::Angle::Call(_) if ns || nc => {
-                let v = call_values.next().expect("one text per call");
-                if ns && nc && rust {
-                    body.push(format!("let (s_{k}, c_{k}) = f64::sin_cos({v});"));
-                } else {
-                    if ns {
-                        bind(&mut body, &format!("s_{k}"), &format!("{sin}({v})"));
-                    }
-                    if nc {
-                        bind(&mut body, &format!("c_{k}"), &format!("{cos}({v})"));
-                    }
-                }
+        if let (trig::Angle::Call(_), true) = (a, ns || nc) {
+            let v = call_values.next().expect("one text per call");
+            called.push((k, v, ns, nc));
+        }
+    }
+    if rust {
+        // Two angles per call of the two-lane kernel, the last one alone if odd.
+        let name = |k: usize, read: bool, p: char| {
+            if read {
+                format!("{p}_{k}")
+            } else {
+                "_".to_string()
             }
-            trig::Angle::Sum(p, r) => {
-                if ns {
-                    bind(
-                        &mut body,
-                        &format!("s_{k}"),
-                        &format!("s_{p} * c_{r} + c_{p} * s_{r}"),
-                    );
-                }
-                if nc {
-                    bind(
-                        &mut body,
-                        &format!("c_{k}"),
-                        &format!("c_{p} * c_{r} - s_{p} * s_{r}"),
-                    );
-                }
+        };
+        for pair in called.chunks(2) {
+            if let [(k1, v1, s1, c1), (k2, v2, s2, c2)] = *pair {
+                body.push(format!(
+                    "let ([{}, {}], [{}, {}]) = {TRIG}::sin_cos2([{v1}, {v2}]);",
+                    name(k1, s1, 's'),
+                    name(k2, s2, 's'),
+                    name(k1, c1, 'c'),
+                    name(k2, c2, 'c'),
+                ));
+                continue;
             }
-            trig::Angle::Call(_) => {}
+            let (k, v, ns, nc) = pair[0];
+            match (ns, nc) {
+                (true, true) => body.push(format!("let (s_{k}, c_{k}) = {TRIG}::sin_cos({v});")),
+                (true, false) => bind(&mut body, &format!("s_{k}"), &format!("{TRIG}::sin({v})")),
+                _ => bind(&mut body, &format!("c_{k}"), &format!("{TRIG}::cos({v})")),
+            }
+        }
+    } else {
+        for &(k, v, ns, nc) in &called {
+            if ns {
+                bind(&mut body, &format!("s_{k}"), &format!("sin({v})"));
+            }
+            if nc {
+                bind(&mut body, &format!("c_{k}"), &format!("cos({v})"));
+            }
+        }
+    }
+    for (k, a) in angles.iter().enumerate() {
+        let (ns, nc) = need[k];
+        if let trig::Angle::Sum(p, r) = a {
+            if ns {
+                bind(
+                    &mut body,
+                    &format!("s_{k}"),
+                    &format!("s_{p} * c_{r} + c_{p} * s_{r}"),
+                );
+            }
+            if nc {
+                bind(
+                    &mut body,
+                    &format!("c_{k}"),
+                    &format!("c_{p} * c_{r} - s_{p} * s_{r}"),
+                );
+            }
         }
     }
     for (t, v) in &st.temporaries {
@@ -209,13 +237,14 @@ pub fn xdot_function(
     }
     let reads_u = body.iter().any(|l| l.contains("u["));
     let reads_p = body.iter().any(|l| l.contains("p["));
+    let uses_trig = body.iter().any(|l| l.contains(TRIG));
     Ok(assemble(
         target,
         name,
         eom,
         param_syms,
         &body,
-        (reads_u, reads_p),
+        (reads_u, reads_p, uses_trig),
         parameters,
     ))
 }
@@ -257,7 +286,7 @@ fn assemble(
     eom: &EquationsOfMotion,
     params: &[Symbol],
     body: &[String],
-    (reads_u, reads_p): (bool, bool),
+    (reads_u, reads_p, uses_trig): (bool, bool, bool),
     parameters: &Parameters<'_>,
 ) -> String {
     let (n, m) = (eom.q.len(), eom.inputs.len());
@@ -298,6 +327,15 @@ fn assemble(
             }
             for l in body {
                 put(&format!("    {l}"));
+            }
+            if uses_trig {
+                put("    // sin_cos, sin_cos2 (two angles in two lanes): kinodyn_sym::trig_kernel");
+                put("    #[allow(dead_code)]");
+                put(&format!("    mod {TRIG} {{"));
+                for l in kinodyn_sym::TRIG_KERNEL_SOURCE.lines() {
+                    put(format!("        {l}").trim_end());
+                }
+                put("    }");
             }
             put("    Ok(())");
             put("}");
