@@ -1,7 +1,9 @@
 //! `derive --format c` of a dynamic model: its `xdot_cholesky` function, compiled by
 //! `cc` (where one exists) and run, computes the `xdot` that `eval` prints, with the
 //! parameters folded in (`--fold-parameters`, here with a `--param` value) and read
-//! from `p`; `--fold-parameters` outside code formats is an error naming the flag.
+//! from `p`; so does `--format rust`'s, compiled by `rustc` (its sines from the
+//! two-lane kernel it carries); `--fold-parameters` outside code formats is an error
+//! naming the flag.
 
 mod common;
 
@@ -115,4 +117,105 @@ fn fold_parameters_needs_a_code_format() {
     let (code, err) = failure(&["derive", "planar_2link", "--fold-parameters"]);
     assert_eq!(code, 2);
     assert!(err.contains("--fold-parameters"), "{err}");
+}
+
+/// Compiles the Rust `code` with a `main` calling `xdot_cholesky(x, u[, p], out)` and
+/// returns what it prints, or None without a `rustc`.
+fn run_rust(
+    code: &str,
+    tag: &str,
+    x: &[f64; 4],
+    u: &[f64; 2],
+    p: Option<&[f64]>,
+) -> Option<Vec<f64>> {
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".to_string());
+    std::process::Command::new(&rustc)
+        .arg("--version")
+        .output()
+        .ok()
+        .filter(|o| o.status.success())?;
+    let p_arg = match p {
+        Some(p) => format!(" &{p:?},"),
+        None => String::new(),
+    };
+    let main = format!(
+        "fn main() {{\n    let mut out = [0.0; 4];\n    xdot_cholesky(&{x:?}, &{u:?},{p_arg} &mut out).unwrap();\n    for v in out {{ println!(\"{{v:?}}\"); }}\n}}\n"
+    );
+    let dir = std::env::temp_dir();
+    let src = dir.join(format!("kinodyn_xdot_{tag}_{}.rs", std::process::id()));
+    let exe = src.with_extension("bin");
+    std::fs::write(&src, format!("{code}\n{main}")).expect("a temporary Rust file");
+    // The other functions of the output are not called here.
+    let out = std::process::Command::new(&rustc)
+        .args([
+            "--edition",
+            "2021",
+            "-D",
+            "warnings",
+            "-A",
+            "dead_code",
+            "-o",
+        ])
+        .arg(&exe)
+        .arg(&src)
+        .output()
+        .expect("rustc runs");
+    let _ = std::fs::remove_file(&src);
+    assert!(
+        out.status.success(),
+        "{tag}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = std::process::Command::new(&exe).output().expect("runs");
+    let _ = std::fs::remove_file(&exe);
+    assert!(run.status.success(), "{tag}: status {:?}", run.status);
+    Some(
+        String::from_utf8_lossy(&run.stdout)
+            .lines()
+            .map(|l| l.trim().parse().expect("a number"))
+            .collect(),
+    )
+}
+
+#[test]
+fn generated_rust_xdot_agrees_with_eval() {
+    let (x, u) = ([0.3, -0.2, 0.1, 0.4], [1.0, 0.5]);
+    let eval = json(&[
+        "eval",
+        "planar_2link",
+        "--q",
+        "0.3,-0.2",
+        "--qdot",
+        "0.1,0.4",
+        "--u",
+        "1,0.5",
+    ]);
+    let want = numbers(&eval["xdot"]);
+    let folded = stdout(&[
+        "derive",
+        "planar_2link",
+        "--format",
+        "rust",
+        "--fold-parameters",
+    ]);
+    assert!(
+        folded.contains("kinodyn_trig::sin_cos2([q1, q2])"),
+        "{folded}"
+    );
+    let unfolded = stdout(&["derive", "planar_2link", "--format", "rust"]);
+    // The parameters in file order: l1 l2 lc1 lc2 m1 m2 I1 I2 g.
+    let p = [1.0, 1.0, 0.5, 0.5, 1.0, 1.0, 1.0 / 12.0, 1.0 / 12.0, 9.81];
+    let runs = [
+        run_rust(&folded, "rust_folded", &x, &u, None),
+        run_rust(&unfolded, "rust_inputs", &x, &u, Some(&p)),
+    ];
+    for got in runs.into_iter().flatten() {
+        assert_eq!(got.len(), 4);
+        for (a, b) in got.iter().zip(&want) {
+            assert!(
+                (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                "{got:?} vs {want:?}"
+            );
+        }
+    }
 }
