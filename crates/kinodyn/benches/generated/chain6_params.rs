@@ -493,6 +493,9 @@ pub fn xdot(x: &[f64; 12], u: &[f64; 6], p: &[f64; 25], out: &mut [f64; 12]) -> 
         //!   error ((1 − w) − z/2 with w = 1 − z/2) as in the classic cosine kernel.
         //! - sin x, cos x from (sin r, cos r) by the quadrant k mod 4:
         //!   (sin r, cos r), (cos r, −sin r), (−sin r, −cos r), (−cos r, sin r).
+        //! - For |x| < 0.785 (< π/4) the reduction is skipped: there k = 0 and r = x
+        //!   exactly, so the result is the same, a third of the dependency chain sooner
+        //!   (the joint angles of an arm near its rest position).
         //!
         //! Beyond |x| = 10⁵, and for NaN and ±∞, the standard library's `sin_cos`
         //! answers; below 2⁻²⁷, (x, 1). Within 1.1 ulp of the standard library on ±10⁵
@@ -521,6 +524,8 @@ pub fn xdot(x: &[f64; 12], u: &[f64; 6], p: &[f64; 25], out: &mut [f64; 12]) -> 
         const LARGE: f64 = 1.0e5;
         /// Below 2⁻²⁷ (about): sin x = x and cos x = 1 to rounding.
         const TINY: f64 = 7.45e-9;
+        /// Below this (< π/4), k = round(2x/π) = 0 and r = x exactly.
+        const QUARTER: f64 = 0.785;
         /// (−1)ʲ/(2j+1)!, j = 1..8.
         const S: [f64; 8] = [
             -1.0 / 6.0,
@@ -554,8 +559,24 @@ pub fn xdot(x: &[f64; 12], u: &[f64; 6], p: &[f64; 25], out: &mut [f64; 12]) -> 
                 // sin x = x and cos x = 1 to rounding (keeps the sign of −0)
                 return (x, 1.0);
             }
+            if x.abs() < QUARTER {
+                // k = 0 and r = x exactly: the reduction would change nothing
+                return kernel(x);
+            }
             let kf = (x * std::f64::consts::FRAC_2_PI + ROUND) - ROUND;
             let r = ((x - kf * P1) - kf * P2) - kf * P3;
+            let (s, c) = kernel(r);
+            match (kf as i64) & 3 {
+                0 => (s, c),
+                1 => (c, -s),
+                2 => (-s, -c),
+                _ => (-c, s),
+            }
+        }
+
+        /// (sin r, cos r) for |r| ≤ π/4 (plus an ulp) by the Taylor polynomials.
+        #[inline(always)]
+        fn kernel(r: f64) -> (f64, f64) {
             let z = r * r;
             let z2 = z * z;
             let z4 = z2 * z2;
@@ -567,12 +588,7 @@ pub fn xdot(x: &[f64; 12], u: &[f64; 6], p: &[f64; 25], out: &mut [f64; 12]) -> 
             let hz = 0.5 * z;
             let w = 1.0 - hz;
             let c = w + (((1.0 - w) - hz) + z2 * estrin(&C));
-            match (kf as i64) & 3 {
-                0 => (s, c),
-                1 => (c, -s),
-                2 => (-s, -c),
-                _ => (-c, s),
-            }
+            (s, c)
         }
 
         /// sin x, from [`sin_cos`].
@@ -656,7 +672,9 @@ pub fn xdot(x: &[f64; 12], u: &[f64; 6], p: &[f64; 25], out: &mut [f64; 12]) -> 
         /// (sin a, sin b), (cos a, cos b) for x = (a, b): each lane bit for bit
         /// [`sin_cos`] of its argument, so within 1.1 ulp of the standard library; about
         /// the time of one [`sin_cos`] where both arguments are in ±10⁵.
-        #[inline]
+        // Always inlined: a call passes the arguments through memory, where two scalar
+        // stores read back as one vector stall the load (store forwarding).
+        #[inline(always)]
         pub fn sin_cos2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
             let a = [x[0].abs(), x[1].abs()];
             // NaN fails both comparisons; `&` rather than `&&`: no branch per lane
@@ -664,10 +682,30 @@ pub fn xdot(x: &[f64; 12], u: &[f64; 6], p: &[f64; 25], out: &mut [f64; 12]) -> 
             if !reduced {
                 return sin_cos2_by_lane(x);
             }
+            if (a[0] < QUARTER) & (a[1] < QUARTER) {
+                // k = 0 and r = x in both lanes, as in `sin_cos`
+                let (s, c) = kernel2(F2(x));
+                return (s.0, c.0);
+            }
             let x = F2(x);
             let t = x * F2::splat(std::f64::consts::FRAC_2_PI) + F2::splat(ROUND);
             let kf = t - F2::splat(ROUND);
             let r = ((x - kf * F2::splat(P1)) - kf * F2::splat(P2)) - kf * F2::splat(P3);
+            let (s, c) = kernel2(r);
+            // k mod 4 from the low bits of t: odd k swaps sine and cosine, the sine's sign
+            // flips for k mod 4 ∈ {2, 3}, the cosine's for k mod 4 ∈ {1, 2}.
+            let k = t.bits();
+            let odd = k.map(|k| (k & 1).wrapping_neg());
+            let (sb, cb) = (s.bits(), c.bits());
+            let sin = U2::select(odd, cb, sb).xor(k.map(|k| (k & 2) << 62));
+            let cos = U2::select(odd, sb, cb).xor(k.map(|k| (k.wrapping_add(1) & 2) << 62));
+            let (sin, cos) = (sin.float(), cos.float());
+            (sin.0, cos.0)
+        }
+
+        /// [`kernel`] in two lanes.
+        #[inline(always)]
+        fn kernel2(r: F2) -> (F2, F2) {
             let z = r * r;
             let z2 = z * z;
             let z4 = z2 * z2;
@@ -681,15 +719,7 @@ pub fn xdot(x: &[f64; 12], u: &[f64; 6], p: &[f64; 25], out: &mut [f64; 12]) -> 
             let one = F2::splat(1.0);
             let w = one - hz;
             let c = w + (((one - w) - hz) + z2 * estrin(&C));
-            // k mod 4 from the low bits of t: odd k swaps sine and cosine, the sine's sign
-            // flips for k mod 4 ∈ {2, 3}, the cosine's for k mod 4 ∈ {1, 2}.
-            let k = t.bits();
-            let odd = k.map(|k| (k & 1).wrapping_neg());
-            let (sb, cb) = (s.bits(), c.bits());
-            let sin = U2::select(odd, cb, sb).xor(k.map(|k| (k & 2) << 62));
-            let cos = U2::select(odd, sb, cb).xor(k.map(|k| (k.wrapping_add(1) & 2) << 62));
-            let (sin, cos) = (sin.float(), cos.float());
-            (sin.0, cos.0)
+            (s, c)
         }
 
         /// [`sin_cos2`] outside the reduced range: [`sin_cos`] lane by lane.
