@@ -512,8 +512,10 @@ pub fn xdot(x: &[f64; 12], u: &[f64; 6], out: &mut [f64; 12]) -> Result<(), usiz
         lanewise!(Mul, mul, *);
 
         /// (sin a, sin b), (cos a, cos b) for x = (a, b): each lane bit for bit
-        /// [`sin_cos`] of its argument, so within 1.1 ulp of the standard library; about
-        /// the time of one [`sin_cos`] where both arguments are in ±10⁵.
+        /// [`sin_cos`] of its argument, so within 1.1 ulp of the standard library. About
+        /// half the instructions of two [`sin_cos`] calls (101 against 195 with reduction,
+        /// 72 against 140 below 0.785), and where the calls are independent about 0.8×
+        /// their time.
         // Always inlined: a call passes the arguments through memory, where two scalar
         // stores read back as one vector stall the load (store forwarding).
         #[inline(always)]
