@@ -259,9 +259,9 @@ pub fn xdot(x: &[f64; 12], u: &[f64; 6], out: &mut [f64; 12]) -> Result<(), usiz
     let l_3_0 = m_0_3 * r_0;
     let l_4_0 = m_0_4 * r_0;
     let l_5_0 = m_0_5 * r_0;
-    let d_1 = m_1_1 - m_0_1 * l_1_0;
-    if d_1.is_nan() || d_1 <= tol { return Err(1); }
-    let r_1 = 1.0 / d_1;
+    let p_1 = d_0 * m_1_1 - m_0_1 * m_0_1;
+    if p_1.is_nan() || p_1 <= tol * d_0 { return Err(1); }
+    let r_1 = d_0 / p_1;
     let a_2_1 = m_1_2 - m_0_2 * l_1_0;
     let l_2_1 = a_2_1 * r_1;
     let a_3_1 = m_1_3 - m_0_3 * l_1_0;

@@ -36,9 +36,9 @@ pub fn xdot(x: &[f64; 4], u: &[f64; 2], out: &mut [f64; 4]) -> Result<(), usize>
     if d_0.is_nan() || d_0 <= tol { return Err(0); }
     let r_0 = 1.0 / d_0;
     let l_1_0 = m_0_1 * r_0;
-    let d_1 = m_1_1 - m_0_1 * l_1_0;
-    if d_1.is_nan() || d_1 <= tol { return Err(1); }
-    let r_1 = 1.0 / d_1;
+    let p_1 = d_0 * m_1_1 - m_0_1 * m_0_1;
+    if p_1.is_nan() || p_1 <= tol * d_0 { return Err(1); }
+    let r_1 = d_0 / p_1;
     let y_1 = f_1 - l_1_0 * f_0;
     let z_1 = y_1 * r_1;
     let z_0 = f_0 * r_0 - l_1_0 * z_1;

@@ -8,7 +8,10 @@
 //! (= L_ij d_j) and L_ij = a_ij r_j for i > j; then y_i = f_i − Σ_{k<i} L_ik y_k
 //! forwards and z_i = y_i r_i − Σ_{k>i} L_ki z_k backwards. No square roots, one
 //! division per pivot: a shorter chain of dependent operations than L̃ L̃ᵀ, which is
-//! what counts when each call waits for the previous (an integrator's stages). Every
+//! what counts when each call waits for the previous (an integrator's stages). The
+//! second pivot's reciprocal comes from p₁ = d₀d₁ = d₀M₁₁ − a₁₀² as r₁ = d₀/p₁
+//! (tested as p₁ > tol·d₀, d₀ > 0), so that it does not wait for r₀: for n = 2
+//! this is Cramer's rule, one division's latency instead of two. Every
 //! quantity is a local (`l_1_0`, `y_1`, …); a term with a factor known to be zero is
 //! left out.
 
@@ -82,16 +85,31 @@ pub fn solve(target: Target, m: &[Vec<Term>], f: &[Term]) -> (Vec<String>, Vec<T
         }
     };
     for j in 0..n {
-        let products: Vec<(Term, Term)> =
-            (0..j).map(|k| (a[j][k].clone(), l[j][k].clone())).collect();
-        let d = difference(&m[j][j], &products).unwrap_or_else(|| "0.0".to_string());
-        bind(&mut lines, &format!("d_{j}"), &d);
-        lines.push(if rust {
-            format!("if d_{j}.is_nan() || d_{j} <= tol {{ return Err({j}); }}")
+        if j == 1 && a[1][0].is_some() {
+            // d₀d₁ = d₀M₁₁ − a₁₀², so r₁ = d₀/(d₀d₁) needs no r₀: the two
+            // divisions run side by side instead of one after the other
+            let d0m11 = m[1][1].as_ref().map(|m11| format!("d_0 * {m11}"));
+            let p = difference(&d0m11, &[(a[1][0].clone(), a[1][0].clone())])
+                .unwrap_or_else(|| "0.0".to_string());
+            bind(&mut lines, "p_1", &p);
+            lines.push(if rust {
+                "if p_1.is_nan() || p_1 <= tol * d_0 { return Err(1); }".to_string()
+            } else {
+                "if (!(p_1 > tol * d_0)) return 2;".to_string()
+            });
+            bind(&mut lines, "r_1", "d_0 / p_1");
         } else {
-            format!("if (!(d_{j} > tol)) return {};", j + 1)
-        });
-        bind(&mut lines, &format!("r_{j}"), &format!("1.0 / d_{j}"));
+            let products: Vec<(Term, Term)> =
+                (0..j).map(|k| (a[j][k].clone(), l[j][k].clone())).collect();
+            let d = difference(&m[j][j], &products).unwrap_or_else(|| "0.0".to_string());
+            bind(&mut lines, &format!("d_{j}"), &d);
+            lines.push(if rust {
+                format!("if d_{j}.is_nan() || d_{j} <= tol {{ return Err({j}); }}")
+            } else {
+                format!("if (!(d_{j} > tol)) return {};", j + 1)
+            });
+            bind(&mut lines, &format!("r_{j}"), &format!("1.0 / d_{j}"));
+        }
         for i in j + 1..n {
             let products: Vec<(Term, Term)> =
                 (0..j).map(|k| (a[i][k].clone(), l[j][k].clone())).collect();

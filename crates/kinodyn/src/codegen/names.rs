@@ -8,7 +8,9 @@ use kinodyn_sym::Symbol;
 use kinodyn_sym::print::is_local_name;
 
 /// Prefixes of the generated code's own locals, followed by `_` and digits.
-const OWN_PREFIXES: &[&str] = &["m", "b", "bu", "f", "d", "l", "r", "y", "z", "s", "c", "a"];
+const OWN_PREFIXES: &[&str] = &[
+    "m", "b", "bu", "f", "d", "l", "r", "y", "z", "s", "c", "a", "p",
+];
 
 /// Names the generated code uses for its arguments and scalars.
 const OWN_NAMES: &[&str] = &["x", "u", "p", "out", "tol"];

@@ -6,7 +6,21 @@ use super::rhs::Rhs;
 use super::rk4::check_finite;
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
-use super::{Options, Output};
+use super::{Method, Options, Output};
+
+/// A guess at the number of samples of a run, to reserve their storage at once
+/// rather than grow it step by step: the grid's size, RK4's steps, or 1,024 for
+/// the accepted steps of an adaptive method (at most 2²⁰).
+fn expected_samples(opts: &Options) -> usize {
+    let span = opts.tf - opts.t0;
+    let rows = match (opts.output, &opts.method) {
+        (Output::Every(d), _) => span / d,
+        (Output::Steps, Method::Rk4 { dt }) => span / dt,
+        (Output::Steps, _) => 1022.0,
+    };
+    // `as` saturates (∞ to usize::MAX, NaN to 0)
+    (rows.ceil() as usize).saturating_add(2).min(1 << 20)
+}
 
 /// The samples of a run as they are produced.
 pub(crate) struct Recorder {
@@ -56,7 +70,12 @@ impl Recorder {
         x0: &[f64],
         rhs: &mut Rhs<'_, S>,
     ) -> Result<(Self, Option<Watch<'e>>, bool), Box<Trajectory>> {
-        let rec = Recorder::new(opts.output, opts.t0, opts.tf, x0, rhs);
+        let mut rec = Recorder::new(opts.output, opts.t0, opts.tf, x0, rhs);
+        rec.traj.reserve(
+            expected_samples(opts),
+            x0.len(),
+            rhs.input_at(opts.t0, x0).len(),
+        );
         let watch = opts.event.as_ref().map(|e| Watch::new(e, opts.t0, x0));
         if let Some(st) = check_finite(x0) {
             return Err(Box::new(rec.finish(opts.t0, x0, st, rhs)));

@@ -8,6 +8,13 @@
 use serde::ser::{Serialize, SerializeSeq, Serializer};
 use std::ops::Index;
 
+/// Appends `row`, of W values, to `data`.
+#[inline(always)]
+fn extend_fixed<const W: usize>(data: &mut Vec<f64>, row: &[f64]) {
+    let row: &[f64; W] = row.try_into().expect("a row of W values");
+    data.extend_from_slice(row);
+}
+
 /// Rows of equal width (n states or m inputs per sample), contiguous.
 ///
 /// Indexing gives a row as a slice, so `samples[k][i]` is component i of
@@ -46,6 +53,11 @@ impl Samples {
         }
     }
 
+    /// Reserves room for `rows` more rows of `width` values.
+    pub fn reserve(&mut self, rows: usize, width: usize) {
+        self.data.reserve(rows.saturating_mul(width));
+    }
+
     /// Appends a row.
     ///
     /// # Panics
@@ -57,10 +69,19 @@ impl Samples {
             self.width = row.len();
         }
         assert_eq!(row.len(), self.width, "Samples::push: row width");
-        // element by element after one reservation: for the short rows of a
-        // trajectory this is cheaper than the call to `memcpy` of
-        // `extend_from_slice`
-        self.data.extend(row.iter().copied());
+        // rows of up to 8 values (most trajectories') are copied as arrays of
+        // their size, which compile to a few moves instead of a call to `memcpy`
+        match row.len() {
+            1 => self.data.push(row[0]),
+            2 => extend_fixed::<2>(&mut self.data, row),
+            3 => extend_fixed::<3>(&mut self.data, row),
+            4 => extend_fixed::<4>(&mut self.data, row),
+            5 => extend_fixed::<5>(&mut self.data, row),
+            6 => extend_fixed::<6>(&mut self.data, row),
+            7 => extend_fixed::<7>(&mut self.data, row),
+            8 => extend_fixed::<8>(&mut self.data, row),
+            _ => self.data.extend_from_slice(row),
+        }
         self.rows += 1;
     }
 

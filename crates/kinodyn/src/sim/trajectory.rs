@@ -121,6 +121,19 @@ impl Trajectory {
         }
     }
 
+    /// Reserves room for `rows` more samples of n states and m inputs.
+    pub fn reserve(&mut self, rows: usize, n: usize, m: usize) {
+        self.t.reserve(rows);
+        self.x.reserve(rows, n);
+        self.u.reserve(rows, m);
+        for d in [&mut self.energy, &mut self.constraint_residual]
+            .into_iter()
+            .flatten()
+        {
+            d.reserve(rows);
+        }
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.t.len()
