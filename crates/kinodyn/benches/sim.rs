@@ -26,11 +26,13 @@ mod planar_2link;
 #[path = "common/two_link.rs"]
 mod two_link;
 
-use criterion::{Criterion, black_box, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, black_box, criterion_group, criterion_main};
 use kinodyn::compiled::{DynamicSystem, KinematicSystem};
 use kinodyn::model::Model;
 use kinodyn::sim::{
-    Dop853Options, Dopri5Options, FnSystem, Input, Method, Options, System, Trajectory, simulate,
+    Dop853Options, Dopri5Options, FnSystem, Input, Method, Options, RhsFn, System, Trajectory,
+    simulate,
 };
 use std::f64::consts::FRAC_PI_4;
 use std::time::Duration;
@@ -46,16 +48,26 @@ fn unicycle() -> impl System {
 }
 
 fn arm() -> impl System {
+    arm_states_only().with_energy(|x| RODS.energy(x))
+}
+
+/// The hand-written arm recording t, x and u only, as SciPy's `solve_ivp` records t
+/// and y (its script computes the energy after the timed run).
+fn arm_states_only() -> FnSystem<impl RhsFn> {
     FnSystem::new(4, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
         RODS.rhs(x, u, dx)
     })
-    .with_energy(|x| RODS.energy(x))
 }
 
 /// The arm through the Rust code kinodyn generates for `planar_2link`
 /// (`kinodyn derive planar_2link --format rust --fold-parameters`, kept in
 /// `generated/planar_2link.rs`), as a user would wrap it.
 fn generated_arm() -> impl System {
+    generated_arm_states_only().with_energy(|x| RODS.energy(x))
+}
+
+/// The generated arm recording t, x and u only (see [`arm_states_only`]).
+fn generated_arm_states_only() -> FnSystem<impl RhsFn> {
     FnSystem::new(4, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
         let (Ok(x), Ok(u), Ok(dx)) = (
             <&[f64; 4]>::try_from(x),
@@ -66,7 +78,6 @@ fn generated_arm() -> impl System {
         };
         planar_2link::xdot(x, u, dx).expect("M is positive definite");
     })
-    .with_energy(|x| RODS.energy(x))
 }
 
 fn dopri5_1e9() -> Method {
@@ -93,7 +104,7 @@ fn compiled_arm() -> DynamicSystem {
     DynamicSystem::from_model(&Model::load("planar_2link").unwrap()).unwrap()
 }
 
-fn run_unicycle(sys: &dyn System, method: Method) -> Trajectory {
+fn run_unicycle<S: System + ?Sized>(sys: &S, method: Method) -> Trajectory {
     let opts = Options::new(0.0, 100.0, method);
     simulate(sys, &mut Input::constant(&[1.0, 0.5]), &[0.0; 3], &opts).unwrap()
 }
@@ -103,7 +114,7 @@ fn run_unicycle(sys: &dyn System, method: Method) -> Trajectory {
 const SCIPY_Q1: f64 = 3.0 * FRAC_PI_4;
 
 /// The arm at rest from q0 = (3π/4, 0) for 10 s.
-fn run_arm(sys: &dyn System, method: Method) -> Trajectory {
+fn run_arm<S: System + ?Sized>(sys: &S, method: Method) -> Trajectory {
     let opts = Options::new(0.0, 10.0, method);
     let x0 = [SCIPY_Q1, 0.0, 0.0, 0.0];
     simulate(sys, &mut Input::constant(&[0.0, 0.0]), &x0, &opts).unwrap()
@@ -205,36 +216,58 @@ fn generated_rhs(x: &[f64], dx: &mut [f64]) {
     dx.copy_from_slice(&out);
 }
 
-fn bench(c: &mut Criterion) {
-    report();
-    let (uni, arm_hand, arm_compiled) = (unicycle(), arm(), compiled_arm());
-    let (compiled_uni, generated) = (compiled_unicycle(), generated_arm());
-    let mut g = c.benchmark_group("simulate");
-    g.sample_size(20).measurement_time(Duration::from_secs(5));
-    for (label, u) in [("hand", &uni as &dyn System), ("compiled", &compiled_uni)] {
-        g.bench_function(format!("{label}/unicycle_100s_dopri5_1e-9"), |b| {
-            b.iter(|| black_box(run_unicycle(u, dopri5_1e9())))
-        });
-        g.bench_function(format!("{label}/unicycle_100s_dop853_1e-9"), |b| {
-            b.iter(|| black_box(run_unicycle(u, dop853_1e9())))
-        });
-    }
-    for (label, a) in [
-        ("hand", &arm_hand as &dyn System),
-        ("compiled", &arm_compiled),
-        ("generated", &generated),
-    ] {
-        g.bench_function(format!("{label}/two_link_10s_dopri5_1e-9"), |b| {
-            b.iter(|| black_box(run_arm(a, dopri5_1e9())))
-        });
-        g.bench_function(format!("{label}/two_link_10s_dop853_1e-9"), |b| {
-            b.iter(|| black_box(run_arm(a, dop853_1e9())))
-        });
-        // every step recorded, with its energy
-        g.bench_function(format!("{label}/two_link_10s_rk4_dt1e-4"), |b| {
+/// The unicycle cases of one system, called as a Rust user would: through its own
+/// type, so that the integrator is compiled for it.
+fn bench_unicycle<S: System>(g: &mut BenchmarkGroup<'_, WallTime>, label: &str, u: &S) {
+    g.bench_function(format!("{label}/unicycle_100s_dopri5_1e-9"), |b| {
+        b.iter(|| black_box(run_unicycle(u, dopri5_1e9())))
+    });
+    g.bench_function(format!("{label}/unicycle_100s_dop853_1e-9"), |b| {
+        b.iter(|| black_box(run_unicycle(u, dop853_1e9())))
+    });
+}
+
+/// The arm's cases of one system (`suffix` names what is recorded).
+fn bench_arm<S: System>(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    label: &str,
+    suffix: &str,
+    a: &S,
+    rk4: bool,
+) {
+    g.bench_function(format!("{label}/two_link_10s_dopri5_1e-9{suffix}"), |b| {
+        b.iter(|| black_box(run_arm(a, dopri5_1e9())))
+    });
+    g.bench_function(format!("{label}/two_link_10s_dop853_1e-9{suffix}"), |b| {
+        b.iter(|| black_box(run_arm(a, dop853_1e9())))
+    });
+    if rk4 {
+        g.bench_function(format!("{label}/two_link_10s_rk4_dt1e-4{suffix}"), |b| {
             b.iter(|| black_box(run_arm(a, Method::Rk4 { dt: 1e-4 })))
         });
     }
+}
+
+fn bench(c: &mut Criterion) {
+    report();
+    let mut g = c.benchmark_group("simulate");
+    g.sample_size(20).measurement_time(Duration::from_secs(5));
+    bench_unicycle(&mut g, "hand", &unicycle());
+    bench_unicycle(&mut g, "compiled", &compiled_unicycle());
+    // every step recorded with its energy, as `kinodyn simulate` records it
+    let arm_compiled = compiled_arm();
+    bench_arm(&mut g, "hand", "", &arm(), true);
+    bench_arm(&mut g, "compiled", "", &arm_compiled, true);
+    bench_arm(&mut g, "generated", "", &generated_arm(), true);
+    // t, x and u at every step, as SciPy's solve_ivp records t and y
+    bench_arm(&mut g, "hand", "_states", &arm_states_only(), false);
+    bench_arm(
+        &mut g,
+        "generated",
+        "_states",
+        &generated_arm_states_only(),
+        false,
+    );
     // the bare RK4 step loop keeping only the final state
     g.bench_function("hand/two_link_10s_rk4_dt1e-4_final_state", |b| {
         b.iter(|| black_box(rk4_final_state(|x, dx| RODS.rhs(x, &[0.0, 0.0], dx))))

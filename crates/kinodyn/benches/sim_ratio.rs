@@ -25,8 +25,9 @@ use std::hint::black_box;
 use std::time::Instant;
 use two_link::RODS;
 
-/// Mean wall time of `reps` runs, in µs.
-fn time(sys: &dyn System, method: Method, tf: f64, x0: &[f64], u: &[f64], reps: usize) -> f64 {
+/// Mean wall time of `reps` runs, in µs (through the system's own type, as a Rust
+/// user calls `simulate`).
+fn time<S: System>(sys: &S, method: Method, tf: f64, x0: &[f64], u: &[f64], reps: usize) -> f64 {
     let opts = Options::new(0.0, tf, method);
     let start = Instant::now();
     for _ in 0..reps {
@@ -41,8 +42,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// Median times of `hand` and `compiled` over `rounds` interleaved rounds.
-fn interleaved(
-    (hand, compiled): (&dyn System, &dyn System),
+fn interleaved<H: System, C: System>(
+    (hand, compiled): (&H, &C),
     method: Method,
     (tf, x0, u): (f64, &[f64], &[f64]),
     rounds: usize,

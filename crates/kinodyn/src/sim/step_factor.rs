@@ -41,7 +41,11 @@ pub(crate) fn log2(x: f64) -> f64 {
 #[inline]
 pub(crate) fn exp2(y: f64) -> f64 {
     let y = y.clamp(-1000.0, 1000.0);
-    let i = y.floor();
+    // ⌊y⌋ from the nearest integer r (adding and subtracting 1.5·2⁵² rounds):
+    // `floor` is a library call on the baseline x86-64 target
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let r = (y + ROUND) - ROUND;
+    let i = if r > y { r - 1.0 } else { r };
     let w = (y - i - 0.5) * std::f64::consts::LN_2;
     // e^w = Σ wʲ/j!, j ≤ 8, by Horner's rule
     const INV_FACTORIAL: [f64; 9] = [
