@@ -66,6 +66,7 @@ mod factor;
 mod fuse;
 mod instr;
 mod lower;
+mod op;
 mod pair;
 mod regalloc;
 mod rewrite;
@@ -120,7 +121,7 @@ pub fn compile(exprs: &[Expr], inputs: &[Symbol]) -> Result<Tape, CompileError> 
         id: tape::next_id(),
         n_inputs: ssa.n_inputs,
         consts: ssa.consts,
-        program: exec::Program::new(&alloc.code),
+        program: exec::Program::new(&alloc.code, alloc.n_registers),
         code: alloc.code,
         outputs: alloc.outputs,
         n_registers: alloc.n_registers,

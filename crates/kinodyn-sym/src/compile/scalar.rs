@@ -80,7 +80,7 @@ macro_rules! float_scalar {
             fn sin_cos(self) -> (Self, Self) {
                 $sin_cos(self)
             }
-            #[inline]
+            #[inline(always)]
             fn sin_cos2(x: [Self; 2]) -> ([Self; 2], [Self; 2]) {
                 $sin_cos2(x)
             }

@@ -109,7 +109,7 @@ impl Tape {
     /// A workspace of the right size for this tape.
     pub fn workspace<S: Scalar>(&self) -> Workspace<S> {
         Workspace {
-            registers: vec![S::from_f64(0.0); self.n_registers],
+            registers: vec![S::from_f64(0.0); self.program.file_len()],
             loaded: 0,
         }
     }
@@ -148,10 +148,11 @@ impl Tape {
             self.outputs.len(),
             out.len()
         );
-        if ws.registers.len() < self.n_registers {
-            ws.registers.resize(self.n_registers, S::from_f64(0.0));
+        let file_len = self.program.file_len();
+        if ws.registers.len() < file_len {
+            ws.registers.resize(file_len, S::from_f64(0.0));
         }
-        let r = &mut ws.registers[..self.n_registers];
+        let r = &mut ws.registers[..file_len];
         let (fixed, _) = r.split_at_mut(self.n_inputs + self.consts.len());
         let (ins, cs) = fixed.split_at_mut(self.n_inputs);
         let (first, rest) = ins.split_at_mut(x.len());
