@@ -40,7 +40,7 @@ const MAX_TERMS: usize = u8::MAX as usize;
 /// The operations of a tape, with register indices of type `R`, and the terms of
 /// their dot products.
 #[derive(Clone, Debug)]
-struct Ops<R> {
+struct Ops<R: Index> {
     ops: Vec<Op<R>>,
     terms: Vec<Term<R>>,
 }
@@ -127,6 +127,36 @@ fn single<R: Index>(ins: &Instr) -> Option<Op<R>> {
     })
 }
 
+/// The dot product of the chain `terms` (2 to [`Index::INLINE`] products, all
+/// added) into `d`, its factors held in the operation.
+fn inline<R: Index>(d: Reg, init: Init, terms: &[(Reg, Reg, f64)]) -> Option<Op<R>> {
+    let mut ab = Vec::with_capacity(2 * terms.len());
+    for &(a, b, _) in terms {
+        ab.push(idx(a)?);
+        ab.push(idx(b)?);
+    }
+    let (d, ab) = (idx(d)?, R::pack(&ab));
+    Some(match init {
+        Init::Register(c) => {
+            let c = idx(c)?;
+            match terms.len() {
+                2 => Op::Dot2(d, c, ab),
+                3 => Op::Dot3(d, c, ab),
+                4 => Op::Dot4(d, c, ab),
+                5 => Op::Dot5(d, c, ab),
+                _ => Op::Dot6(d, c, ab),
+            }
+        }
+        Init::Product => match terms.len() {
+            2 => Op::MulDot2(d, ab),
+            3 => Op::MulDot3(d, ab),
+            4 => Op::MulDot4(d, ab),
+            5 => Op::MulDot5(d, ab),
+            _ => Op::MulDot6(d, ab),
+        },
+    })
+}
+
 /// The operations of `code` over indices `R` (None: an index does not fit).
 fn build<R: Index>(code: &[Instr]) -> Option<Ops<R>> {
     let mut p = Ops {
@@ -151,6 +181,8 @@ fn build<R: Index>(code: &[Instr]) -> Option<Ops<R>> {
         }
         if chain.len() == 1 {
             p.ops.push(single(&code[i])?);
+        } else if chain.len() <= R::INLINE && chain.iter().all(|t| t.2 > 0.0) {
+            p.ops.push(inline(d, init, &chain)?);
         } else {
             let dr: R = idx(d)?;
             for (k, part) in chain.chunks(MAX_TERMS).enumerate() {
@@ -211,6 +243,7 @@ impl Program {
     ///
     /// # Panics
     /// If `r` is shorter than [`file_len`](Program::file_len).
+    #[inline(never)]
     pub fn run<S: Scalar>(&self, r: &mut [S]) {
         match &self.code {
             Code::Small(p) => {

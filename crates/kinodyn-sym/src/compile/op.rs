@@ -13,6 +13,14 @@ use std::ops::IndexMut;
 /// A register index of an executable program: `u8` (a file of 256 registers) or
 /// `u32` (any file, indexing checked).
 pub(super) trait Index: Copy + std::fmt::Debug + TryFrom<u32> {
+    /// The operands of a dot product held in its operation: the factors
+    /// (a₁, b₁, a₂, b₂, …) of up to [`INLINE`](Index::INLINE) products.
+    type Pairs: Copy + std::fmt::Debug + AsRef<[Self]>;
+    /// Most products of a dot product held in its operation (0: none, every dot
+    /// product reads its terms from the table).
+    const INLINE: usize;
+    /// The factors `ab` (at most 2·[`INLINE`](Index::INLINE)), padded.
+    fn pack(ab: &[Self]) -> Self::Pairs;
     /// The index as a position in the register file.
     fn at(self) -> usize;
     /// The index of the register `k` places after this one (k ≤ 3; in the file
@@ -21,6 +29,13 @@ pub(super) trait Index: Copy + std::fmt::Debug + TryFrom<u32> {
 }
 
 impl Index for u8 {
+    type Pairs = [u8; 12];
+    const INLINE: usize = 6;
+    fn pack(ab: &[u8]) -> [u8; 12] {
+        let mut p = [0; 12];
+        p[..ab.len()].copy_from_slice(ab);
+        p
+    }
     #[inline(always)]
     fn at(self) -> usize {
         self as usize
@@ -34,6 +49,12 @@ impl Index for u8 {
 }
 
 impl Index for u32 {
+    // An operation of u32 indices stays 20 bytes: its dot products use the table.
+    type Pairs = [u32; 0];
+    const INLINE: usize = 0;
+    fn pack(_: &[u32]) -> [u32; 0] {
+        []
+    }
     #[inline(always)]
     fn at(self) -> usize {
         self as usize
@@ -58,7 +79,7 @@ pub(super) struct Term<R> {
 /// An executable operation over registers indexed by `R`; each instruction of
 /// [`Instr`](super::Instr) of the same name computes the same.
 #[derive(Clone, Copy, Debug)]
-pub(super) enum Op<R> {
+pub(super) enum Op<R: Index> {
     Add(R, R, R),
     Sub(R, R, R),
     Mul(R, R, R),
@@ -100,6 +121,48 @@ pub(super) enum Op<R> {
         len: u8,
         start: u32,
     },
+    /// `DotN(d, c, ab)`: r[d] = r[c] + r[a₁]·r[b₁] + … + r[a_N]·r[b_N], left to right,
+    /// the factors (a₁, b₁, …) held in `ab` (a chain of additions only: one with a
+    /// subtraction reads its terms and signs from the table, as `Dot`).
+    Dot2(R, R, R::Pairs),
+    Dot3(R, R, R::Pairs),
+    Dot4(R, R, R::Pairs),
+    Dot5(R, R, R::Pairs),
+    Dot6(R, R, R::Pairs),
+    /// `MulDotN(d, ab)`: r[d] = r[a₁]·r[b₁] + … + r[a_N]·r[b_N], left to right.
+    MulDot2(R, R::Pairs),
+    MulDot3(R, R::Pairs),
+    MulDot4(R, R::Pairs),
+    MulDot5(R, R::Pairs),
+    MulDot6(R, R::Pairs),
+}
+
+/// acc + r[a_k]·r[b_k] for the pairs k = FROM..TO of `ab`, left to right (unrolled).
+#[inline(always)]
+fn sum<S, R, F, const FROM: usize, const TO: usize>(r: &F, mut acc: S, ab: &R::Pairs) -> S
+where
+    S: Scalar,
+    R: Index,
+    F: IndexMut<usize, Output = S> + ?Sized,
+{
+    let ab = ab.as_ref();
+    for k in FROM..TO {
+        acc = acc + r[ab[2 * k].at()] * r[ab[2 * k + 1].at()];
+    }
+    acc
+}
+
+/// r[a₁]·r[b₁] + … + r[a_N]·r[b_N], left to right.
+#[inline(always)]
+fn products<S, R, F, const N: usize>(r: &F, ab: &R::Pairs) -> S
+where
+    S: Scalar,
+    R: Index,
+    F: IndexMut<usize, Output = S> + ?Sized,
+{
+    let p = ab.as_ref();
+    let first = r[p[0].at()] * r[p[1].at()];
+    sum::<S, R, F, 1, N>(r, first, ab)
 }
 
 /// Runs `ops` on the register file `r` (the terms of their dot products in `terms`).
@@ -170,6 +233,16 @@ where
                 }
                 r[d.at()] = acc;
             }
+            Op::Dot2(d, c, ab) => r[d.at()] = sum::<S, R, F, 0, 2>(r, r[c.at()], &ab),
+            Op::Dot3(d, c, ab) => r[d.at()] = sum::<S, R, F, 0, 3>(r, r[c.at()], &ab),
+            Op::Dot4(d, c, ab) => r[d.at()] = sum::<S, R, F, 0, 4>(r, r[c.at()], &ab),
+            Op::Dot5(d, c, ab) => r[d.at()] = sum::<S, R, F, 0, 5>(r, r[c.at()], &ab),
+            Op::Dot6(d, c, ab) => r[d.at()] = sum::<S, R, F, 0, 6>(r, r[c.at()], &ab),
+            Op::MulDot2(d, ab) => r[d.at()] = products::<S, R, F, 2>(r, &ab),
+            Op::MulDot3(d, ab) => r[d.at()] = products::<S, R, F, 3>(r, &ab),
+            Op::MulDot4(d, ab) => r[d.at()] = products::<S, R, F, 4>(r, &ab),
+            Op::MulDot5(d, ab) => r[d.at()] = products::<S, R, F, 5>(r, &ab),
+            Op::MulDot6(d, ab) => r[d.at()] = products::<S, R, F, 6>(r, &ab),
         }
     }
 }

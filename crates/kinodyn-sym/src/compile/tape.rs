@@ -156,8 +156,8 @@ impl Tape {
         let (fixed, _) = r.split_at_mut(self.n_inputs + self.consts.len());
         let (ins, cs) = fixed.split_at_mut(self.n_inputs);
         let (first, rest) = ins.split_at_mut(x.len());
-        first.copy_from_slice(x);
-        rest.copy_from_slice(y);
+        copy_small(first, x);
+        copy_small(rest, y);
         if ws.loaded != self.id {
             for (slot, &c) in cs.iter_mut().zip(&self.consts) {
                 *slot = S::from_f64(c);
@@ -202,6 +202,24 @@ impl Tape {
                 ws,
             );
         }
+    }
+}
+
+/// `dst = src` (equal lengths) without a call to `memcpy`, which for the few inputs of
+/// a tape (4 for the 2-link arm) costs more than the copy: blocks of four, then the
+/// last 0 to 3 one by one.
+#[inline(always)]
+fn copy_small<S: Copy>(dst: &mut [S], src: &[S]) {
+    let mut d = dst.chunks_exact_mut(4);
+    let mut s = src.chunks_exact(4);
+    for (d, s) in (&mut d).zip(&mut s) {
+        d.copy_from_slice(s);
+    }
+    match (d.into_remainder(), s.remainder()) {
+        ([d0], [s0]) => *d0 = *s0,
+        ([d0, d1], [s0, s1]) => (*d0, *d1) = (*s0, *s1),
+        ([d0, d1, d2], [s0, s1, s2]) => (*d0, *d1, *d2) = (*s0, *s1, *s2),
+        _ => {}
     }
 }
 

@@ -115,3 +115,30 @@ fn registers_beyond_256_run_on_checked_indices_with_the_same_values() {
     let p = agrees(&code, 256, &[0.4, -2.2]);
     assert!(matches!(p.code, Code::Small(_)));
 }
+
+#[test]
+fn chains_of_additions_of_every_length_held_in_the_operation_agree() {
+    // r9 = r8 + r(k)·r(k+1) + … and r9 = r0·r1 + … for 2 to 8 products: up to 6
+    // held in the operation, longer ones read from the table.
+    let x = [0.3, -1.7, 2.9, 1e-3, -0.77, 5.5, 0.125, -3.0, 1e-12];
+    for n in 2..=8u32 {
+        for from_product in [false, true] {
+            let mut code = vec![if from_product {
+                Instr::Mul(9, 0, 1)
+            } else {
+                Instr::MulAdd(9, 0, 1, 8)
+            }];
+            for k in 1..n {
+                code.push(Instr::MulAdd(9, k % 8, (3 * k + 1) % 8, 9));
+            }
+            code.push(Instr::Add(10, 9, 9));
+            let p = agrees(&code, 11, &x);
+            assert_eq!(p.len(), 2, "{n} products");
+            let inline = match &p.code {
+                Code::Small(o) => o.terms.is_empty(),
+                Code::Large(_) => false,
+            };
+            assert_eq!(inline, n <= 6, "{n} products");
+        }
+    }
+}
