@@ -127,8 +127,8 @@ fn single<R: Index>(ins: &Instr) -> Option<Op<R>> {
     })
 }
 
-/// The dot product of the chain `terms` (2 to [`Index::INLINE`] products, all
-/// added) into `d`, its factors held in the operation.
+/// The dot product of the chain `terms` (2 to [`Index::INLINE`] products) into
+/// `d`, its factors (and signs, where one is subtracted) held in the operation.
 fn inline<R: Index>(d: Reg, init: Init, terms: &[(Reg, Reg, f64)]) -> Option<Op<R>> {
     let mut ab = Vec::with_capacity(2 * terms.len());
     for &(a, b, _) in terms {
@@ -136,8 +136,11 @@ fn inline<R: Index>(d: Reg, init: Init, terms: &[(Reg, Reg, f64)]) -> Option<Op<
         ab.push(idx(b)?);
     }
     let (d, ab) = (idx(d)?, R::pack(&ab));
-    Some(match init {
-        Init::Register(c) => {
+    let m = (terms.iter().enumerate())
+        .filter(|(_, t)| t.2 < 0.0)
+        .fold(0u8, |m, (k, _)| m | 1 << k);
+    Some(match (init, m) {
+        (Init::Register(c), 0) => {
             let c = idx(c)?;
             match terms.len() {
                 2 => Op::Dot2(d, c, ab),
@@ -147,12 +150,29 @@ fn inline<R: Index>(d: Reg, init: Init, terms: &[(Reg, Reg, f64)]) -> Option<Op<
                 _ => Op::Dot6(d, c, ab),
             }
         }
-        Init::Product => match terms.len() {
+        (Init::Register(c), m) => {
+            let c = idx(c)?;
+            match terms.len() {
+                2 => Op::SDot2(d, c, m, ab),
+                3 => Op::SDot3(d, c, m, ab),
+                4 => Op::SDot4(d, c, m, ab),
+                5 => Op::SDot5(d, c, m, ab),
+                _ => Op::SDot6(d, c, m, ab),
+            }
+        }
+        (Init::Product, 0) => match terms.len() {
             2 => Op::MulDot2(d, ab),
             3 => Op::MulDot3(d, ab),
             4 => Op::MulDot4(d, ab),
             5 => Op::MulDot5(d, ab),
             _ => Op::MulDot6(d, ab),
+        },
+        (Init::Product, m) => match terms.len() {
+            2 => Op::SMulDot2(d, m, ab),
+            3 => Op::SMulDot3(d, m, ab),
+            4 => Op::SMulDot4(d, m, ab),
+            5 => Op::SMulDot5(d, m, ab),
+            _ => Op::SMulDot6(d, m, ab),
         },
     })
 }
@@ -181,7 +201,7 @@ fn build<R: Index>(code: &[Instr]) -> Option<Ops<R>> {
         }
         if chain.len() == 1 {
             p.ops.push(single(&code[i])?);
-        } else if chain.len() <= R::INLINE && chain.iter().all(|t| t.2 > 0.0) {
+        } else if chain.len() <= R::INLINE {
             p.ops.push(inline(d, init, &chain)?);
         } else {
             let dr: R = idx(d)?;

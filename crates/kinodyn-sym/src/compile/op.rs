@@ -122,8 +122,7 @@ pub(super) enum Op<R: Index> {
         start: u32,
     },
     /// `DotN(d, c, ab)`: r[d] = r[c] + r[a₁]·r[b₁] + … + r[a_N]·r[b_N], left to right,
-    /// the factors (a₁, b₁, …) held in `ab` (a chain of additions only: one with a
-    /// subtraction reads its terms and signs from the table, as `Dot`).
+    /// the factors (a₁, b₁, …) held in `ab`.
     Dot2(R, R, R::Pairs),
     Dot3(R, R, R::Pairs),
     Dot4(R, R, R::Pairs),
@@ -135,6 +134,20 @@ pub(super) enum Op<R: Index> {
     MulDot4(R, R::Pairs),
     MulDot5(R, R::Pairs),
     MulDot6(R, R::Pairs),
+    /// `SDotN(d, c, signs, ab)`: as `DotN` with product k subtracted where bit k of
+    /// `signs` is set.
+    SDot2(R, R, u8, R::Pairs),
+    SDot3(R, R, u8, R::Pairs),
+    SDot4(R, R, u8, R::Pairs),
+    SDot5(R, R, u8, R::Pairs),
+    SDot6(R, R, u8, R::Pairs),
+    /// `SMulDotN(d, signs, ab)`: as `MulDotN` with product k subtracted where bit k
+    /// of `signs` is set (bit 0 is clear).
+    SMulDot2(R, u8, R::Pairs),
+    SMulDot3(R, u8, R::Pairs),
+    SMulDot4(R, u8, R::Pairs),
+    SMulDot5(R, u8, R::Pairs),
+    SMulDot6(R, u8, R::Pairs),
 }
 
 /// acc + r[a_k]·r[b_k] for the pairs k = FROM..TO of `ab`, left to right (unrolled).
@@ -148,6 +161,32 @@ where
     let ab = ab.as_ref();
     for k in FROM..TO {
         acc = acc + r[ab[2 * k].at()] * r[ab[2 * k + 1].at()];
+    }
+    acc
+}
+
+/// ±1 by a bit of a sign mask.
+const SIGNS: [f64; 2] = [1.0, -1.0];
+
+/// acc ± r[a_k]·r[b_k] for the pairs k = FROM..TO of `ab`, left to right (unrolled),
+/// subtracted where bit k of `signs` is set: acc + (−1)·p is acc − p exactly, and a
+/// multiplication off the accumulator's chain is cheaper than a branch on the sign.
+#[inline(always)]
+fn signed_sum<S, R, F, const FROM: usize, const TO: usize>(
+    r: &F,
+    mut acc: S,
+    signs: u8,
+    ab: &R::Pairs,
+) -> S
+where
+    S: Scalar,
+    R: Index,
+    F: IndexMut<usize, Output = S> + ?Sized,
+{
+    let ab = ab.as_ref();
+    for k in FROM..TO {
+        let sign = S::from_f64(SIGNS[usize::from((signs >> k) & 1)]);
+        acc = acc + r[ab[2 * k].at()] * r[ab[2 * k + 1].at()] * sign;
     }
     acc
 }
@@ -243,6 +282,36 @@ where
             Op::MulDot4(d, ab) => r[d.at()] = products::<S, R, F, 4>(r, &ab),
             Op::MulDot5(d, ab) => r[d.at()] = products::<S, R, F, 5>(r, &ab),
             Op::MulDot6(d, ab) => r[d.at()] = products::<S, R, F, 6>(r, &ab),
+            Op::SDot2(d, c, m, ab) => r[d.at()] = signed_sum::<S, R, F, 0, 2>(r, r[c.at()], m, &ab),
+            Op::SDot3(d, c, m, ab) => r[d.at()] = signed_sum::<S, R, F, 0, 3>(r, r[c.at()], m, &ab),
+            Op::SDot4(d, c, m, ab) => r[d.at()] = signed_sum::<S, R, F, 0, 4>(r, r[c.at()], m, &ab),
+            Op::SDot5(d, c, m, ab) => r[d.at()] = signed_sum::<S, R, F, 0, 5>(r, r[c.at()], m, &ab),
+            Op::SDot6(d, c, m, ab) => r[d.at()] = signed_sum::<S, R, F, 0, 6>(r, r[c.at()], m, &ab),
+            Op::SMulDot2(d, m, ab) => {
+                let p = ab.as_ref();
+                let first = r[p[0].at()] * r[p[1].at()];
+                r[d.at()] = signed_sum::<S, R, F, 1, 2>(r, first, m, &ab)
+            }
+            Op::SMulDot3(d, m, ab) => {
+                let p = ab.as_ref();
+                let first = r[p[0].at()] * r[p[1].at()];
+                r[d.at()] = signed_sum::<S, R, F, 1, 3>(r, first, m, &ab)
+            }
+            Op::SMulDot4(d, m, ab) => {
+                let p = ab.as_ref();
+                let first = r[p[0].at()] * r[p[1].at()];
+                r[d.at()] = signed_sum::<S, R, F, 1, 4>(r, first, m, &ab)
+            }
+            Op::SMulDot5(d, m, ab) => {
+                let p = ab.as_ref();
+                let first = r[p[0].at()] * r[p[1].at()];
+                r[d.at()] = signed_sum::<S, R, F, 1, 5>(r, first, m, &ab)
+            }
+            Op::SMulDot6(d, m, ab) => {
+                let p = ab.as_ref();
+                let first = r[p[0].at()] * r[p[1].at()];
+                r[d.at()] = signed_sum::<S, R, F, 1, 6>(r, first, m, &ab)
+            }
         }
     }
 }
