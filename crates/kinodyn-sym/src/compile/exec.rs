@@ -1,8 +1,8 @@
 //! The executable form of a tape, and its evaluator.
 //!
 //! The instructions are translated once into a flat list of operations
-//! ([`Op`](super::op::Op), run by [`execute`]): one `match` per operation, whose
-//! arms each load their operands, compute and store.
+//! ([`Op`](super::op::Op), run by [`execute`]): one `match` per operation — one
+//! jump through a table — whose arms load their operands, compute and store.
 //!
 //! **Dot products.** The sums of products of mechanics compile to chains
 //! `r = a₁·b₁ + c; r = a₂·b₂ + r; r = r − a₃·b₃; …` over one register `r`, or
@@ -11,20 +11,32 @@
 //! besides its dispatch. As one operation `r = ((c + a₁·b₁) + a₂·b₂) − a₃·b₃ …`
 //! (or `(a₁·b₁ + a₂·b₂) − …`) the accumulator stays in a machine register and the
 //! products, independent of it, overlap: the same operations in the same order, so
-//! the same roundings (a + b = b + a exactly), at about the latency of the additions
-//! alone. A link joins the chain when it is the next instruction, adds to or
-//! subtracts from the register the chain writes, writes that register again, and
-//! reads it as its accumulator only: the intermediate values are then read by
-//! nothing else.
+//! the same roundings (a + b = b + a exactly, acc + (−1)·p = acc − p exactly), at
+//! about the latency of the additions alone. A link joins the chain when it is the
+//! next instruction, adds to or subtracts from the register the chain writes, writes
+//! that register again, and reads it as its accumulator only: the intermediate
+//! values are then read by nothing else. Chains of 2 to 6 products hold their
+//! factors in the operation, unrolled (one operation per length, with and without
+//! subtractions); longer ones read (a, b, ±1) from a table of terms.
 //!
 //! **Register indices.** A program whose registers all fit in 256 (every tape of
 //! the models up to the 6-link chain) holds them as `u8` and runs on the first 256
 //! registers of the workspace as an array `[S; 256]`: an index of type `u8` is in
 //! bounds by its type, so no bounds check is emitted, without `unsafe`. An operation
-//! is then 8 bytes. Larger programs hold `u32` indices and index a slice, checked.
-//! Measured with callgrind on the 2-link arm's acceleration tape (12 operations),
-//! the flat `u8` form runs the tape in about half the machine instructions of the
-//! earlier two-level `match` over checked `u32` indices (see `BENCHMARKS.md`).
+//! is then 16 bytes (four to a cache line). Larger programs hold `u32` indices and
+//! index a slice, checked (an operation of 20 bytes; dot products from the table).
+//!
+//! **Cost**, counted with callgrind (machine instructions per evaluation, the
+//! trigonometric kernels included): the 2-link arm's acceleration tape (13
+//! instructions, 11 operations, one `SinCos2` of about 100) 323, against 435 for the
+//! earlier two-level `match` (an enum of `Instr` or dot product) over checked `u32`
+//! indices; the 6-link chain's (522 instructions, 216 operations) 7176 against
+//! 11708. Outside the dot products an operation costs about 11 instructions of
+//! dispatch (load the tag, jump through the table, advance, test the end) besides
+//! its own loads, arithmetic and store; a product inside a dot product about 5.
+//! Removing the bounds checks alone had measured no faster in wall-clock time
+//! before (the checks are predicted branches): what pays is fewer operations and
+//! fewer instructions per operation, together.
 
 use super::instr::{Instr, Reg};
 use super::op::{Index, Op, Term, execute};

@@ -29,8 +29,10 @@
 //!    scan by liveness, so that registers are reused and the working set stays in
 //!    cache.
 //! 6. **Dot products** (`exec.rs`): in the executable form, a chain of multiply-adds
-//!    into one register runs as one operation with its accumulator held in a
-//!    machine register (same operations, same roundings).
+//!    into one register (possibly starting from a product) runs as one operation
+//!    with its accumulator held in a machine register (same operations, same
+//!    roundings); operations are one flat enum, with `u8` register indices (no
+//!    bounds checks) where the tape has at most 256 registers.
 //!
 //! Otherwise the operation count is that of the given (factored) form with shared
 //! subtrees computed once. The value equals the tree's ([`crate::eval()`]) up to rounding: sums

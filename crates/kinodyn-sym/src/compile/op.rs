@@ -3,9 +3,9 @@
 //! One flat enum: every instruction of [`Instr`](super::Instr) with its register
 //! operands narrowed to the program's index type `R`, plus the dot products, so that
 //! each operation costs one `match` (one jump through a table). With `R = u8` an
-//! operation is 8 bytes (eight to a cache line) and the register file is an array
-//! of 256 scalars indexed by `u8`: every index is in bounds by its type, and no
-//! bounds check is emitted.
+//! operation is 16 bytes (four to a cache line), a dot product of up to 6 products
+//! holding its 12 factors, and the register file is an array of 256 scalars indexed
+//! by `u8`: every index is in bounds by its type, and no bounds check is emitted.
 
 use super::scalar::Scalar;
 use std::ops::IndexMut;

@@ -142,3 +142,10 @@ fn chains_of_additions_of_every_length_held_in_the_operation_agree() {
         }
     }
 }
+
+#[test]
+fn operations_are_compact() {
+    use super::super::op::Op;
+    assert_eq!(std::mem::size_of::<Op<u8>>(), 16);
+    assert_eq!(std::mem::size_of::<Op<u32>>(), 20);
+}
