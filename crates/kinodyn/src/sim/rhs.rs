@@ -56,9 +56,7 @@ impl<'a, S: System + ?Sized> Rhs<'a, S> {
             SystemError::SingularMassMatrix => Status::SingularMassMatrix,
             SystemError::NonFinite(_) => Status::NonFinite,
         })?;
-        // Σ 0·dxᵢ is ±0 exactly where every dxᵢ is finite (0·∞ and 0·NaN are
-        // NaN): one branch instead of one per component.
-        if dx.iter().fold(0.0, |s, &v| s + 0.0 * v) == 0.0 {
+        if all_finite(dx) {
             Ok(())
         } else {
             Err(Status::NonFinite)
@@ -72,5 +70,40 @@ impl<'a, S: System + ?Sized> Rhs<'a, S> {
         }
         self.input.eval(t, x, &mut self.u_sample);
         &self.u_sample
+    }
+}
+
+/// Whether every value is finite: an exponent field of all ones (∞ or NaN) carries
+/// into the sign bit when 2⁵² is added to it, and no other does. The bits are
+/// or-ed together, which vectorizes, and tested once: one branch instead of one
+/// per value.
+#[inline]
+fn all_finite(v: &[f64]) -> bool {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    let carry = v
+        .iter()
+        .fold(0u64, |acc, x| acc | ((x.to_bits() & EXPONENT) + (1 << 52)));
+    carry >> 63 == 0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::all_finite;
+
+    #[test]
+    fn finite_values_are_told_from_infinities_and_nan() {
+        assert!(all_finite(&[]));
+        assert!(all_finite(&[
+            0.0,
+            -0.0,
+            f64::MAX,
+            -f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324
+        ]));
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN, -f64::NAN] {
+            assert!(!all_finite(&[1.0, bad, 2.0]));
+            assert!(!all_finite(&[bad]));
+        }
     }
 }
