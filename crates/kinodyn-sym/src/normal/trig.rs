@@ -245,18 +245,28 @@ mod tests {
 
     #[test]
     fn product_to_sum_on_ids() {
+        // generators of two variables (not fixed ids: π's id depends on which test
+        // interns it first, and products fold its quarter turns)
+        use super::super::generator::{Gen, id_of};
+        let (gx, gy) = {
+            let (a, b) = (
+                id_of(Gen::Sym(crate::Symbol::new("trig_test_x"))),
+                id_of(Gen::Sym(crate::Symbol::new("trig_test_y"))),
+            );
+            (a.min(b), a.max(b))
+        };
         // sin x · sin x = ½ − ½ cos 2x.
-        let sx = TrigId::new(true, &[(1, r(1))]);
+        let sx = TrigId::new(true, &[(gx, r(1))]);
         let p = product(sx, sx);
         assert_eq!(p.len(), 2);
-        assert!(p.contains(&(-1, TrigId::new(false, &[(1, r(2))]))));
+        assert!(p.contains(&(-1, TrigId::new(false, &[(gx, r(2))]))));
         assert!(p.contains(&(1, TrigId::ONE)));
         // cos x · sin y = ½ sin(x + y) − ½ sin(x − y).
-        let cx = TrigId::new(false, &[(1, r(1))]);
-        let sy = TrigId::new(true, &[(2, r(1))]);
+        let cx = TrigId::new(false, &[(gx, r(1))]);
+        let sy = TrigId::new(true, &[(gy, r(1))]);
         let p = product(cx, sy);
-        assert!(p.contains(&(1, TrigId::new(true, &[(1, r(1)), (2, r(1))]))));
-        assert!(p.contains(&(-1, TrigId::new(true, &[(1, r(1)), (2, r(-1))]))));
+        assert!(p.contains(&(1, TrigId::new(true, &[(gx, r(1)), (gy, r(1))]))));
+        assert!(p.contains(&(-1, TrigId::new(true, &[(gx, r(1)), (gy, r(-1))]))));
         assert_eq!(TrigId::canonical(true, Freq::new()), None);
         assert_eq!(product(TrigId::ONE, sy).as_slice(), &[(2, sy)]);
     }
