@@ -96,3 +96,29 @@ pub fn close(a: &[f64], b: &[f64], tol: f64) {
         assert!((x - y).abs() <= tol, "{a:?} vs {b:?}");
     }
 }
+
+/// A file in the temporary directory, unique to this test process and name.
+pub fn temp(name: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("kinodyn_sim_{}_{name}", std::process::id()))
+}
+
+/// The pendulum's energy E = ½ m l² q̇² − m g l cos q (J), m = 1, g = 9.81.
+pub fn pendulum_energy(l: f64, x: &[f64]) -> f64 {
+    0.5 * l * l * x[1] * x[1] - 9.81 * l * x[0].cos()
+}
+
+/// The last sample of a trajectory's column `name`.
+pub fn last(j: &Value, name: &str) -> f64 {
+    let states: Vec<&str> = j["states"]
+        .as_array()
+        .expect("states")
+        .iter()
+        .map(|s| s.as_str().expect("name"))
+        .collect();
+    let i = states.iter().position(|s| *s == name).expect("a state");
+    *matrix(&j["x"])
+        .last()
+        .expect("samples")
+        .get(i)
+        .expect("entry")
+}

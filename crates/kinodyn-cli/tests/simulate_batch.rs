@@ -1,0 +1,214 @@
+//! `kinodyn simulate --batch`: reproducible draws of initial states and parameters,
+//! every run in the output file, for dynamic, kinematic and constrained models.
+
+mod common;
+
+use common::{close, kinodyn, last, matrix, numbers, pendulum_energy, temp};
+use serde_json::Value;
+
+/// The stdout and `--out` bytes of a batch run.
+fn batch_bytes(seed: &str, name: &str) -> (Vec<u8>, Vec<u8>) {
+    let path = temp(name);
+    let out = kinodyn(&[
+        "simulate",
+        "pendulum",
+        "--x0",
+        "0.5,0",
+        "--tf",
+        "0.5",
+        "--dt",
+        "0.25",
+        "--batch",
+        "6",
+        "--seed",
+        seed,
+        "--vary",
+        "q=-0.5..0.5",
+        "--vary",
+        "l=0.5..2",
+        "--json",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let file = std::fs::read(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    (out.stdout, file)
+}
+
+#[test]
+fn batches_are_reproducible_from_the_seed() {
+    let a = batch_bytes("7", "a.csv");
+    let b = batch_bytes("7", "b.csv");
+    let c = batch_bytes("8", "c.csv");
+    assert_eq!(a, b, "same seed, same bytes");
+    assert_ne!(a.0, c.0, "another seed, other draws");
+    assert_ne!(a.1, c.1);
+    let summary: Value = serde_json::from_slice(&a.0).unwrap();
+    assert_eq!(summary["runs"], 6);
+    assert_eq!(summary["status"]["finished"], 6);
+    // the CSV: a run column, 6 runs × (t = 0, 0.25, 0.5)
+    let csv = String::from_utf8(a.1).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("run,t,q,q_dot,tau,energy"));
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 18);
+    for (i, row) in rows.iter().enumerate() {
+        assert!(row.starts_with(&format!("{},", i / 3)), "{row}");
+    }
+}
+
+#[test]
+fn batch_draws_set_states_and_parameters() {
+    let path = temp("pendulum_runs.json");
+    let out = kinodyn(&[
+        "simulate",
+        "pendulum",
+        "--x0",
+        "0.5,0",
+        "--tf",
+        "0.5",
+        "--batch",
+        "5",
+        "--seed",
+        "1",
+        "--vary",
+        "q=-0.5..0.5",
+        "--vary",
+        "l=0.5..2",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let runs: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let _ = std::fs::remove_file(&path);
+    let runs = runs.as_array().expect("an array of runs");
+    assert_eq!(runs.len(), 5);
+    let mut lengths = Vec::new();
+    for (i, r) in runs.iter().enumerate() {
+        assert_eq!(r["run"], i);
+        let x0 = numbers(&r["x0"]);
+        let l = r["params"]["l"].as_f64().expect("l drawn");
+        assert!((-0.5..0.5).contains(&x0[0]) && x0[1] == 0.0, "{x0:?}");
+        assert!((0.5..2.0).contains(&l));
+        lengths.push(l);
+        let x = matrix(&r["x"]);
+        assert_eq!(x[0], x0);
+        // the energy of each run is that of its own rod length, and is conserved
+        let e = numbers(&r["energy"]);
+        for (e, x) in e.iter().zip(&x) {
+            assert!((e - pendulum_energy(l, x)).abs() < 1e-9, "run {i}");
+        }
+        assert!(r["energy_drift"].as_f64().unwrap() < 1e-7);
+    }
+    lengths.dedup();
+    assert_eq!(lengths.len(), 5, "a draw per run");
+}
+
+#[test]
+fn kinematic_batch_sets_the_wheelbase_of_each_run() {
+    // constant v, φ: θ = v tan φ t / l for each run's l
+    let path = temp("car_runs.json");
+    let out = kinodyn(&[
+        "simulate",
+        "car_rwd",
+        "--x0",
+        "0,0,0,0.3",
+        "--u",
+        "2,0",
+        "--tf",
+        "1",
+        "--batch",
+        "4",
+        "--vary",
+        "l=1..3",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let runs: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let _ = std::fs::remove_file(&path);
+    for r in runs.as_array().unwrap() {
+        let l = r["params"]["l"].as_f64().unwrap();
+        let x = matrix(&r["x"]);
+        let theta = x.last().unwrap()[2];
+        assert!((theta - 2.0 * 0.3f64.tan() / l).abs() < 1e-8, "l = {l}");
+    }
+}
+
+#[test]
+fn constrained_batch_recompiles_each_drawn_mass() {
+    let out = temp("constrained_batch.json");
+    let code = kinodyn(&[
+        "simulate",
+        "unicycle_dynamic",
+        "--x0",
+        "0,0,0,0,0",
+        "--u",
+        "1, 0",
+        "--tf",
+        "2",
+        "--batch",
+        "4",
+        "--seed",
+        "3",
+        "--vary",
+        "m=1..3",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .status
+    .code();
+    assert_eq!(code, Some(0));
+    let runs: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    std::fs::remove_file(&out).ok();
+    let runs = runs.as_array().expect("an array of runs");
+    assert_eq!(runs.len(), 4);
+    for run in runs {
+        let m = run["params"]["m"].as_f64().expect("the drawn m");
+        assert!((1.0..=3.0).contains(&m));
+        // v(2) = u1·2/m
+        close(&[last(run, "v")], &[2.0 / m], 1e-9);
+    }
+}
+
+#[test]
+fn dynamic_extension_batch_sets_the_wheelbase_of_each_run() {
+    // φ = 0.3 held, v = t: θ̇ = v tan φ / l, θ(2) = 2 tan(0.3) / l.
+    let out = temp("extension_batch.json");
+    let code = kinodyn(&[
+        "simulate",
+        "car_rwd",
+        "--variant",
+        "dynamic",
+        "--x0",
+        "0,0,0,0.3,0,0",
+        "--u",
+        "1, 0",
+        "--tf",
+        "2",
+        "--batch",
+        "3",
+        "--vary",
+        "l=1..3",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+    .status
+    .code();
+    assert_eq!(code, Some(0));
+    let runs: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    std::fs::remove_file(&out).ok();
+    for run in runs.as_array().expect("runs") {
+        let l = run["params"]["l"].as_f64().expect("the drawn l");
+        close(&[last(run, "theta")], &[2.0 * 0.3f64.tan() / l], 1e-9);
+    }
+}
