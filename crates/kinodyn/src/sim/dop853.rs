@@ -31,7 +31,7 @@
 //! there (a new first stage).
 
 use super::dop853_tableau::{A, B, BHH, C, D, ER};
-use super::dopri5::Lanes;
+use super::lanes::Lanes;
 
 /// Tolerances and step limits of DOP853 (the fields of
 /// [`Dopri5Options`](super::Dopri5Options), in a type of its own so that a
@@ -159,7 +159,7 @@ impl Dop853 {
 }
 
 /// The work space of [`Dop853`] in the storage `V` (see
-/// [`Lanes`](super::dopri5::Lanes)).
+/// [`Lanes`]).
 #[derive(Clone, Debug)]
 pub(super) struct Stages<V> {
     /// k₁ … k₁₆ (index s − 1).

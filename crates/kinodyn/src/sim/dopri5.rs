@@ -22,6 +22,8 @@
 //! runs into it. The run stops at each input
 //! breakpoint and restarts there (a new first stage).
 
+use super::lanes::Lanes;
+
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
 const C4: f64 = 4.0 / 5.0;
@@ -161,28 +163,7 @@ impl Dopri5 {
     }
 }
 
-/// The n values of one stage, solution or dense-output coefficient: a
-/// `Vec<f64>` for any n, or `[f64; N]` where n = N is known at compile time, so
-/// that the loops over the states unroll and need no bounds checks.
-pub(super) trait Lanes: AsRef<[f64]> + AsMut<[f64]> + Clone {
-    /// n zeros.
-    fn zeros(n: usize) -> Self;
-}
-
-impl Lanes for Vec<f64> {
-    fn zeros(n: usize) -> Self {
-        vec![0.0; n]
-    }
-}
-
-impl<const N: usize> Lanes for [f64; N] {
-    fn zeros(n: usize) -> Self {
-        debug_assert_eq!(n, N);
-        [0.0; N]
-    }
-}
-
-/// The work space of [`Dopri5`] in the storage `V`.
+/// The work space of [`Dopri5`] in the storage `V` (see [`Lanes`]).
 #[derive(Clone, Debug)]
 pub(super) struct Stages<V> {
     k: [V; 7],

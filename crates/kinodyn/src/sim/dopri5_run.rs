@@ -7,8 +7,9 @@
 //! over the states unroll and need no bounds checks.
 
 use super::Options;
-use super::adaptive::{self, Control, EmbeddedPair, Tolerances};
-use super::dopri5::{Dopri5Options, Lanes, Stages};
+use super::adaptive::{Control, EmbeddedPair, Tolerances};
+use super::dopri5::{Dopri5Options, Stages};
+use super::lanes::{self, Lanes, SizedPair};
 use super::rhs::Rhs;
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
@@ -86,6 +87,16 @@ impl<V: Lanes> EmbeddedPair for Fixed<V> {
     }
 }
 
+/// DOPRI5 in any storage: [`Fixed`] of each size.
+struct AnySize;
+
+impl SizedPair for AnySize {
+    type Pair<V: Lanes> = Fixed<V>;
+    fn new<V: Lanes>(n: usize) -> Fixed<V> {
+        Fixed(Stages::new(n))
+    }
+}
+
 /// Runs DOPRI5 from (t₀, x₀) to t_f.
 pub(crate) fn run<S: System + ?Sized>(
     rhs: &mut Rhs<'_, S>,
@@ -100,17 +111,5 @@ pub(crate) fn run<S: System + ?Sized>(
         h0: o.h0,
         h_max: o.h_max,
     };
-    let n = x0.len();
-    let b = breakpoints;
-    match n {
-        1 => adaptive::run(Fixed(Stages::<[f64; 1]>::new(n)), rhs, x0, opts, &tol, b),
-        2 => adaptive::run(Fixed(Stages::<[f64; 2]>::new(n)), rhs, x0, opts, &tol, b),
-        3 => adaptive::run(Fixed(Stages::<[f64; 3]>::new(n)), rhs, x0, opts, &tol, b),
-        4 => adaptive::run(Fixed(Stages::<[f64; 4]>::new(n)), rhs, x0, opts, &tol, b),
-        5 => adaptive::run(Fixed(Stages::<[f64; 5]>::new(n)), rhs, x0, opts, &tol, b),
-        6 => adaptive::run(Fixed(Stages::<[f64; 6]>::new(n)), rhs, x0, opts, &tol, b),
-        7 => adaptive::run(Fixed(Stages::<[f64; 7]>::new(n)), rhs, x0, opts, &tol, b),
-        8 => adaptive::run(Fixed(Stages::<[f64; 8]>::new(n)), rhs, x0, opts, &tol, b),
-        _ => adaptive::run(Fixed(Stages::<Vec<f64>>::new(n)), rhs, x0, opts, &tol, b),
-    }
+    lanes::run::<AnySize, S>(rhs, x0, opts, &tol, breakpoints)
 }

@@ -36,6 +36,7 @@ pub mod dopri5;
 mod dopri5_run;
 mod event;
 mod input;
+mod lanes;
 mod record;
 mod rhs;
 pub mod rk4;
