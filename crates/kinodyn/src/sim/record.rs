@@ -2,8 +2,7 @@
 //! integrator's dense output.
 
 use super::event::Watch;
-use super::rhs::Rhs;
-use super::rk4::check_finite;
+use super::rhs::{Rhs, check_finite};
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
 use super::{Method, Options, Output};
@@ -71,11 +70,8 @@ impl Recorder {
         rhs: &mut Rhs<'_, S>,
     ) -> Result<(Self, Option<Watch<'e>>, bool), Box<Trajectory>> {
         let mut rec = Recorder::new(opts.output, opts.t0, opts.tf, x0, rhs);
-        rec.traj.reserve(
-            expected_samples(opts),
-            x0.len(),
-            rhs.input_at(opts.t0, x0).len(),
-        );
+        rec.traj
+            .reserve(expected_samples(opts), x0.len(), rhs.n_inputs());
         let watch = opts.event.as_ref().map(|e| Watch::new(e, opts.t0, x0));
         if let Some(st) = check_finite(x0) {
             return Err(Box::new(rec.finish(opts.t0, x0, st, rhs)));

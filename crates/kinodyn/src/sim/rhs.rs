@@ -63,6 +63,11 @@ impl<'a, S: System + ?Sized> Rhs<'a, S> {
         }
     }
 
+    /// m, the number of inputs.
+    pub(crate) fn n_inputs(&self) -> usize {
+        self.u.len()
+    }
+
     /// u(t, x), the right-continuous input value recorded with a sample.
     pub(crate) fn input_at(&mut self, t: f64, x: &[f64]) -> &[f64] {
         if self.constant {
@@ -78,12 +83,17 @@ impl<'a, S: System + ?Sized> Rhs<'a, S> {
 /// or-ed together, which vectorizes, and tested once: one branch instead of one
 /// per value.
 #[inline]
-fn all_finite(v: &[f64]) -> bool {
+pub(crate) fn all_finite(v: &[f64]) -> bool {
     const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
     let carry = v
         .iter()
         .fold(0u64, |acc, x| acc | ((x.to_bits() & EXPONENT) + (1 << 52)));
     carry >> 63 == 0
+}
+
+/// `NonFinite` if a component of x is NaN or infinite.
+pub(crate) fn check_finite(x: &[f64]) -> Option<Status> {
+    (!all_finite(x)).then_some(Status::NonFinite)
 }
 
 #[cfg(test)]

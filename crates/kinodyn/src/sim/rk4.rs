@@ -10,7 +10,7 @@
 
 use super::Options;
 use super::record::Recorder;
-use super::rhs::Rhs;
+use super::rhs::{Rhs, check_finite};
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
 
@@ -167,9 +167,4 @@ pub(crate) fn run<S: System + ?Sized>(
         std::mem::swap(&mut x, &mut x_new);
     }
     rec.finish(t, &x, Status::Finished, rhs)
-}
-
-/// `NonFinite` if a component of x is NaN or infinite.
-pub(crate) fn check_finite(x: &[f64]) -> Option<Status> {
-    (!x.iter().all(|v| v.is_finite())).then_some(Status::NonFinite)
 }
