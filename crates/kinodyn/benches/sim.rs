@@ -21,64 +21,22 @@
 // `criterion_group!` defines an undocumented public function.
 #![allow(missing_docs)]
 
-#[path = "generated/planar_2link.rs"]
-mod planar_2link;
-#[path = "common/two_link.rs"]
-mod two_link;
+#[path = "common/sim_systems.rs"]
+mod sim_systems;
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, black_box, criterion_group, criterion_main};
 use kinodyn::compiled::{DynamicSystem, KinematicSystem};
 use kinodyn::model::Model;
 use kinodyn::sim::{
-    Dop853Options, Dopri5Options, FnSystem, Input, Method, Options, RhsFn, System, Trajectory,
-    simulate,
+    Dop853Options, Dopri5Options, Input, Method, Options, System, Trajectory, simulate,
+};
+use sim_systems::two_link::RODS;
+use sim_systems::{
+    arm, arm_states_only, generated_arm, generated_arm_states_only, planar_2link, unicycle,
 };
 use std::f64::consts::FRAC_PI_4;
 use std::time::Duration;
-use two_link::RODS;
-
-fn unicycle() -> impl System {
-    FnSystem::new(3, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
-        let (s, c) = x[2].sin_cos();
-        dx[0] = u[0] * c;
-        dx[1] = u[0] * s;
-        dx[2] = u[1];
-    })
-}
-
-fn arm() -> impl System {
-    arm_states_only().with_energy(|x| RODS.energy(x))
-}
-
-/// The hand-written arm recording t, x and u only, as SciPy's `solve_ivp` records t
-/// and y (its script computes the energy after the timed run).
-fn arm_states_only() -> FnSystem<impl RhsFn> {
-    FnSystem::new(4, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
-        RODS.rhs(x, u, dx)
-    })
-}
-
-/// The arm through the Rust code kinodyn generates for `planar_2link`
-/// (`kinodyn derive planar_2link --format rust --fold-parameters`, kept in
-/// `generated/planar_2link.rs`), as a user would wrap it.
-fn generated_arm() -> impl System {
-    generated_arm_states_only().with_energy(|x| RODS.energy(x))
-}
-
-/// The generated arm recording t, x and u only (see [`arm_states_only`]).
-fn generated_arm_states_only() -> FnSystem<impl RhsFn> {
-    FnSystem::new(4, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
-        let (Ok(x), Ok(u), Ok(dx)) = (
-            <&[f64; 4]>::try_from(x),
-            <&[f64; 2]>::try_from(u),
-            <&mut [f64; 4]>::try_from(dx),
-        ) else {
-            unreachable!("the integrator passes n = 4, m = 2")
-        };
-        planar_2link::xdot(x, u, dx).expect("M is positive definite");
-    })
-}
 
 fn dopri5_1e9() -> Method {
     Method::Dopri5(Dopri5Options {

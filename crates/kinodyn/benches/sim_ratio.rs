@@ -12,18 +12,16 @@
 
 #![allow(missing_docs)]
 
-#[path = "common/two_link.rs"]
-mod two_link;
+#[path = "common/sim_systems.rs"]
+mod sim_systems;
 
 use kinodyn::compiled::{DynamicSystem, KinematicSystem};
 use kinodyn::model::Model;
-use kinodyn::sim::{
-    Dop853Options, Dopri5Options, FnSystem, Input, Method, Options, System, simulate,
-};
+use kinodyn::sim::{Dop853Options, Dopri5Options, Input, Method, Options, System, simulate};
+use sim_systems::{arm, median, unicycle};
 use std::f64::consts::FRAC_PI_4;
 use std::hint::black_box;
 use std::time::Instant;
-use two_link::RODS;
 
 /// Mean wall time of `reps` runs, in µs (through the system's own type, as a Rust
 /// user calls `simulate`).
@@ -34,11 +32,6 @@ fn time<S: System>(sys: &S, method: Method, tf: f64, x0: &[f64], u: &[f64], reps
         black_box(simulate(sys, &mut Input::constant(u), x0, &opts).unwrap());
     }
     start.elapsed().as_secs_f64() / reps as f64 * 1e6
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
 
 /// Median times of `hand` and `compiled` over `rounds` interleaved rounds.
@@ -58,16 +51,7 @@ fn interleaved<H: System, C: System>(
 }
 
 fn main() {
-    let uni = FnSystem::new(3, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
-        let (s, c) = x[2].sin_cos();
-        dx[0] = u[0] * c;
-        dx[1] = u[0] * s;
-        dx[2] = u[1];
-    });
-    let arm = FnSystem::new(4, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
-        RODS.rhs(x, u, dx)
-    })
-    .with_energy(|x| RODS.energy(x));
+    let (uni, arm) = (unicycle(), arm());
     let compiled_uni = KinematicSystem::from_model(&Model::load("unicycle").unwrap()).unwrap();
     let compiled_arm = DynamicSystem::from_model(&Model::load("planar_2link").unwrap()).unwrap();
     let tol = 1e-9;

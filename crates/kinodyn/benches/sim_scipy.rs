@@ -24,22 +24,18 @@
 
 #![allow(missing_docs)]
 
-#[path = "generated/planar_2link.rs"]
-mod planar_2link;
-#[path = "common/two_link.rs"]
-mod two_link;
+#[path = "common/sim_systems.rs"]
+mod sim_systems;
 
 use kinodyn::compiled::{DynamicSystem, KinematicSystem};
 use kinodyn::model::Model;
-use kinodyn::sim::{
-    Dop853Options, Dopri5Options, FnSystem, Input, Method, Options, System, simulate,
-};
+use kinodyn::sim::{Dop853Options, Dopri5Options, Input, Method, Options, System, simulate};
+use sim_systems::{arm_states_only, generated_arm_states_only, median, unicycle};
 use std::f64::consts::FRAC_PI_4;
 use std::hint::black_box;
 use std::io::{BufRead, BufReader, Write};
 use std::process::{ChildStdin, ChildStdout, Command, Stdio};
 use std::time::Instant;
-use two_link::RODS;
 
 /// The Python side: one `solve_ivp` per line `case method`, answering
 /// `milliseconds evaluations`.
@@ -119,11 +115,6 @@ fn time<S: System>(
     start.elapsed().as_secs_f64() * 1e3 / reps as f64
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 /// One kinodyn system of a comparison, timed by `run(reps)`.
 type Timed<'a> = (&'a str, Box<dyn Fn(usize) -> f64 + 'a>);
 
@@ -173,26 +164,9 @@ fn main() {
         println!("sim_scipy: could not start {python} with scipy and {peer}");
         return;
     };
-    let uni = FnSystem::new(3, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
-        let (s, c) = x[2].sin_cos();
-        dx[0] = u[0] * c;
-        dx[1] = u[0] * s;
-        dx[2] = u[1];
-    });
+    let uni = unicycle();
     let compiled_uni = KinematicSystem::from_model(&Model::load("unicycle").unwrap()).unwrap();
-    let arm = FnSystem::new(4, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
-        RODS.rhs(x, u, dx)
-    });
-    let generated = FnSystem::new(4, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
-        let (Ok(x), Ok(u), Ok(dx)) = (
-            <&[f64; 4]>::try_from(x),
-            <&[f64; 2]>::try_from(u),
-            <&mut [f64; 4]>::try_from(dx),
-        ) else {
-            unreachable!("the integrator passes n = 4, m = 2")
-        };
-        planar_2link::xdot(x, u, dx).expect("M is positive definite");
-    });
+    let (arm, generated) = (arm_states_only(), generated_arm_states_only());
     let compiled_arm = DynamicSystem::from_model(&Model::load("planar_2link").unwrap()).unwrap();
     let (rtol, atol) = (1e-9, 1e-9);
     let dopri5 = Method::Dopri5(Dopri5Options {

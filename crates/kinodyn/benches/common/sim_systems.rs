@@ -1,0 +1,66 @@
+//! The right-hand sides the simulation benchmarks share, as a Rust user writes
+//! them: the unicycle and the 2-link arm by hand (`two_link.rs`), and the arm
+//! through the code kinodyn generates for `planar_2link`
+//! (`kinodyn derive planar_2link --format rust --fold-parameters`, kept in
+//! `generated/planar_2link.rs`).
+//!
+//! The `…_states_only` systems record t, x and u only, as SciPy's `solve_ivp`
+//! records t and y (the peer script computes the energy after its timed run); the
+//! others record the arm's energy too, as `kinodyn simulate` does.
+
+#![allow(dead_code)]
+
+#[path = "../generated/planar_2link.rs"]
+pub mod planar_2link;
+#[path = "two_link.rs"]
+pub mod two_link;
+
+use kinodyn::sim::{FnSystem, RhsFn};
+use two_link::RODS;
+
+/// The kinematic unicycle ẋ = v cos θ, ẏ = v sin θ, θ̇ = ω, u = (v, ω).
+pub fn unicycle() -> FnSystem<impl RhsFn> {
+    FnSystem::new(3, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
+        let (s, c) = x[2].sin_cos();
+        dx[0] = u[0] * c;
+        dx[1] = u[0] * s;
+        dx[2] = u[1];
+    })
+}
+
+/// The hand-written arm, recording its energy.
+pub fn arm() -> FnSystem<impl RhsFn> {
+    arm_states_only().with_energy(|x| RODS.energy(x))
+}
+
+/// The hand-written arm, recording t, x and u only.
+pub fn arm_states_only() -> FnSystem<impl RhsFn> {
+    FnSystem::new(4, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
+        RODS.rhs(x, u, dx)
+    })
+}
+
+/// The generated arm, recording its energy (by the hand-written E).
+pub fn generated_arm() -> FnSystem<impl RhsFn> {
+    generated_arm_states_only().with_energy(|x| RODS.energy(x))
+}
+
+/// The generated arm, recording t, x and u only.
+pub fn generated_arm_states_only() -> FnSystem<impl RhsFn> {
+    FnSystem::new(4, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
+        let (Ok(x), Ok(u), Ok(dx)) = (
+            <&[f64; 4]>::try_from(x),
+            <&[f64; 2]>::try_from(u),
+            <&mut [f64; 4]>::try_from(dx),
+        ) else {
+            unreachable!("the integrator passes n = 4, m = 2")
+        };
+        planar_2link::xdot(x, u, dx).expect("M is positive definite");
+    })
+}
+
+/// The median of `v` (the upper one of an even count).
+pub fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
