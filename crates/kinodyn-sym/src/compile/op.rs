@@ -204,6 +204,20 @@ where
     sum::<S, R, F, 1, N>(r, first, ab)
 }
 
+/// Σₖ ±r[a_k]·r[b_k] over the N pairs of `ab`, the signs by the bits of `signs`,
+/// from the first product (the sign of the first is +).
+#[inline(always)]
+fn signed_products<S, R, F, const N: usize>(r: &F, signs: u8, ab: &R::Pairs) -> S
+where
+    S: Scalar,
+    R: Index,
+    F: IndexMut<usize, Output = S> + ?Sized,
+{
+    let p = ab.as_ref();
+    let first = r[p[0].at()] * r[p[1].at()];
+    signed_sum::<S, R, F, 1, N>(r, first, signs, ab)
+}
+
 /// Runs `ops` on the register file `r` (the terms of their dot products in `terms`).
 ///
 /// Generic over the file: on `[S; 256]` with `R = u8` the indexing is unchecked by
@@ -287,31 +301,11 @@ where
             Op::SDot4(d, c, m, ab) => r[d.at()] = signed_sum::<S, R, F, 0, 4>(r, r[c.at()], m, &ab),
             Op::SDot5(d, c, m, ab) => r[d.at()] = signed_sum::<S, R, F, 0, 5>(r, r[c.at()], m, &ab),
             Op::SDot6(d, c, m, ab) => r[d.at()] = signed_sum::<S, R, F, 0, 6>(r, r[c.at()], m, &ab),
-            Op::SMulDot2(d, m, ab) => {
-                let p = ab.as_ref();
-                let first = r[p[0].at()] * r[p[1].at()];
-                r[d.at()] = signed_sum::<S, R, F, 1, 2>(r, first, m, &ab)
-            }
-            Op::SMulDot3(d, m, ab) => {
-                let p = ab.as_ref();
-                let first = r[p[0].at()] * r[p[1].at()];
-                r[d.at()] = signed_sum::<S, R, F, 1, 3>(r, first, m, &ab)
-            }
-            Op::SMulDot4(d, m, ab) => {
-                let p = ab.as_ref();
-                let first = r[p[0].at()] * r[p[1].at()];
-                r[d.at()] = signed_sum::<S, R, F, 1, 4>(r, first, m, &ab)
-            }
-            Op::SMulDot5(d, m, ab) => {
-                let p = ab.as_ref();
-                let first = r[p[0].at()] * r[p[1].at()];
-                r[d.at()] = signed_sum::<S, R, F, 1, 5>(r, first, m, &ab)
-            }
-            Op::SMulDot6(d, m, ab) => {
-                let p = ab.as_ref();
-                let first = r[p[0].at()] * r[p[1].at()];
-                r[d.at()] = signed_sum::<S, R, F, 1, 6>(r, first, m, &ab)
-            }
+            Op::SMulDot2(d, m, ab) => r[d.at()] = signed_products::<S, R, F, 2>(r, m, &ab),
+            Op::SMulDot3(d, m, ab) => r[d.at()] = signed_products::<S, R, F, 3>(r, m, &ab),
+            Op::SMulDot4(d, m, ab) => r[d.at()] = signed_products::<S, R, F, 4>(r, m, &ab),
+            Op::SMulDot5(d, m, ab) => r[d.at()] = signed_products::<S, R, F, 5>(r, m, &ab),
+            Op::SMulDot6(d, m, ab) => r[d.at()] = signed_products::<S, R, F, 6>(r, m, &ab),
         }
     }
 }
