@@ -1,13 +1,16 @@
 //! The adaptive driver shared by the embedded Runge–Kutta pairs (DOPRI5, DOP853):
 //! step-size control, breakpoints, failures and recording around a stepper.
 //!
-//! - A step is accepted where its error norm ‖e‖ ≤ 1. The next step is h / fac
-//!   with fac = clamp(‖e‖^expo₁ · ‖e_prev‖^−β / safety, 1/fac_max, 1/fac_min)
+//! - A step is accepted where its error norm ‖e‖ ≤ 1. The next step is h·g
+//!   with g = clamp(safety · ‖e‖^−expo₁ · ‖e_prev‖^β, fac_min, fac_max)
 //!   (PI control; ‖e_prev‖, of the last accepted step, not below 1e-4), not
 //!   larger than the rejected step after a rejection; a rejected step is retried
-//!   with h / min(1/fac_min, ‖e‖^expo₁ / safety). The powers come from fast
-//!   base-2 logarithms and exponentials (`step_factor`). Each pair gives its
-//!   constants ([`Control`]).
+//!   with h·max(fac_min, safety · ‖e‖^−expo₁). The powers come from fast
+//!   base-2 logarithms and exponentials (`step_factor`) of ‖e‖², without a
+//!   square root. Each pair gives its constants ([`Control`]).
+//! - The controller's arithmetic is on the run's critical path: the next step's
+//!   first stage waits for h_new, which waits for ‖e‖, which waits for the last
+//!   stage. So it multiplies where it could divide and takes no square root.
 //! - The initial step from Hairer's HINIT estimate for the pair's order unless
 //!   given.
 //! - A stage that is NaN or infinite, or where the system fails (a singular mass
@@ -73,8 +76,9 @@ pub(crate) trait EmbeddedPair {
         x: &[f64],
         h: f64,
     ) -> Result<(), Status>;
-    /// ‖e‖ of the last step.
-    fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64;
+    /// ‖e‖² of the last step (the square, so that no square root stands between
+    /// the last stage and the next step: log₂‖e‖ = ½ log₂‖e‖²).
+    fn error_norm_squared(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64;
     /// The work after ‖e‖ ≤ 1 before the step is taken (stages at its end, dense
     /// output where `dense_needed`); a failure rejects the step.
     fn complete<S: System + ?Sized>(
@@ -188,15 +192,15 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                 continue;
             }
             failure = None;
-            let err = dp.error_norm(&x, h, tol.rtol, tol.atol);
-            if !err.is_finite() {
+            let err2 = dp.error_norm_squared(&x, h, tol.rtol, tol.atol);
+            if !err2.is_finite() {
                 rec.rejected();
                 rejected = true;
                 h *= 0.25;
                 continue;
             }
-            let log_err = step_factor::log2(err);
-            if err <= 1.0 {
+            let log_err = 0.5 * step_factor::log2(err2);
+            if err2 <= 1.0 {
                 if let Err(st) = dp.complete(rhs, t, &x, h, dense_needed) {
                     rec.rejected();
                     failure = Some(st);
@@ -204,9 +208,11 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                     h *= 0.25;
                     continue;
                 }
-                let fac = (step_factor::exp2(c.expo1 * log_err - c.beta * log_fac_old) / c.safe)
-                    .clamp(1.0 / c.fac_max, 1.0 / c.fac_min);
-                let mut h_new = (h / fac).min(h_max);
+                // 1/fac = safety · ‖e‖^−expo₁ · ‖e_prev‖^β, multiplied rather than
+                // divided: a division's latency less before the next step
+                let grow = (c.safe * step_factor::exp2(c.beta * log_fac_old - c.expo1 * log_err))
+                    .clamp(c.fac_min, c.fac_max);
+                let mut h_new = (h * grow).min(h_max);
                 if rejected {
                     h_new = h_new.min(h);
                 }
@@ -228,7 +234,7 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                 rejected = false;
             } else {
                 rec.rejected();
-                h /= (step_factor::exp2(c.expo1 * log_err) / c.safe).min(1.0 / c.fac_min);
+                h *= (c.safe * step_factor::exp2(-c.expo1 * log_err)).max(c.fac_min);
                 rejected = true;
             }
         }

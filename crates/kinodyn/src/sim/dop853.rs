@@ -128,7 +128,7 @@ impl Dop853 {
     /// scᵢ = atol + rtol·max(|xᵢ|, |x̂ᵢ|); the denominator is n where
     /// E₅ + 0.01 E₃ = 0. Non-finite if a value overflowed.
     pub fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
-        self.0.error_norm(x, h, rtol, atol)
+        self.0.error_norm_squared(x, h, rtol, atol).sqrt()
     }
 
     /// Prepares the dense output of the accepted step h from (t, x), after
@@ -248,23 +248,24 @@ impl<V: Lanes> Stages<V> {
         f(t + h, self.y.as_ref(), self.k[12].as_mut())
     }
 
-    /// ‖e‖ of the last step (see [`Dop853::error_norm`]).
+    /// ‖e‖² = h² E₅² / (n (E₅ + 0.01 E₃)) of the last step (see
+    /// [`Dop853::error_norm`]); 1/scᵢ does not wait for the stages.
     #[inline]
-    pub(super) fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
+    pub(super) fn error_norm_squared(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
         let k: [&[f64]; 13] = std::array::from_fn(|j| self.k[j].as_ref());
         let (y, incr) = (self.y.as_ref(), self.incr.as_ref());
         let n = y.len();
         let (mut err5, mut err3) = (0.0, 0.0);
         for i in 0..n {
-            let sc = atol + rtol * x[i].abs().max(y[i].abs());
-            let e3 = incr[i] - BHH.iter().map(|&(j, b)| b * k[j][i]).sum::<f64>();
-            let e5: f64 = ER.iter().map(|&(j, e)| e * k[j][i]).sum();
-            err3 += (e3 / sc) * (e3 / sc);
-            err5 += (e5 / sc) * (e5 / sc);
+            let inv_sc = 1.0 / (atol + rtol * x[i].abs().max(y[i].abs()));
+            let e3 = (incr[i] - BHH.iter().map(|&(j, b)| b * k[j][i]).sum::<f64>()) * inv_sc;
+            let e5 = ER.iter().map(|&(j, e)| e * k[j][i]).sum::<f64>() * inv_sc;
+            err3 += e3 * e3;
+            err5 += e5 * e5;
         }
         let deno = err5 + 0.01 * err3;
         let deno = if deno > 0.0 { deno } else { 1.0 };
-        h.abs() * err5 * (1.0 / (n.max(1) as f64 * deno)).sqrt()
+        (h * h) * err5 * (err5 / (n.max(1) as f64 * deno))
     }
 
     /// The dense output's stages and coefficients (see [`Dop853::prepare_dense`]).

@@ -142,7 +142,7 @@ impl Dopri5 {
     /// eᵢ = h Σⱼ Eⱼ kⱼ,ᵢ (fifth- minus fourth-order solution) and
     /// scᵢ = atol + rtol·max(|xᵢ|, |x̂ᵢ|). Non-finite if a value overflowed.
     pub fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
-        self.0.error_norm(x, h, rtol, atol)
+        self.0.error_norm_squared(x, h, rtol, atol).sqrt()
     }
 
     /// Prepares the dense output of the last step h from x (call before
@@ -240,23 +240,26 @@ impl<V: Lanes> Stages<V> {
         f(t + h, y, k7.as_mut())
     }
 
-    /// ‖e‖ of the last step (see [`Dopri5::error_norm`]).
+    /// ‖e‖² of the last step (see [`Dopri5::error_norm`]). 1/scᵢ and the sum
+    /// over k₁ … k₆ do not wait for k₇, which enters last, by one multiply-add.
     #[inline]
-    pub(super) fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
+    pub(super) fn error_norm_squared(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
         let y = self.y.as_ref();
         let n = y.len();
         let x = &x[..n];
         let [k1, _, k3, k4, k5, k6, k7] = &self.k;
         let (k1, k3, k4) = (&k1.as_ref()[..n], &k3.as_ref()[..n], &k4.as_ref()[..n]);
         let (k5, k6, k7) = (&k5.as_ref()[..n], &k6.as_ref()[..n], &k7.as_ref()[..n]);
-        let mut sum = 0.0;
+        let h7 = h * E7;
+        // two partial sums, so that the additions form two chains of n/2
+        let mut sum = [0.0; 2];
         for i in 0..n {
-            let e =
-                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-            let sc = atol + rtol * x[i].abs().max(y[i].abs());
-            sum += (e / sc) * (e / sc);
+            let inv_sc = 1.0 / (atol + rtol * x[i].abs().max(y[i].abs()));
+            let e6 = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i]);
+            let r = (e6 + h7 * k7[i]) * inv_sc;
+            sum[i % 2] += r * r;
         }
-        (sum / n.max(1) as f64).sqrt()
+        (sum[0] + sum[1]) / n.max(1) as f64
     }
 
     /// The dense output's coefficients of the last step h from x (see
@@ -317,16 +320,28 @@ impl<V: Lanes> Stages<V> {
 /// the step's solution. The coefficients and slopes are fixed-size arrays so
 /// that the sum over j unrolls, and the slices are cut to n so that the loop
 /// over i runs without bounds checks (and unrolls where n is a constant).
+///
+/// The last slope k_J, just computed, enters last, as
+/// out = (x + h Σⱼ₍<J₎ aⱼkⱼ) + (h·a_J)·k_J, so that the next stage waits one
+/// multiply and one addition for it rather than four operations. With one slope, h·(a₁k₁) waits for h instead (the
+/// first stage of a step, whose slope is known before h).
 #[inline(always)]
 fn axpy_sum<const J: usize>(out: &mut [f64], x: &[f64], h: f64, a: [f64; J], k: [&[f64]; J]) {
     let n = out.len();
     let x = &x[..n];
     let k: [&[f64]; J] = std::array::from_fn(|j| &k[j][..n]);
+    if J == 1 {
+        for i in 0..n {
+            out[i] = x[i] + h * (a[0] * k[0][i]);
+        }
+        return;
+    }
+    let h_last = h * a[J - 1];
     for i in 0..n {
         let mut s = a[0] * k[0][i];
-        for j in 1..J {
+        for j in 1..J - 1 {
             s += a[j] * k[j][i];
         }
-        out[i] = x[i] + h * s;
+        out[i] = (x[i] + h * s) + h_last * k[J - 1][i];
     }
 }

@@ -50,8 +50,8 @@ impl<V: Lanes> EmbeddedPair for Fixed<V> {
         self.0.step(|s, y, dy| rhs.eval(s, y, dy), t, x, h)
     }
 
-    fn error_norm(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
-        self.0.error_norm(x, h, rtol, atol)
+    fn error_norm_squared(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
+        self.0.error_norm_squared(x, h, rtol, atol)
     }
 
     /// k₇ is already the slope at the end (FSAL): only the dense output's
