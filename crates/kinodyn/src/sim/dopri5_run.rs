@@ -79,7 +79,7 @@ impl<V: Lanes> EmbeddedPair for Fixed<V> {
     }
 
     fn take_solution(&mut self, x: &mut Vec<f64>) {
-        x.copy_from_slice(self.0.y.as_ref());
+        self.0.y.copy_into(x);
     }
 
     fn accept(&mut self) {

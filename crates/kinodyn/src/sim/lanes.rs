@@ -13,11 +13,17 @@ use super::trajectory::Trajectory;
 pub(super) trait Lanes: AsRef<[f64]> + AsMut<[f64]> + Clone {
     /// n zeros.
     fn zeros(n: usize) -> Self;
+    /// Copies the n values into `out[..n]` (a few moves where n is a constant,
+    /// rather than a call to `memcpy`).
+    fn copy_into(&self, out: &mut [f64]);
 }
 
 impl Lanes for Vec<f64> {
     fn zeros(n: usize) -> Self {
         vec![0.0; n]
+    }
+    fn copy_into(&self, out: &mut [f64]) {
+        out[..self.len()].copy_from_slice(self);
     }
 }
 
@@ -25,6 +31,10 @@ impl<const N: usize> Lanes for [f64; N] {
     fn zeros(n: usize) -> Self {
         debug_assert_eq!(n, N);
         [0.0; N]
+    }
+    #[inline]
+    fn copy_into(&self, out: &mut [f64]) {
+        out[..N].copy_from_slice(self);
     }
 }
 
