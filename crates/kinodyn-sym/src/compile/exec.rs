@@ -55,6 +55,8 @@ const MAX_TERMS: usize = u8::MAX as usize;
 struct Ops<R: Index> {
     ops: Vec<Op<R>>,
     terms: Vec<Term<R>>,
+    /// The registers of the outputs, in order.
+    outputs: Vec<R>,
 }
 
 #[derive(Clone, Debug)]
@@ -190,10 +192,11 @@ fn inline<R: Index>(d: Reg, init: Init, terms: &[(Reg, Reg, f64)]) -> Option<Op<
 }
 
 /// The operations of `code` over indices `R` (None: an index does not fit).
-fn build<R: Index>(code: &[Instr]) -> Option<Ops<R>> {
+fn build<R: Index>(code: &[Instr], outputs: &[Reg]) -> Option<Ops<R>> {
     let mut p = Ops {
         ops: Vec::new(),
         terms: Vec::new(),
+        outputs: outputs.iter().map(|&o| idx(o)).collect::<Option<_>>()?,
     };
     let mut i = 0;
     while i < code.len() {
@@ -250,15 +253,17 @@ fn build<R: Index>(code: &[Instr]) -> Option<Ops<R>> {
 }
 
 impl Program {
-    /// The executable form of `code` (instructions over `n_registers` registers).
-    pub fn new(code: &[Instr], n_registers: usize) -> Program {
-        if let Some(ops) = build::<u8>(code) {
+    /// The executable form of `code` (instructions over `n_registers` registers)
+    /// with its results in the registers `outputs`.
+    pub fn new(code: &[Instr], n_registers: usize, outputs: &[Reg]) -> Program {
+        if let Some(ops) = build::<u8>(code, outputs) {
             return Program {
                 code: Code::Small(ops),
                 file_len: n_registers.max(SMALL),
             };
         }
-        let ops = build::<u32>(code).expect("a tape has fewer than 2^32 dot-product terms");
+        let ops =
+            build::<u32>(code, outputs).expect("a tape has fewer than 2^32 dot-product terms");
         Program {
             code: Code::Large(ops),
             file_len: n_registers,
@@ -271,20 +276,30 @@ impl Program {
         self.file_len
     }
 
-    /// Runs the program on the register file `r`.
+    /// Runs the program on the register file `r` and copies its outputs into
+    /// `out` (as many as both hold): for a `u8` program from the array of 256
+    /// registers, so that neither the operations nor the copy check bounds.
     ///
     /// # Panics
     /// If `r` is shorter than [`file_len`](Program::file_len).
     #[inline(never)]
-    pub fn run<S: Scalar>(&self, r: &mut [S]) {
+    pub fn run<S: Scalar>(&self, r: &mut [S], out: &mut [S]) {
         match &self.code {
             Code::Small(p) => {
                 let file: &mut [S; SMALL] = r
                     .first_chunk_mut()
                     .expect("register file of at least 256 registers");
                 execute(&p.ops, &p.terms, file);
+                for (o, &k) in out.iter_mut().zip(&p.outputs) {
+                    *o = file[usize::from(k)];
+                }
             }
-            Code::Large(p) => execute(&p.ops, &p.terms, r),
+            Code::Large(p) => {
+                execute(&p.ops, &p.terms, r);
+                for (o, &k) in out.iter_mut().zip(&p.outputs) {
+                    *o = r[k as usize];
+                }
+            }
         }
     }
 

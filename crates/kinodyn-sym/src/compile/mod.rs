@@ -123,7 +123,7 @@ pub fn compile(exprs: &[Expr], inputs: &[Symbol]) -> Result<Tape, CompileError> 
         id: tape::next_id(),
         n_inputs: ssa.n_inputs,
         consts: ssa.consts,
-        program: exec::Program::new(&alloc.code, alloc.n_registers),
+        program: exec::Program::new(&alloc.code, alloc.n_registers, &alloc.outputs),
         code: alloc.code,
         outputs: alloc.outputs,
         n_registers: alloc.n_registers,

@@ -164,10 +164,7 @@ impl Tape {
             }
             ws.loaded = self.id;
         }
-        self.program.run(r);
-        for (o, &k) in out.iter_mut().zip(&self.outputs) {
-            *o = r[k as usize];
-        }
+        self.program.run(r, out);
     }
 
     /// The outputs at `x`, in a new vector (allocates; for convenience and tests).

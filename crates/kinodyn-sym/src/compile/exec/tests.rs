@@ -23,15 +23,24 @@ fn reference(code: &[Instr], r: &mut [f64]) {
 /// Runs `code` both ways from registers `init` (the rest 0) and compares all
 /// registers bit for bit; returns the program.
 fn agrees(code: &[Instr], n_registers: usize, init: &[f64]) -> Program {
-    let p = Program::new(code, n_registers);
+    // every register an output, last first
+    let outputs: Vec<Reg> = (0..n_registers as Reg).rev().collect();
+    let p = Program::new(code, n_registers, &outputs);
     let mut expected = vec![0.0; n_registers];
     expected[..init.len()].copy_from_slice(init);
     let mut got = vec![0.0; p.file_len()];
     got[..init.len()].copy_from_slice(init);
     reference(code, &mut expected);
-    p.run(&mut got);
+    let mut out = vec![f64::NAN; n_registers];
+    p.run(&mut got, &mut out);
     for (k, (e, g)) in expected.iter().zip(&got).enumerate() {
         assert_eq!(e.to_bits(), g.to_bits(), "register {k}: {e} vs {g}");
+        let o = out[n_registers - 1 - k];
+        assert_eq!(
+            e.to_bits(),
+            o.to_bits(),
+            "output of register {k}: {e} vs {o}"
+        );
     }
     p
 }
@@ -50,7 +59,7 @@ fn a_chain_into_one_register_is_one_dot_product_with_the_same_roundings() {
     assert_eq!(p.len(), 2);
     let mut r = [0.0; 256];
     r[..5].copy_from_slice(&x);
-    p.run(&mut r);
+    p.run(&mut r, &mut []);
     let s = ((x[0] * x[1] + x[4]) - x[2] * x[3]) + x[0] * x[3];
     assert_eq!(r[5].to_bits(), s.to_bits());
     assert_eq!(r[6].to_bits(), (s * s).to_bits());
