@@ -43,6 +43,7 @@
 
 pub mod cholesky;
 pub mod names;
+mod prelude;
 pub mod trig;
 mod xdot;
 

@@ -2,15 +2,12 @@
 
 use super::cholesky::{self, Term};
 use super::names::{InputName, input_names};
-use super::{CodegenError, Parameters, Target, trig};
+use super::prelude::{TRIG, bind, prelude, trig_module};
+use super::{CodegenError, Parameters, Target};
 use crate::compiled::fold;
 use crate::mechanics::EquationsOfMotion;
 use crate::model::ModelKind;
-use kinodyn_sym::print::statements;
 use kinodyn_sym::{Expr, Symbol};
-
-/// The module of the trigonometric kernel inside a generated Rust function.
-const TRIG: &str = "kinodyn_trig";
 
 /// The lints generated Rust may trip, allowed on the function.
 const RUST_ALLOWS: &str = "#[allow(non_snake_case, unused_parens, unused_variables, clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal, clippy::too_many_lines, clippy::neg_multiply, clippy::precedence)]";
@@ -56,134 +53,14 @@ pub fn xdot_function(
     let x_names = input_names(rust, "x", &state);
     let p_names = input_names(rust, "p", param_syms);
     let names: Vec<&InputName> = x_names.iter().chain(&p_names).collect();
-    let mut inputs: Vec<(Symbol, String)> = names
-        .iter()
-        .map(|i| (i.symbol, i.text().to_string()))
-        .collect();
-    let (replaced, angles) = trig::plan(&exprs);
-    for k in 0..angles.len() {
-        let (sk, ck) = trig::symbols(k);
-        inputs.push((sk, format!("s_{k}")));
-        inputs.push((ck, format!("c_{k}")));
-    }
-    let st = statements(rust, &inputs, &replaced, "xdot", "t")?;
-
-    let mut body: Vec<String> = Vec::new();
-    let bind = |body: &mut Vec<String>, local: &str, value: &str| {
-        body.push(if rust {
-            format!("let {local} = {value};")
-        } else {
-            format!("const double {local} = {value};")
-        });
-    };
-    let mut used: Vec<Symbol> = replaced.iter().flat_map(Expr::symbols).collect();
-    // Which sines and cosines are read: by the values, then by the sums.
-    let mut need = vec![(false, false); angles.len()];
-    for (k, nk) in need.iter_mut().enumerate() {
-        let (sk, ck) = trig::symbols(k);
-        *nk = (used.contains(&sk), used.contains(&ck));
-    }
-    for k in (0..angles.len()).rev() {
-        if let (trig::Angle::Sum(a, r), (true, _) | (_, true)) = (&angles[k], need[k]) {
-            need[*a] = (true, true);
-            need[*r] = (true, true);
-        }
-    }
-    let calls: Vec<Expr> = angles
-        .iter()
-        .zip(&need)
-        .filter_map(|(a, n)| match a {
-            trig::Angle::Call(e) if n.0 || n.1 => Some(e.clone()),
-            _ => None,
-        })
-        .collect();
-    let args = statements(rust, &inputs, &calls, "xdot", "ta")?;
-    used.extend(calls.iter().flat_map(Expr::symbols));
-    used.sort();
-    used.dedup();
-    for i in &names {
-        if let (Some(local), true) = (&i.local, used.contains(&i.symbol)) {
-            bind(&mut body, local, &i.entry);
-        }
-    }
-    for (t, v) in &args.temporaries {
-        bind(&mut body, t, v);
-    }
-    // The calls, in order: (angle, text of its argument, sine read, cosine read).
-    let mut call_values = args.values.iter();
-    let mut called: Vec<(usize, &String, bool, bool)> = Vec::new();
-    for (k, a) in angles.iter().enumerate() {
-        let (ns, nc) = need[k];
-        if let (trig::Angle::Call(_), true) = (a, ns || nc) {
-            let v = call_values.next().expect("one text per call");
-            called.push((k, v, ns, nc));
-        }
-    }
-    if rust {
-        // Two angles per call of the two-lane kernel, the last one alone if odd.
-        let name = |k: usize, read: bool, p: char| {
-            if read {
-                format!("{p}_{k}")
-            } else {
-                "_".to_string()
-            }
-        };
-        for pair in called.chunks(2) {
-            if let [(k1, v1, s1, c1), (k2, v2, s2, c2)] = *pair {
-                body.push(format!(
-                    "let ([{}, {}], [{}, {}]) = {TRIG}::sin_cos2([{v1}, {v2}]);",
-                    name(k1, s1, 's'),
-                    name(k2, s2, 's'),
-                    name(k1, c1, 'c'),
-                    name(k2, c2, 'c'),
-                ));
-                continue;
-            }
-            let (k, v, ns, nc) = pair[0];
-            match (ns, nc) {
-                (true, true) => body.push(format!("let (s_{k}, c_{k}) = {TRIG}::sin_cos({v});")),
-                (true, false) => bind(&mut body, &format!("s_{k}"), &format!("{TRIG}::sin({v})")),
-                _ => bind(&mut body, &format!("c_{k}"), &format!("{TRIG}::cos({v})")),
-            }
-        }
-    } else {
-        for &(k, v, ns, nc) in &called {
-            if ns {
-                bind(&mut body, &format!("s_{k}"), &format!("sin({v})"));
-            }
-            if nc {
-                bind(&mut body, &format!("c_{k}"), &format!("cos({v})"));
-            }
-        }
-    }
-    for (k, a) in angles.iter().enumerate() {
-        let (ns, nc) = need[k];
-        if let trig::Angle::Sum(p, r) = a {
-            if ns {
-                bind(
-                    &mut body,
-                    &format!("s_{k}"),
-                    &format!("s_{p} * c_{r} + c_{p} * s_{r}"),
-                );
-            }
-            if nc {
-                bind(
-                    &mut body,
-                    &format!("c_{k}"),
-                    &format!("c_{p} * c_{r} - s_{p} * s_{r}"),
-                );
-            }
-        }
-    }
-    for (t, v) in &st.temporaries {
-        bind(&mut body, t, v);
-    }
+    let (mut body, values) = prelude(rust, &names, &exprs, "xdot")?;
+    let bind = |body: &mut Vec<String>, local: &str, value: &str| bind(rust, body, local, value);
     // Value k as a local `name`, or None when identically zero.
     let local = |body: &mut Vec<String>, k: usize, name: String| -> Term {
         if exprs[k].is_zero() {
             None
         } else {
-            bind(body, &name, &st.values[k]);
+            bind(body, &name, &values[k]);
             Some(name)
         }
     };
@@ -329,13 +206,9 @@ fn assemble(
                 put(&format!("    {l}"));
             }
             if uses_trig {
-                put("    // sin_cos, sin_cos2 (two angles in two lanes): kinodyn_sym::trig_kernel");
-                put("    #[allow(dead_code)]");
-                put(&format!("    mod {TRIG} {{"));
-                for l in kinodyn_sym::TRIG_KERNEL_SOURCE.lines() {
-                    put(format!("        {l}").trim_end());
+                for l in trig_module() {
+                    put(&l);
                 }
-                put("    }");
             }
             put("    Ok(())");
             put("}");
