@@ -1,6 +1,11 @@
-//! The `xdot_cholesky` function that `derive --format rust|c` adds for a dynamic
-//! model: ẋ = (q̇, q̈) with M(q) q̈ = B(q)u − b(q, q̇) solved by an unrolled Cholesky
-//! factorisation ([`kinodyn::codegen`]), self-contained and allocation-free.
+//! The ẋ function that `derive --format rust|c` adds, self-contained and
+//! allocation-free ([`kinodyn::codegen`]):
+//!
+//! - `xdot_cholesky` for a dynamic model: ẋ = (q̇, q̈) with M(q) q̈ = B(q)u − b(q, q̇)
+//!   solved by an unrolled Cholesky factorisation;
+//! - `xdot_kinematic` for a kinematic model: ẋ = G(q)u, the state x = q and the
+//!   input u = v in two arrays, the sines and cosines by the bundled kernel in Rust
+//!   (the report's `xdot` reads q and v from one array and calls `f64::sin`).
 //!
 //! Without `--fold-parameters` the parameters given by `--param` are substituted (as
 //! in the rest of the output) and the others are read from the argument `p`, in file
@@ -9,28 +14,88 @@
 
 use crate::args::LoadedModel;
 use crate::derivation::Derived;
-use kinodyn::codegen::{Parameters, Target, xdot_function};
+use kinodyn::codegen::{Kinematics, Parameters, Target, kinematic_xdot_function, xdot_function};
 use kinodyn::model::ModelKind;
 use kinodyn_sym::{Expr, Symbol, normal, subs};
 
 /// The generated function's name (`xdot` is the explicit-inverse entry's).
 pub const NAME: &str = "xdot_cholesky";
 
-/// The `xdot_cholesky` function of a dynamic model in Rust (`rust = true`) or C,
-/// after a blank line; empty for the other kinds.
+/// The kinematic model's generated function's name (`xdot` is the report's entry).
+pub const KINEMATIC_NAME: &str = "xdot_kinematic";
+
+/// The `xdot_cholesky` function of a dynamic model, or the `xdot_kinematic`
+/// function of a kinematic one, in Rust (`rust = true`) or C, after a blank line;
+/// empty for the other kinds.
 pub fn xdot_code(
     d: &Derived,
     loaded: &LoadedModel,
     rust: bool,
     fold: bool,
 ) -> anyhow::Result<String> {
-    let Some(eom) = &d.equations else {
-        return Ok(String::new());
-    };
-    if eom.kind != ModelKind::Dynamic {
-        return Ok(String::new());
-    }
     let target = if rust { Target::Rust } else { Target::C };
+    let code = if loaded.model.kind() == ModelKind::Kinematic {
+        match kinematic_code(d, loaded, target, fold)? {
+            Some(code) => code,
+            None => return Ok(String::new()),
+        }
+    } else {
+        let Some(eom) = &d.equations else {
+            return Ok(String::new());
+        };
+        if eom.kind != ModelKind::Dynamic {
+            return Ok(String::new());
+        }
+        dynamic_code(eom, d, loaded, target, fold)?
+    };
+    Ok(if rust {
+        format!("\n{code}")
+    } else {
+        format!("\n{}", code.replacen("#include <math.h>\n\n", "", 1))
+    })
+}
+
+/// `xdot_kinematic` of a kinematic model with G(q) in its file (None without).
+fn kinematic_code(
+    d: &Derived,
+    loaded: &LoadedModel,
+    target: Target,
+    fold: bool,
+) -> anyhow::Result<Option<String>> {
+    let model = &loaded.model;
+    let (Some(g), Some(v_names)) = (model.kinematics_g(), model.kinematics_inputs()) else {
+        return Ok(None);
+    };
+    let q = model.coordinate_symbols();
+    let v: Vec<Symbol> = v_names.iter().map(|n| Symbol::new(n)).collect();
+    Ok(Some(if fold {
+        let values = model.parameter_bindings();
+        let kin = Kinematics { q: &q, v: &v, g };
+        kinematic_xdot_function(&kin, target, &Parameters::Folded(&values), KINEMATIC_NAME)?
+    } else {
+        let map = loaded.override_map();
+        let g: Vec<Vec<Expr>> = g
+            .iter()
+            .map(|r| r.iter().map(|e| normal(&subs(e, &map))).collect())
+            .collect();
+        let kin = Kinematics {
+            q: &q,
+            v: &v,
+            g: &g,
+        };
+        let params: Vec<Symbol> = d.parameters.iter().map(|p| Symbol::new(p)).collect();
+        kinematic_xdot_function(&kin, target, &Parameters::Inputs(&params), KINEMATIC_NAME)?
+    }))
+}
+
+/// `xdot_cholesky` of an unconstrained dynamic model.
+fn dynamic_code(
+    eom: &kinodyn::mechanics::EquationsOfMotion,
+    d: &Derived,
+    loaded: &LoadedModel,
+    target: Target,
+    fold: bool,
+) -> anyhow::Result<String> {
     let code = if fold {
         let values = loaded.model.parameter_bindings();
         xdot_function(eom, target, &Parameters::Folded(&values), NAME)?
@@ -54,9 +119,5 @@ pub fn xdot_code(
         let params: Vec<Symbol> = d.parameters.iter().map(|p| Symbol::new(p)).collect();
         xdot_function(&eom, target, &Parameters::Inputs(&params), NAME)?
     };
-    Ok(if rust {
-        format!("\n{code}")
-    } else {
-        format!("\n{}", code.replacen("#include <math.h>\n\n", "", 1))
-    })
+    Ok(code)
 }

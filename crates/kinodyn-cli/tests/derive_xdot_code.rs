@@ -2,38 +2,41 @@
 //! `cc` (where one exists) and run, computes the `xdot` that `eval` prints, with the
 //! parameters folded in (`--fold-parameters`, here with a `--param` value) and read
 //! from `p`; so does `--format rust`'s, compiled by `rustc` (its sines from the
-//! two-lane kernel it carries); `--fold-parameters` outside code formats is an error
-//! naming the flag.
+//! two-lane kernel it carries); so does a kinematic model's `xdot_kinematic`, in
+//! both languages; `--fold-parameters` outside code formats is an error naming the
+//! flag.
 
 mod common;
 
 use common::{failure, json, numbers, stdout};
 
-/// Compiles `code` with a `main` calling `xdot_cholesky(x, u[, p], out)` and returns
-/// what it prints (the 2n entries), or None without a C compiler.
-fn run_c(code: &str, tag: &str, x: &[f64], u: &[f64], p: Option<&[f64]>) -> Option<Vec<f64>> {
+/// `{a, b, …}`: a C initialiser.
+fn c_list(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|a| format!("{a:?}")).collect();
+    format!("{{{}}}", items.join(", "))
+}
+
+/// Compiles `code` with a `main` that declares `double x[]`, `u[]` and `p[]` (if
+/// given) and `out[n]`, runs the statement `call` (which sets `int s`, the exit
+/// status) and prints `out`; returns what it prints, or None without a C compiler.
+fn run_c(
+    code: &str,
+    tag: &str,
+    (x, u, p): (&[f64], &[f64], Option<&[f64]>),
+    call: &str,
+    n: usize,
+) -> Option<Vec<f64>> {
     let cc = ["cc", "gcc", "clang"].into_iter().find(|c| {
         std::process::Command::new(c)
             .arg("--version")
             .output()
             .is_ok_and(|o| o.status.success())
     })?;
-    let list = |v: &[f64]| {
-        v.iter()
-            .map(|a| format!("{a:?}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let (p_decl, p_arg) = match p {
-        Some(p) => (format!("double p[] = {{{}}};", list(p)), " p,"),
-        None => (String::new(), ""),
-    };
+    let p_decl = p.map_or_else(String::new, |p| format!("double p[] = {};", c_list(p)));
     let main = format!(
-        "#include <stdio.h>\nint main(void) {{\n    double x[] = {{{}}};\n    double u[] = {{{}}};\n    {p_decl}\n    double out[{}];\n    int s = xdot_cholesky(x, u,{p_arg} out);\n    for (int i = 0; i < {}; i++) printf(\"%.17g\\n\", out[i]);\n    return s;\n}}\n",
-        list(x),
-        list(u),
-        x.len(),
-        x.len()
+        "#include <stdio.h>\nint main(void) {{\n    double x[] = {};\n    double u[] = {};\n    {p_decl}\n    double out[{n}];\n    {call}\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", out[i]);\n    return s;\n}}\n",
+        c_list(x),
+        c_list(u),
     );
     let dir = std::env::temp_dir();
     let src = dir.join(format!("kinodyn_xdot_{tag}_{}.c", std::process::id()));
@@ -98,8 +101,20 @@ fn generated_c_xdot_agrees_with_eval() {
     );
     let p = [1.0, 1.0, 0.5, 0.5, 1.0, 1.0 / 12.0, 1.0 / 12.0, 9.81];
     let runs = [
-        run_c(&folded, "folded", &x, &u, None),
-        run_c(&unfolded, "inputs", &x, &u, Some(&p)),
+        run_c(
+            &folded,
+            "folded",
+            (&x, &u, None),
+            "int s = xdot_cholesky(x, u, out);",
+            4,
+        ),
+        run_c(
+            &unfolded,
+            "inputs",
+            (&x, &u, Some(&p)),
+            "int s = xdot_cholesky(x, u, p, out);",
+            4,
+        ),
     ];
     for got in runs.into_iter().flatten() {
         assert_eq!(got.len(), 4);
@@ -119,27 +134,18 @@ fn fold_parameters_needs_a_code_format() {
     assert!(err.contains("--fold-parameters"), "{err}");
 }
 
-/// Compiles the Rust `code` with a `main` calling `xdot_cholesky(x, u[, p], out)` and
-/// returns what it prints, or None without a `rustc`.
-fn run_rust(
-    code: &str,
-    tag: &str,
-    x: &[f64; 4],
-    u: &[f64; 2],
-    p: Option<&[f64]>,
-) -> Option<Vec<f64>> {
+/// Compiles the Rust `code` with a `main` that runs the statement `call` (which
+/// writes `out`, n values) and prints `out`; returns what it prints, or None
+/// without a `rustc`.
+fn run_rust(code: &str, tag: &str, call: &str, n: usize) -> Option<Vec<f64>> {
     let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".to_string());
     std::process::Command::new(&rustc)
         .arg("--version")
         .output()
         .ok()
         .filter(|o| o.status.success())?;
-    let p_arg = match p {
-        Some(p) => format!(" &{p:?},"),
-        None => String::new(),
-    };
     let main = format!(
-        "fn main() {{\n    let mut out = [0.0; 4];\n    xdot_cholesky(&{x:?}, &{u:?},{p_arg} &mut out).unwrap();\n    for v in out {{ println!(\"{{v:?}}\"); }}\n}}\n"
+        "fn main() {{\n    let mut out = [0.0; {n}];\n    {call}\n    for v in out {{ println!(\"{{v:?}}\"); }}\n}}\n"
     );
     let dir = std::env::temp_dir();
     let src = dir.join(format!("kinodyn_xdot_{tag}_{}.rs", std::process::id()));
@@ -206,8 +212,87 @@ fn generated_rust_xdot_agrees_with_eval() {
     // The parameters in file order: l1 l2 lc1 lc2 m1 m2 I1 I2 g.
     let p = [1.0, 1.0, 0.5, 0.5, 1.0, 1.0, 1.0 / 12.0, 1.0 / 12.0, 9.81];
     let runs = [
-        run_rust(&folded, "rust_folded", &x, &u, None),
-        run_rust(&unfolded, "rust_inputs", &x, &u, Some(&p)),
+        run_rust(
+            &folded,
+            "rust_folded",
+            &format!("xdot_cholesky(&{x:?}, &{u:?}, &mut out).unwrap();"),
+            4,
+        ),
+        run_rust(
+            &unfolded,
+            "rust_inputs",
+            &format!("xdot_cholesky(&{x:?}, &{u:?}, &{p:?}, &mut out).unwrap();"),
+            4,
+        ),
+    ];
+    for got in runs.into_iter().flatten() {
+        assert_eq!(got.len(), 4);
+        for (a, b) in got.iter().zip(&want) {
+            assert!(
+                (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                "{got:?} vs {want:?}"
+            );
+        }
+    }
+}
+
+/// The rear-wheel car's ẋ = G(q)u at a heading beyond a turn (the kernel's
+/// reduction), folded with a `--param` value and with `p` read, in Rust and C.
+#[test]
+fn generated_kinematic_xdot_agrees_with_eval() {
+    let (x, u) = ([1.0, 2.0, 7.5, 0.3], [1.5, -0.4]);
+    let eval = json(&[
+        "eval",
+        "car_rwd",
+        "--param",
+        "l=2",
+        "--q",
+        "1,2,7.5,0.3",
+        "--u",
+        "1.5,-0.4",
+    ]);
+    let want = numbers(&eval["xdot"]);
+    let code = |format: &str, fold: bool| {
+        let mut args = vec!["derive", "car_rwd", "--format", format, "--param", "l=2"];
+        if fold {
+            args.push("--fold-parameters");
+        }
+        stdout(&args)
+    };
+    let rust = code("rust", true);
+    assert!(
+        rust.contains("pub fn xdot_kinematic(x: &[f64; 4], u: &[f64; 2], out: &mut [f64; 4]) {"),
+        "{rust}"
+    );
+    let c = code("c", false);
+    assert!(c.contains(" * - `p` (1): phi_max"), "{c}");
+    let runs = [
+        run_rust(
+            &rust,
+            "kin_rust",
+            &format!("xdot_kinematic(&{x:?}, &{u:?}, &mut out);"),
+            4,
+        ),
+        run_rust(
+            &code("rust", false),
+            "kin_rust_p",
+            &format!("xdot_kinematic(&{x:?}, &{u:?}, &[0.6], &mut out);"),
+            4,
+        ),
+        run_c(
+            &code("c", true),
+            "kin_c",
+            (&x, &u, None),
+            "int s = 0; xdot_kinematic(x, u, out);",
+            4,
+        ),
+        run_c(
+            &c,
+            "kin_c_p",
+            (&x, &u, Some(&[0.6])),
+            "int s = 0; xdot_kinematic(x, u, p, out);",
+            4,
+        ),
     ];
     for got in runs.into_iter().flatten() {
         assert_eq!(got.len(), 4);

@@ -1,8 +1,11 @@
 //! The generated ẋ functions (`benches/generated/`, kept fresh by `codegen_fresh`)
 //! compute what the tape-compiled `CompiledDynamics::xdot` computes, at random
 //! states and inputs, to 1e-12 relative; and fail at the same pivot when M is not
-//! positive definite.
+//! positive definite. The kinematic models' generated ẋ = G(q)u agrees with
+//! `CompiledKinematics::xdot` likewise.
 
+#[path = "../benches/generated/car_rwd_params.rs"]
+mod car_rwd_params;
 #[path = "mechanics_support/chain.rs"]
 mod chain;
 #[path = "../benches/generated/chain6.rs"]
@@ -13,8 +16,10 @@ mod chain6_params;
 mod planar_2link;
 #[path = "../benches/generated/planar_2link_params.rs"]
 mod planar_2link_params;
+#[path = "../benches/generated/unicycle.rs"]
+mod unicycle;
 
-use kinodyn::compiled::CompiledDynamics;
+use kinodyn::compiled::{CompiledDynamics, CompiledKinematics};
 use kinodyn::model::Model;
 use kinodyn::sim::xoshiro::Xoshiro256StarStar;
 
@@ -94,4 +99,41 @@ fn a_singular_mass_matrix_is_reported() {
     assert_eq!(pivot, 1);
     let p: [f64; 9] = p.try_into().unwrap();
     assert_eq!(planar_2link_params::xdot(&x, &u, &p, &mut [0.0; 4]), Err(1));
+}
+
+/// Compares a generated kinematic ẋ(x, u, out) with the tape's G(q)v at 200
+/// random points, xᵢ uniform in ±half_widthᵢ.
+fn check_kinematic<const N: usize, const M: usize>(
+    model: &Model,
+    half_width: [f64; N],
+    xdot: impl Fn(&[f64; N], &[f64; M], &mut [f64; N]),
+) {
+    let tape = CompiledKinematics::from_model(model).unwrap();
+    let mut rng = Xoshiro256StarStar::seed_from_u64(11);
+    for _ in 0..200 {
+        let x: [f64; N] = std::array::from_fn(|i| rng.uniform(-half_width[i], half_width[i]));
+        let u: [f64; M] = std::array::from_fn(|_| rng.uniform(-5.0, 5.0));
+        let mut want = [0.0; N];
+        tape.xdot(&x, &u, &mut want);
+        let mut got = [0.0; N];
+        xdot(&x, &u, &mut got);
+        assert_close(&got, &want, model.name());
+    }
+}
+
+/// Headings over several turns, so that the kernel's reduction is exercised.
+#[test]
+fn the_unicycle_agrees_with_the_tape() {
+    let model = Model::load("unicycle").unwrap();
+    check_kinematic(&model, [10.0, 10.0, 20.0], unicycle::xdot);
+}
+
+/// The steering angle within ±1.5 rad (tan φ finite), the heading over turns.
+#[test]
+fn the_rear_wheel_car_with_parameters_as_inputs_agrees_with_the_tape() {
+    let model = Model::load("car_rwd").unwrap();
+    let p: [f64; 2] = std::array::from_fn(|i| model.parameters()[i].value);
+    check_kinematic(&model, [10.0, 10.0, 20.0, 1.5], |x, u, out| {
+        car_rwd_params::xdot(x, u, &p, out);
+    });
 }

@@ -14,6 +14,8 @@
 //! ([`Parameters::Inputs`]).
 //!
 //! - [`xdot_function`]: the text of the function, for [`Target::Rust`] or [`Target::C`].
+//! - [`kinematic_xdot_function`]: ẋ = G(q)v of a kinematic model, the same way
+//!   (no solve).
 //! - [`names`]: how inputs are named in the text.
 //! - [`cholesky`]: the unrolled factorisation and substitutions.
 //! - [`trig`]: one `sin_cos` per angle, sums of angles by the addition formulas.
@@ -42,11 +44,13 @@
 //! ```
 
 pub mod cholesky;
+mod kinematic;
 pub mod names;
 mod prelude;
 pub mod trig;
 mod xdot;
 
+pub use kinematic::{Kinematics, kinematic_xdot_function};
 pub use xdot::xdot_function;
 
 use crate::mechanics::MechanicsError;
@@ -86,6 +90,9 @@ pub enum CodegenError {
         "xdot code is generated for dynamic models without constraints (this one is {0}); a nonholonomic model's M^-1(Bu - b) misses the constraint forces"
     )]
     NotDynamic(&'static str),
+    /// The matrices given do not have the model's sizes.
+    #[error("{0}")]
+    Shape(String),
     /// A parameter value is not finite.
     #[error(transparent)]
     Mechanics(#[from] MechanicsError),

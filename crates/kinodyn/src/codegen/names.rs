@@ -9,7 +9,7 @@ use kinodyn_sym::print::is_local_name;
 
 /// Prefixes of the generated code's own locals, followed by `_` and digits.
 const OWN_PREFIXES: &[&str] = &[
-    "m", "b", "bu", "f", "d", "l", "r", "y", "z", "s", "c", "a", "p",
+    "m", "b", "bu", "f", "d", "l", "r", "y", "z", "s", "c", "a", "p", "g",
 ];
 
 /// Names the generated code uses for its arguments and scalars.

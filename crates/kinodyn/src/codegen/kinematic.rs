@@ -1,0 +1,192 @@
+//! The generated ẋ = G(q)v function of a kinematic model.
+
+use super::names::{InputName, input_names};
+use super::prelude::{TRIG, bind, prelude, trig_module};
+use super::{CodegenError, Parameters, Target};
+use crate::compiled::fold;
+use kinodyn_sym::{Expr, Symbol};
+
+/// The lints generated Rust may trip, allowed on the function.
+const RUST_ALLOWS: &str = "#[allow(non_snake_case, unused_parens, unused_variables, clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal, clippy::too_many_lines, clippy::neg_multiply, clippy::precedence)]";
+
+/// A kinematic model q̇ = G(q)v: its coordinates q (n), pseudo-velocities v (m)
+/// and G (n rows of m entries).
+#[derive(Debug, Clone, Copy)]
+pub struct Kinematics<'a> {
+    /// The coordinates q, the state x.
+    pub q: &'a [Symbol],
+    /// The pseudo-velocities v, the input u.
+    pub v: &'a [Symbol],
+    /// G(q), row by row.
+    pub g: &'a [Vec<Expr>],
+}
+
+/// The text of a function `name` computing ẋ = q̇ = G(q)u for the kinematic model
+/// `kin` (x = q, u = v), each row's products Gᵢⱼuⱼ summed in the order of j,
+/// entries identically zero left out and entries one written as uⱼ alone.
+///
+/// Rust: `pub fn name(x: &[f64; n], u: &[f64; m], out: &mut [f64; n])`, with
+/// `p: &[f64; k]` after `u` when the parameters are inputs. C: `void name(const
+/// double *x, const double *u, [const double *p,] double *out)` after
+/// `#include <math.h>`. Units follow the model (q̇ in the units of q per second).
+/// Sines and cosines as for [`super::xdot_function`]: once per angle, two at a
+/// time by the two-lane kernel in Rust.
+///
+/// Errors: G not n × m, a parameter without value or input, a value not finite,
+/// or a function name the printer refuses.
+///
+/// ```
+/// use kinodyn::codegen::{Kinematics, Parameters, Target, kinematic_xdot_function};
+/// use kinodyn::model::Model;
+/// let model = Model::load("unicycle").unwrap();
+/// let q = model.coordinate_symbols();
+/// let v: Vec<_> = model.kinematics_inputs().unwrap().iter().map(|n| kinodyn_sym::Symbol::new(n)).collect();
+/// let kin = Kinematics { q: &q, v: &v, g: model.kinematics_g().unwrap() };
+/// let values = model.parameter_bindings();
+/// let code = kinematic_xdot_function(&kin, Target::Rust, &Parameters::Folded(&values), "xdot").unwrap();
+/// assert!(code.contains("pub fn xdot(x: &[f64; 3], u: &[f64; 2], out: &mut [f64; 3]) {"));
+/// assert!(code.contains("kinodyn_trig::sin_cos(theta)"));
+/// ```
+pub fn kinematic_xdot_function(
+    kin: &Kinematics<'_>,
+    target: Target,
+    parameters: &Parameters<'_>,
+    name: &str,
+) -> Result<String, CodegenError> {
+    let rust = target.is_rust();
+    if !kinodyn_sym::print::is_local_name(rust, name) {
+        return Err(kinodyn_sym::print::CodeError::FunctionName(name.to_string()).into());
+    }
+    let (n, m) = (kin.q.len(), kin.v.len());
+    if kin.g.len() != n || kin.g.iter().any(|row| row.len() != m) {
+        return Err(CodegenError::Shape(format!(
+            "G must be {n} × {m} (coordinates × pseudo-velocities)"
+        )));
+    }
+    let exprs: Vec<Expr> = kin.g.iter().flatten().cloned().collect();
+    let (exprs, param_syms): (Vec<Expr>, &[Symbol]) = match parameters {
+        Parameters::Folded(values) => (fold(&exprs, values)?, &[]),
+        Parameters::Inputs(p) => (exprs, p),
+    };
+    let x_names = input_names(rust, "x", kin.q);
+    let p_names = input_names(rust, "p", param_syms);
+    let names: Vec<&InputName> = x_names.iter().chain(&p_names).collect();
+    let (mut body, values) = prelude(rust, &names, &exprs, name)?;
+    for i in 0..n {
+        let mut sum = String::new();
+        for j in 0..m {
+            let k = i * m + j;
+            let term = if exprs[k].is_zero() {
+                continue;
+            } else if exprs[k].is_one() {
+                format!("u[{j}]")
+            } else {
+                let local = format!("g_{i}_{j}");
+                bind(rust, &mut body, &local, &values[k]);
+                format!("{local} * u[{j}]")
+            };
+            sum = if sum.is_empty() {
+                term
+            } else {
+                format!("{sum} + {term}")
+            };
+        }
+        let sum = if sum.is_empty() { "0.0".into() } else { sum };
+        body.push(format!("out[{i}] = {sum};"));
+    }
+    let reads = |what: &str| body.iter().any(|l| l.contains(what));
+    let uses = (reads("u["), reads("p["), reads(TRIG));
+    Ok(assemble(target, name, kin, param_syms, &body, uses))
+}
+
+/// The doc comment lines: what the function computes and the layout of its arrays.
+fn header(kin: &Kinematics<'_>, params: &[Symbol]) -> Vec<String> {
+    let list = |s: &[Symbol]| {
+        s.iter()
+            .map(|s| s.name().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut h = vec![
+        "xdot = G(q) u, the kinematic model q_dot = G(q) v (x = q, u = v).".to_string(),
+        String::new(),
+        format!("- `x` ({}): {}", kin.q.len(), list(kin.q)),
+        format!("- `u` ({}): {}", kin.v.len(), list(kin.v)),
+    ];
+    if !params.is_empty() {
+        h.push(format!("- `p` ({}): {}", params.len(), list(params)));
+    }
+    h.push(format!("- `out` ({}): d/dt of x", kin.q.len()));
+    h
+}
+
+fn assemble(
+    target: Target,
+    name: &str,
+    kin: &Kinematics<'_>,
+    params: &[Symbol],
+    body: &[String],
+    (reads_u, reads_p, uses_trig): (bool, bool, bool),
+) -> String {
+    let (n, m) = (kin.q.len(), kin.v.len());
+    let has_p = !params.is_empty();
+    let mut s = String::new();
+    let mut put = |line: &str| {
+        s.push_str(line);
+        s.push('\n');
+    };
+    let rust = target.is_rust();
+    if rust {
+        put(&format!("/// `{name}`: generated by kinodyn."));
+        put("///");
+        for l in header(kin, params) {
+            put(format!("/// {l}").trim_end());
+        }
+        put(RUST_ALLOWS);
+        put("#[rustfmt::skip]");
+        let p_arg = if has_p {
+            format!(" p: &[f64; {}],", params.len())
+        } else {
+            String::new()
+        };
+        put(&format!(
+            "pub fn {name}(x: &[f64; {n}], u: &[f64; {m}],{p_arg} out: &mut [f64; {n}]) {{"
+        ));
+    } else {
+        put("#include <math.h>");
+        put("");
+        put(&format!("/* {name}: generated by kinodyn."));
+        for l in header(kin, params) {
+            put(format!(" * {l}").trim_end());
+        }
+        put(" */");
+        let p_arg = if has_p { " const double *p," } else { "" };
+        put(&format!(
+            "void {name}(const double *x, const double *u,{p_arg} double *out)"
+        ));
+        put("{");
+    }
+    let unused = |arg: &str| {
+        if rust {
+            format!("    let _ = {arg};")
+        } else {
+            format!("    (void){arg};")
+        }
+    };
+    if !reads_u {
+        put(&unused("u"));
+    }
+    if has_p && !reads_p {
+        put(&unused("p"));
+    }
+    for l in body {
+        put(&format!("    {l}"));
+    }
+    if rust && uses_trig {
+        for l in trig_module() {
+            put(&l);
+        }
+    }
+    put("}");
+    s
+}
