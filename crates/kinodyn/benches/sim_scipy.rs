@@ -9,7 +9,8 @@
 //! Python, an explicit 2×2 inverse), at rtol = atol = 1e-9. The cases:
 //!
 //! - the unicycle, v = 1, ω = 0.5, 100 s: DOPRI5 against RK45, DOP853 against
-//!   DOP853; kinodyn's hand-written ẋ and the compiled `unicycle` model;
+//!   DOP853; kinodyn's hand-written ẋ, the generated code (`xdot_kinematic`) and
+//!   the compiled `unicycle` model;
 //! - the 2-link arm of uniform rods at rest from q0 = (π/4, 0) from the horizontal
 //!   there (q1 = 3π/4 from the vertical of `planar_2link`), u = 0, 10 s: the
 //!   hand-written ẋ and the generated code recording t, x and u at each step as
@@ -30,7 +31,9 @@ mod sim_systems;
 use kinodyn::compiled::{DynamicSystem, KinematicSystem};
 use kinodyn::model::Model;
 use kinodyn::sim::{Dop853Options, Dopri5Options, Input, Method, Options, System, simulate};
-use sim_systems::{arm_states_only, generated_arm_states_only, median, unicycle};
+use sim_systems::{
+    arm_states_only, generated_arm_states_only, generated_unicycle, median, unicycle,
+};
 use std::f64::consts::FRAC_PI_4;
 use std::hint::black_box;
 use std::io::{BufRead, BufReader, Write};
@@ -165,8 +168,9 @@ fn main() {
         return;
     };
     let uni = unicycle();
+    let generated_uni = generated_unicycle();
     let compiled_uni = KinematicSystem::from_model(&Model::load("unicycle").unwrap()).unwrap();
-    let (arm, generated) = (arm_states_only(), generated_arm_states_only());
+    let (arm, generated_arm) = (arm_states_only(), generated_arm_states_only());
     let compiled_arm = DynamicSystem::from_model(&Model::load("planar_2link").unwrap()).unwrap();
     let (rtol, atol) = (1e-9, 1e-9);
     let dopri5 = Method::Dopri5(Dopri5Options {
@@ -188,6 +192,7 @@ fn main() {
             "DOP853"
         };
         let hand = format!("kinodyn {name}, hand-written ẋ");
+        let generated = format!("kinodyn {name}, generated code");
         let compiled = format!("kinodyn {name}, compiled model");
         compare(
             &mut scipy,
@@ -195,13 +200,16 @@ fn main() {
             &[
                 (&hand, Box::new(|r| time(&uni, ours, uni_case, r))),
                 (
+                    &generated,
+                    Box::new(|r| time(&generated_uni, ours, uni_case, r)),
+                ),
+                (
                     &compiled,
                     Box::new(|r| time(&compiled_uni, ours, uni_case, r)),
                 ),
             ],
             100,
         );
-        let generated_label = format!("kinodyn {name}, generated code");
         let compiled_label = format!("kinodyn {name}, compiled model (energy recorded too)");
         compare(
             &mut scipy,
@@ -209,8 +217,8 @@ fn main() {
             &[
                 (&hand, Box::new(|r| time(&arm, ours, arm_case, r))),
                 (
-                    &generated_label,
-                    Box::new(|r| time(&generated, ours, arm_case, r)),
+                    &generated,
+                    Box::new(|r| time(&generated_arm, ours, arm_case, r)),
                 ),
                 (
                     &compiled_label,

@@ -1,8 +1,9 @@
 //! The right-hand sides the simulation benchmarks share, as a Rust user writes
-//! them: the unicycle and the 2-link arm by hand (`two_link.rs`), and the arm
-//! through the code kinodyn generates for `planar_2link`
-//! (`kinodyn derive planar_2link --format rust --fold-parameters`, kept in
-//! `generated/planar_2link.rs`).
+//! them: the unicycle and the 2-link arm by hand (`two_link.rs`), and both
+//! through the code kinodyn generates (`kinodyn derive planar_2link --format rust
+//! --fold-parameters`' `xdot_cholesky`, kept in `generated/planar_2link.rs`, and
+//! `kinodyn derive unicycle --format rust`'s `xdot_kinematic`, kept in
+//! `generated/unicycle.rs`).
 //!
 //! The `…_states_only` systems record t, x and u only, as SciPy's `solve_ivp`
 //! records t and y (the peer script computes the energy after its timed run); the
@@ -14,6 +15,8 @@
 pub mod planar_2link;
 #[path = "two_link.rs"]
 pub mod two_link;
+#[path = "../generated/unicycle.rs"]
+pub mod unicycle_generated;
 
 use kinodyn::sim::{FnSystem, RhsFn};
 use two_link::RODS;
@@ -25,6 +28,20 @@ pub fn unicycle() -> FnSystem<impl RhsFn> {
         dx[0] = u[0] * c;
         dx[1] = u[0] * s;
         dx[2] = u[1];
+    })
+}
+
+/// The unicycle through its generated ẋ = G(q)u.
+pub fn generated_unicycle() -> FnSystem<impl RhsFn> {
+    FnSystem::new(3, 2, |_t, x: &[f64], u: &[f64], dx: &mut [f64]| {
+        let (Ok(x), Ok(u), Ok(dx)) = (
+            <&[f64; 3]>::try_from(x),
+            <&[f64; 2]>::try_from(u),
+            <&mut [f64; 3]>::try_from(dx),
+        ) else {
+            unreachable!("the integrator passes n = 3, m = 2")
+        };
+        unicycle_generated::xdot(x, u, dx);
     })
 }
 
