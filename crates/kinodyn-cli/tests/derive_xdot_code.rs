@@ -67,6 +67,19 @@ fn run_c(
     )
 }
 
+/// Each run that happened (a compiler was there) printed `want`, to 1e-12.
+fn agree(runs: impl IntoIterator<Item = Option<Vec<f64>>>, want: &[f64]) {
+    for got in runs.into_iter().flatten() {
+        assert_eq!(got.len(), want.len());
+        for (a, b) in got.iter().zip(want) {
+            assert!(
+                (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                "{got:?} vs {want:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn generated_c_xdot_agrees_with_eval() {
     let (x, u) = ([0.3, -0.2, 0.1, 0.4], [1.0, 0.5]);
@@ -116,15 +129,7 @@ fn generated_c_xdot_agrees_with_eval() {
             4,
         ),
     ];
-    for got in runs.into_iter().flatten() {
-        assert_eq!(got.len(), 4);
-        for (a, b) in got.iter().zip(&want) {
-            assert!(
-                (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
-                "{got:?} vs {want:?}"
-            );
-        }
-    }
+    agree(runs, &want);
 }
 
 #[test]
@@ -225,15 +230,7 @@ fn generated_rust_xdot_agrees_with_eval() {
             4,
         ),
     ];
-    for got in runs.into_iter().flatten() {
-        assert_eq!(got.len(), 4);
-        for (a, b) in got.iter().zip(&want) {
-            assert!(
-                (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
-                "{got:?} vs {want:?}"
-            );
-        }
-    }
+    agree(runs, &want);
 }
 
 /// The rear-wheel car's ẋ = G(q)u at a heading beyond a turn (the kernel's
@@ -294,13 +291,5 @@ fn generated_kinematic_xdot_agrees_with_eval() {
             4,
         ),
     ];
-    for got in runs.into_iter().flatten() {
-        assert_eq!(got.len(), 4);
-        for (a, b) in got.iter().zip(&want) {
-            assert!(
-                (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
-                "{got:?} vs {want:?}"
-            );
-        }
-    }
+    agree(runs, &want);
 }
