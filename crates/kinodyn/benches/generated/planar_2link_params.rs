@@ -44,14 +44,11 @@ pub fn xdot(x: &[f64; 4], u: &[f64; 2], p: &[f64; 9], out: &mut [f64; 4]) -> Res
     let tol = f64::max(f64::abs(m_0_0), f64::abs(m_1_1)) * 2.0 * 2.220446049250313e-16;
     let d_0 = m_0_0;
     if d_0.is_nan() || d_0 <= tol { return Err(0); }
-    let r_0 = 1.0 / d_0;
-    let l_1_0 = m_0_1 * r_0;
     let p_1 = d_0 * m_1_1 - m_0_1 * m_0_1;
     if p_1.is_nan() || p_1 <= tol * d_0 { return Err(1); }
-    let r_1 = d_0 / p_1;
-    let y_1 = f_1 - l_1_0 * f_0;
-    let z_1 = y_1 * r_1;
-    let z_0 = f_0 * r_0 - l_1_0 * z_1;
+    let r_1 = 1.0 / p_1;
+    let z_0 = (m_1_1 * f_0 - m_0_1 * f_1) * r_1;
+    let z_1 = (d_0 * f_1 - m_0_1 * f_0) * r_1;
     out[0] = x[2];
     out[1] = x[3];
     out[2] = z_0;

@@ -10,10 +10,15 @@
 //! division per pivot: a shorter chain of dependent operations than L̃ L̃ᵀ, which is
 //! what counts when each call waits for the previous (an integrator's stages). The
 //! second pivot's reciprocal comes from p₁ = d₀d₁ = d₀M₁₁ − a₁₀² as r₁ = d₀/p₁
-//! (tested as p₁ > tol·d₀, d₀ > 0), so that it does not wait for r₀: for n = 2
-//! this is Cramer's rule, one division's latency instead of two. Every
+//! (tested as p₁ > tol·d₀, d₀ > 0), so that it does not wait for r₀. Every
 //! quantity is a local (`l_1_0`, `y_1`, …); a term with a factor known to be zero is
 //! left out.
+//!
+//! For n = 2 with M₀₁ ≠ 0 the same pivots are tested and then Cramer's rule solves:
+//! with p₁ = det M and r₁ = 1/p₁, z₀ = (M₁₁f₀ − M₀₁f₁)·r₁ and
+//! z₁ = (d₀f₁ − M₀₁f₀)·r₁, both at once, one multiply, one subtraction and one
+//! multiply after f, where the substitutions take seven operations in a chain
+//! (y₁, z₁, then z₀).
 
 use super::Target;
 
@@ -71,6 +76,10 @@ pub fn solve(target: Target, m: &[Vec<Term>], f: &[Term]) -> (Vec<String>, Vec<T
         "tol",
         &format!("{scale} * {:?} * {:?}", n as f64, f64::EPSILON),
     );
+    if n == 2 && m[0][1].is_some() {
+        let z = cramer2(rust, m, f, &mut lines);
+        return (lines, z);
+    }
     // a[i][j] = L_ij D_j and l[i][j] = L_ij for j < i (L has a unit diagonal).
     let mut a: Vec<Vec<Term>> = vec![vec![None; n]; n];
     let mut l: Vec<Vec<Term>> = vec![vec![None; n]; n];
@@ -144,6 +153,58 @@ pub fn solve(target: Target, m: &[Vec<Term>], f: &[Term]) -> (Vec<String>, Vec<T
     (lines, z)
 }
 
+/// The pivots of M = [[M₀₀, M₀₁], [M₀₁, M₁₁]] (M₀₁ ≠ 0) tested as in [`solve`],
+/// then z = adj(M) f / det M (see the module docs), after the line binding `tol`;
+/// returns the texts of z.
+fn cramer2(rust: bool, m: &[Vec<Term>], f: &[Term], lines: &mut Vec<String>) -> Vec<Term> {
+    let bind = |lines: &mut Vec<String>, name: &str, value: &str| {
+        lines.push(if rust {
+            format!("let {name} = {value};")
+        } else {
+            format!("const double {name} = {value};")
+        });
+    };
+    let d0 = m[0][0].clone().unwrap_or_else(|| "0.0".to_string());
+    bind(lines, "d_0", &d0);
+    lines.push(if rust {
+        "if d_0.is_nan() || d_0 <= tol { return Err(0); }".to_string()
+    } else {
+        "if (!(d_0 > tol)) return 1;".to_string()
+    });
+    let d0m11 = m[1][1].as_ref().map(|m11| format!("d_0 * {m11}"));
+    let p = difference(&d0m11, &[(m[0][1].clone(), m[0][1].clone())])
+        .unwrap_or_else(|| "0.0".to_string());
+    bind(lines, "p_1", &p);
+    lines.push(if rust {
+        "if p_1.is_nan() || p_1 <= tol * d_0 { return Err(1); }".to_string()
+    } else {
+        "if (!(p_1 > tol * d_0)) return 2;".to_string()
+    });
+    let product = |a: &Term, b: &Term| match (a, b) {
+        (Some(a), Some(b)) => Some(format!("{a} * {b}")),
+        _ => None,
+    };
+    let d0 = Some("d_0".to_string());
+    let numerators = [
+        difference(
+            &product(&m[1][1], &f[0]),
+            &[(m[0][1].clone(), f[1].clone())],
+        ),
+        difference(&product(&d0, &f[1]), &[(m[0][1].clone(), f[0].clone())]),
+    ];
+    if numerators.iter().any(Option::is_some) {
+        bind(lines, "r_1", "1.0 / p_1");
+    }
+    let mut z = vec![None; 2];
+    for (i, num) in numerators.iter().enumerate() {
+        if let Some(num) = num {
+            bind(lines, &format!("z_{i}"), &format!("({num}) * r_1"));
+            z[i] = Some(format!("z_{i}"));
+        }
+    }
+    z
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -170,5 +231,27 @@ mod tests {
             ]
         );
         assert_eq!(z, [Some("z_0".to_string()), None]);
+    }
+
+    #[test]
+    fn a_two_by_two_with_a_coupling_is_solved_by_cramers_rule_after_the_same_tests() {
+        let t = |s: &str| Some(s.to_string());
+        let m = vec![vec![t("m_0_0"), t("m_0_1")], vec![None, t("m_1_1")]];
+        let f = vec![t("f_0"), None];
+        let (lines, z) = solve(Target::C, &m, &f);
+        assert_eq!(
+            lines,
+            [
+                "const double tol = fmax(fabs(m_0_0), fabs(m_1_1)) * 2.0 * 2.220446049250313e-16;",
+                "const double d_0 = m_0_0;",
+                "if (!(d_0 > tol)) return 1;",
+                "const double p_1 = d_0 * m_1_1 - m_0_1 * m_0_1;",
+                "if (!(p_1 > tol * d_0)) return 2;",
+                "const double r_1 = 1.0 / p_1;",
+                "const double z_0 = (m_1_1 * f_0) * r_1;",
+                "const double z_1 = (-m_0_1 * f_0) * r_1;",
+            ]
+        );
+        assert_eq!(z, [t("z_0"), t("z_1")]);
     }
 }
