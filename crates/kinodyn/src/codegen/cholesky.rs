@@ -21,6 +21,7 @@
 //! (y₁, z₁, then z₀).
 
 use super::Target;
+use super::prelude::bind;
 
 /// A scalar of the generated code: `None` when known to be zero, else its text (a
 /// local's name or a literal).
@@ -49,13 +50,7 @@ pub fn solve(target: Target, m: &[Vec<Term>], f: &[Term]) -> (Vec<String>, Vec<T
     let n = f.len();
     let rust = target.is_rust();
     let mut lines = Vec::new();
-    let bind = |lines: &mut Vec<String>, name: &str, value: &str| {
-        lines.push(if rust {
-            format!("let {name} = {value};")
-        } else {
-            format!("const double {name} = {value};")
-        });
-    };
+    let bind = |lines: &mut Vec<String>, name: &str, value: &str| bind(rust, lines, name, value);
     let (abs, max) = if rust {
         ("f64::abs", "f64::max")
     } else {
@@ -97,26 +92,12 @@ pub fn solve(target: Target, m: &[Vec<Term>], f: &[Term]) -> (Vec<String>, Vec<T
         if j == 1 && a[1][0].is_some() {
             // d₀d₁ = d₀M₁₁ − a₁₀², so r₁ = d₀/(d₀d₁) needs no r₀: the two
             // divisions run side by side instead of one after the other
-            let d0m11 = m[1][1].as_ref().map(|m11| format!("d_0 * {m11}"));
-            let p = difference(&d0m11, &[(a[1][0].clone(), a[1][0].clone())])
-                .unwrap_or_else(|| "0.0".to_string());
-            bind(&mut lines, "p_1", &p);
-            lines.push(if rust {
-                "if p_1.is_nan() || p_1 <= tol * d_0 { return Err(1); }".to_string()
-            } else {
-                "if (!(p_1 > tol * d_0)) return 2;".to_string()
-            });
+            second_pivot(rust, &m[1][1], &a[1][0], &mut lines);
             bind(&mut lines, "r_1", "d_0 / p_1");
         } else {
             let products: Vec<(Term, Term)> =
                 (0..j).map(|k| (a[j][k].clone(), l[j][k].clone())).collect();
-            let d = difference(&m[j][j], &products).unwrap_or_else(|| "0.0".to_string());
-            bind(&mut lines, &format!("d_{j}"), &d);
-            lines.push(if rust {
-                format!("if d_{j}.is_nan() || d_{j} <= tol {{ return Err({j}); }}")
-            } else {
-                format!("if (!(d_{j} > tol)) return {};", j + 1)
-            });
+            pivot(rust, j, difference(&m[j][j], &products), &mut lines);
             bind(&mut lines, &format!("r_{j}"), &format!("1.0 / d_{j}"));
         }
         for i in j + 1..n {
@@ -153,33 +134,37 @@ pub fn solve(target: Target, m: &[Vec<Term>], f: &[Term]) -> (Vec<String>, Vec<T
     (lines, z)
 }
 
+/// `if value is not above bound: fail with pivot j` (Rust `Err(j)`, C `1 + j`; a
+/// NaN fails).
+fn pivot_test(rust: bool, value: &str, bound: &str, j: usize) -> String {
+    if rust {
+        format!("if {value}.is_nan() || {value} <= {bound} {{ return Err({j}); }}")
+    } else {
+        format!("if (!({value} > {bound})) return {};", j + 1)
+    }
+}
+
+/// Pivot j: d_j bound to `value` (0 if none) and tested against tol.
+fn pivot(rust: bool, j: usize, value: Term, lines: &mut Vec<String>) {
+    let d = format!("d_{j}");
+    bind(rust, lines, &d, &value.unwrap_or_else(|| "0.0".to_string()));
+    lines.push(pivot_test(rust, &d, "tol", j));
+}
+
+/// The second pivot as p₁ = d₀d₁ = d₀M₁₁ − a₁₀², tested against tol·d₀.
+fn second_pivot(rust: bool, m11: &Term, a10: &Term, lines: &mut Vec<String>) {
+    let d0m11 = m11.as_ref().map(|m11| format!("d_0 * {m11}"));
+    let p = difference(&d0m11, &[(a10.clone(), a10.clone())]).unwrap_or_else(|| "0.0".to_string());
+    bind(rust, lines, "p_1", &p);
+    lines.push(pivot_test(rust, "p_1", "tol * d_0", 1));
+}
+
 /// The pivots of M = [[M₀₀, M₀₁], [M₀₁, M₁₁]] (M₀₁ ≠ 0) tested as in [`solve`],
 /// then z = adj(M) f / det M (see the module docs), after the line binding `tol`;
 /// returns the texts of z.
 fn cramer2(rust: bool, m: &[Vec<Term>], f: &[Term], lines: &mut Vec<String>) -> Vec<Term> {
-    let bind = |lines: &mut Vec<String>, name: &str, value: &str| {
-        lines.push(if rust {
-            format!("let {name} = {value};")
-        } else {
-            format!("const double {name} = {value};")
-        });
-    };
-    let d0 = m[0][0].clone().unwrap_or_else(|| "0.0".to_string());
-    bind(lines, "d_0", &d0);
-    lines.push(if rust {
-        "if d_0.is_nan() || d_0 <= tol { return Err(0); }".to_string()
-    } else {
-        "if (!(d_0 > tol)) return 1;".to_string()
-    });
-    let d0m11 = m[1][1].as_ref().map(|m11| format!("d_0 * {m11}"));
-    let p = difference(&d0m11, &[(m[0][1].clone(), m[0][1].clone())])
-        .unwrap_or_else(|| "0.0".to_string());
-    bind(lines, "p_1", &p);
-    lines.push(if rust {
-        "if p_1.is_nan() || p_1 <= tol * d_0 { return Err(1); }".to_string()
-    } else {
-        "if (!(p_1 > tol * d_0)) return 2;".to_string()
-    });
+    pivot(rust, 0, m[0][0].clone(), lines);
+    second_pivot(rust, &m[1][1], &m[0][1], lines);
     let product = |a: &Term, b: &Term| match (a, b) {
         (Some(a), Some(b)) => Some(format!("{a} * {b}")),
         _ => None,
@@ -193,12 +178,12 @@ fn cramer2(rust: bool, m: &[Vec<Term>], f: &[Term], lines: &mut Vec<String>) -> 
         difference(&product(&d0, &f[1]), &[(m[0][1].clone(), f[0].clone())]),
     ];
     if numerators.iter().any(Option::is_some) {
-        bind(lines, "r_1", "1.0 / p_1");
+        bind(rust, lines, "r_1", "1.0 / p_1");
     }
     let mut z = vec![None; 2];
     for (i, num) in numerators.iter().enumerate() {
         if let Some(num) = num {
-            bind(lines, &format!("z_{i}"), &format!("({num}) * r_1"));
+            bind(rust, lines, &format!("z_{i}"), &format!("({num}) * r_1"));
             z[i] = Some(format!("z_{i}"));
         }
     }
