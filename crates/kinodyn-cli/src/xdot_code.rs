@@ -73,17 +73,13 @@ fn kinematic_code(
         let kin = Kinematics { q: &q, v: &v, g };
         kinematic_xdot_function(&kin, target, &Parameters::Folded(&values), KINEMATIC_NAME)?
     } else {
-        let map = loaded.override_map();
-        let g: Vec<Vec<Expr>> = g
-            .iter()
-            .map(|r| r.iter().map(|e| normal(&subs(e, &map))).collect())
-            .collect();
+        let g = substituted(g, &loaded.override_map());
         let kin = Kinematics {
             q: &q,
             v: &v,
             g: &g,
         };
-        let params: Vec<Symbol> = d.parameters.iter().map(|p| Symbol::new(p)).collect();
+        let params = left_symbolic(d);
         kinematic_xdot_function(&kin, target, &Parameters::Inputs(&params), KINEMATIC_NAME)?
     }))
 }
@@ -96,28 +92,30 @@ fn dynamic_code(
     target: Target,
     fold: bool,
 ) -> anyhow::Result<String> {
-    let code = if fold {
+    Ok(if fold {
         let values = loaded.model.parameter_bindings();
         xdot_function(eom, target, &Parameters::Folded(&values), NAME)?
     } else {
         let map = loaded.override_map();
         let mut eom = eom.clone();
         if !map.is_empty() {
-            let fix = |e: &Expr| normal(&subs(e, &map));
-            eom.mass_matrix = eom
-                .mass_matrix
-                .iter()
-                .map(|r| r.iter().map(fix).collect())
-                .collect();
-            eom.b = eom.b.iter().map(fix).collect();
-            eom.input_matrix = eom
-                .input_matrix
-                .iter()
-                .map(|r| r.iter().map(fix).collect())
-                .collect();
+            eom.mass_matrix = substituted(&eom.mass_matrix, &map);
+            eom.b = eom.b.iter().map(|e| normal(&subs(e, &map))).collect();
+            eom.input_matrix = substituted(&eom.input_matrix, &map);
         }
-        let params: Vec<Symbol> = d.parameters.iter().map(|p| Symbol::new(p)).collect();
-        xdot_function(&eom, target, &Parameters::Inputs(&params), NAME)?
-    };
-    Ok(code)
+        xdot_function(&eom, target, &Parameters::Inputs(&left_symbolic(d)), NAME)?
+    })
+}
+
+/// The rows with the `--param` values substituted (`map`), in normal form.
+fn substituted(rows: &[Vec<Expr>], map: &rustc_hash::FxHashMap<Symbol, Expr>) -> Vec<Vec<Expr>> {
+    rows.iter()
+        .map(|r| r.iter().map(|e| normal(&subs(e, map))).collect())
+        .collect()
+}
+
+/// The parameters left symbolic (not given by `--param`), in file order: the
+/// entries of `p`.
+fn left_symbolic(d: &Derived) -> Vec<Symbol> {
+    d.parameters.iter().map(|p| Symbol::new(p)).collect()
 }
