@@ -38,18 +38,36 @@ fn run_c(
         c_list(x),
         c_list(u),
     );
+    Some(compile_and_run(
+        tag,
+        "c",
+        format!("{code}\n{main}"),
+        |src, exe| {
+            let mut cc = std::process::Command::new(cc);
+            cc.args(["-std=c99", "-Wall", "-Werror", "-O1"])
+                .arg(src)
+                .arg("-o")
+                .arg(exe)
+                .arg("-lm");
+            cc
+        },
+    ))
+}
+
+/// Writes `source` to a temporary file (extension `ext`), builds it by the command
+/// `build(source file, executable)`, runs it and returns the numbers it prints,
+/// one a line; asserts that the build and the run succeed.
+fn compile_and_run(
+    tag: &str,
+    ext: &str,
+    source: String,
+    build: impl FnOnce(&std::path::Path, &std::path::Path) -> std::process::Command,
+) -> Vec<f64> {
     let dir = std::env::temp_dir();
-    let src = dir.join(format!("kinodyn_xdot_{tag}_{}.c", std::process::id()));
+    let src = dir.join(format!("kinodyn_xdot_{tag}_{}.{ext}", std::process::id()));
     let exe = src.with_extension("bin");
-    std::fs::write(&src, format!("{code}\n{main}")).expect("a temporary C file");
-    let out = std::process::Command::new(cc)
-        .args(["-std=c99", "-Wall", "-Werror", "-O1"])
-        .arg(&src)
-        .arg("-o")
-        .arg(&exe)
-        .arg("-lm")
-        .output()
-        .expect("cc runs");
+    std::fs::write(&src, source).expect("a temporary source file");
+    let out = build(&src, &exe).output().expect("the compiler runs");
     let _ = std::fs::remove_file(&src);
     assert!(
         out.status.success(),
@@ -59,12 +77,10 @@ fn run_c(
     let run = std::process::Command::new(&exe).output().expect("runs");
     let _ = std::fs::remove_file(&exe);
     assert!(run.status.success(), "{tag}: status {:?}", run.status);
-    Some(
-        String::from_utf8_lossy(&run.stdout)
-            .lines()
-            .map(|l| l.trim().parse().expect("a number"))
-            .collect(),
-    )
+    String::from_utf8_lossy(&run.stdout)
+        .lines()
+        .map(|l| l.trim().parse().expect("a number"))
+        .collect()
 }
 
 /// Each run that happened (a compiler was there) printed `want`, to 1e-12.
@@ -152,40 +168,28 @@ fn run_rust(code: &str, tag: &str, call: &str, n: usize) -> Option<Vec<f64>> {
     let main = format!(
         "fn main() {{\n    let mut out = [0.0; {n}];\n    {call}\n    for v in out {{ println!(\"{{v:?}}\"); }}\n}}\n"
     );
-    let dir = std::env::temp_dir();
-    let src = dir.join(format!("kinodyn_xdot_{tag}_{}.rs", std::process::id()));
-    let exe = src.with_extension("bin");
-    std::fs::write(&src, format!("{code}\n{main}")).expect("a temporary Rust file");
     // The other functions of the output are not called here.
-    let out = std::process::Command::new(&rustc)
-        .args([
-            "--edition",
-            "2021",
-            "-D",
-            "warnings",
-            "-A",
-            "dead_code",
-            "-o",
-        ])
-        .arg(&exe)
-        .arg(&src)
-        .output()
-        .expect("rustc runs");
-    let _ = std::fs::remove_file(&src);
-    assert!(
-        out.status.success(),
-        "{tag}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let run = std::process::Command::new(&exe).output().expect("runs");
-    let _ = std::fs::remove_file(&exe);
-    assert!(run.status.success(), "{tag}: status {:?}", run.status);
-    Some(
-        String::from_utf8_lossy(&run.stdout)
-            .lines()
-            .map(|l| l.trim().parse().expect("a number"))
-            .collect(),
-    )
+    Some(compile_and_run(
+        tag,
+        "rs",
+        format!("{code}\n{main}"),
+        |src, exe| {
+            let mut rustc = std::process::Command::new(&rustc);
+            rustc
+                .args([
+                    "--edition",
+                    "2021",
+                    "-D",
+                    "warnings",
+                    "-A",
+                    "dead_code",
+                    "-o",
+                ])
+                .arg(exe)
+                .arg(src);
+            rustc
+        },
+    ))
 }
 
 #[test]
