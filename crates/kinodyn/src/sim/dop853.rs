@@ -211,6 +211,22 @@ impl<V: Lanes> Stages<V> {
         self.k[0].as_ref()
     }
 
+    /// kₛ = f(t + cₛh, x + h Σⱼ aₛⱼkⱼ) for the stages s of `range` (index s − 1), in
+    /// order; fails with f's first error.
+    #[inline(always)]
+    fn stages<E>(
+        &mut self,
+        f: &mut impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+        (t, x, h): (f64, &[f64], f64),
+        range: std::ops::Range<usize>,
+    ) -> Result<(), E> {
+        for s in range {
+            combine(x, h, A[s], &self.k, self.tmp.as_mut());
+            f(t + C[s] * h, self.tmp.as_ref(), self.k[s].as_mut())?;
+        }
+        Ok(())
+    }
+
     /// The stages k₂ … k₁₂ and x̂ (see [`Dop853::step`]).
     #[inline]
     pub(super) fn step<E>(
@@ -220,10 +236,7 @@ impl<V: Lanes> Stages<V> {
         x: &[f64],
         h: f64,
     ) -> Result<(), E> {
-        for s in 1..12 {
-            combine(x, h, A[s], &self.k, self.tmp.as_mut());
-            f(t + C[s] * h, self.tmp.as_ref(), self.k[s].as_mut())?;
-        }
+        self.stages(&mut f, (t, x, h), 1..12)?;
         let incr = self.incr.as_mut();
         incr.fill(0.0);
         for &(j, b) in B {
@@ -276,10 +289,7 @@ impl<V: Lanes> Stages<V> {
         x: &[f64],
         h: f64,
     ) -> Result<(), E> {
-        for s in 13..16 {
-            combine(x, h, A[s], &self.k, self.tmp.as_mut());
-            f(t + C[s] * h, self.tmp.as_ref(), self.k[s].as_mut())?;
-        }
+        self.stages(&mut f, (t, x, h), 13..16)?;
         let k: [&[f64]; 16] = std::array::from_fn(|j| self.k[j].as_ref());
         let y = self.y.as_ref();
         let [c0, c1, c2, c3, rest @ ..] = &mut self.cont;
