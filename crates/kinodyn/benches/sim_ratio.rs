@@ -17,22 +17,9 @@ mod sim_systems;
 
 use kinodyn::compiled::{DynamicSystem, KinematicSystem};
 use kinodyn::model::Model;
-use kinodyn::sim::{Dop853Options, Dopri5Options, Input, Method, Options, System, simulate};
-use sim_systems::{arm, median, unicycle};
+use kinodyn::sim::{Dop853Options, Dopri5Options, Method, System};
+use sim_systems::{arm, mean_run_time, median, unicycle};
 use std::f64::consts::FRAC_PI_4;
-use std::hint::black_box;
-use std::time::Instant;
-
-/// Mean wall time of `reps` runs, in µs (through the system's own type, as a Rust
-/// user calls `simulate`).
-fn time<S: System>(sys: &S, method: Method, tf: f64, x0: &[f64], u: &[f64], reps: usize) -> f64 {
-    let opts = Options::new(0.0, tf, method);
-    let start = Instant::now();
-    for _ in 0..reps {
-        black_box(simulate(sys, &mut Input::constant(u), x0, &opts).unwrap());
-    }
-    start.elapsed().as_secs_f64() / reps as f64 * 1e6
-}
 
 /// Median times of `hand` and `compiled` over `rounds` interleaved rounds.
 fn interleaved<H: System, C: System>(
@@ -44,8 +31,9 @@ fn interleaved<H: System, C: System>(
 ) -> (f64, f64) {
     let (mut h, mut c) = (Vec::new(), Vec::new());
     for _ in 0..rounds {
-        h.push(time(hand, method, tf, x0, u, reps));
-        c.push(time(compiled, method, tf, x0, u, reps));
+        // µs per run
+        h.push(mean_run_time(hand, method, (tf, x0, u), reps) * 1e6);
+        c.push(mean_run_time(compiled, method, (tf, x0, u), reps) * 1e6);
     }
     (median(h), median(c))
 }

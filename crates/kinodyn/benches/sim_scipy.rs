@@ -30,15 +30,13 @@ mod sim_systems;
 
 use kinodyn::compiled::{DynamicSystem, KinematicSystem};
 use kinodyn::model::Model;
-use kinodyn::sim::{Dop853Options, Dopri5Options, Input, Method, Options, System, simulate};
+use kinodyn::sim::{Dop853Options, Dopri5Options, Method, System};
 use sim_systems::{
-    arm_states_only, generated_arm_states_only, generated_unicycle, median, unicycle,
+    arm_states_only, generated_arm_states_only, generated_unicycle, mean_run_time, median, unicycle,
 };
 use std::f64::consts::FRAC_PI_4;
-use std::hint::black_box;
 use std::io::{BufRead, BufReader, Write};
 use std::process::{ChildStdin, ChildStdout, Command, Stdio};
-use std::time::Instant;
 
 /// The Python side: one `solve_ivp` per line `case method`, answering
 /// `milliseconds evaluations`.
@@ -102,20 +100,10 @@ impl SciPy {
 
 /// Mean wall time (ms) of `reps` runs of `sys` from x0 with the constant input u,
 /// after one run untimed.
-fn time<S: System>(
-    sys: &S,
-    method: Method,
-    (tf, x0, u): (f64, &[f64], &[f64]),
-    reps: usize,
-) -> f64 {
-    let opts = Options::new(0.0, tf, method);
+fn time<S: System>(sys: &S, method: Method, case: (f64, &[f64], &[f64]), reps: usize) -> f64 {
     // one run first, untimed: the caches come back from SciPy's run
-    black_box(simulate(sys, &mut Input::constant(u), x0, &opts).unwrap());
-    let start = Instant::now();
-    for _ in 0..reps {
-        black_box(simulate(sys, &mut Input::constant(u), x0, &opts).unwrap());
-    }
-    start.elapsed().as_secs_f64() * 1e3 / reps as f64
+    mean_run_time(sys, method, case, 1);
+    mean_run_time(sys, method, case, reps) * 1e3
 }
 
 /// One kinodyn system of a comparison, timed by `run(reps)`.

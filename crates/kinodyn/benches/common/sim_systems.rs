@@ -18,7 +18,9 @@ pub mod two_link;
 #[path = "../generated/unicycle.rs"]
 pub mod unicycle_generated;
 
-use kinodyn::sim::{FnSystem, RhsFn};
+use kinodyn::sim::{FnSystem, Input, Method, Options, RhsFn, System, simulate};
+use std::hint::black_box;
+use std::time::Instant;
 use two_link::RODS;
 
 /// The kinematic unicycle ẋ = v cos θ, ẏ = v sin θ, θ̇ = ω, u = (v, ω).
@@ -74,6 +76,22 @@ pub fn generated_arm_states_only() -> FnSystem<impl RhsFn> {
         };
         planar_2link::xdot(x, u, dx).expect("M is positive definite");
     })
+}
+
+/// Mean wall time (s) of `reps` runs of `sys` with `method` from x0 over [0, tf],
+/// the input constant at u.
+pub fn mean_run_time<S: System>(
+    sys: &S,
+    method: Method,
+    (tf, x0, u): (f64, &[f64], &[f64]),
+    reps: usize,
+) -> f64 {
+    let opts = Options::new(0.0, tf, method);
+    let start = Instant::now();
+    for _ in 0..reps {
+        black_box(simulate(sys, &mut Input::constant(u), x0, &opts).unwrap());
+    }
+    start.elapsed().as_secs_f64() / reps as f64
 }
 
 /// The median of `v` (the upper one of an even count).
