@@ -149,6 +149,7 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
     let c = &P::CONTROL;
     // log₂ of the last accepted error norm, not below log₂ 1e-4
     const LOG2_1E_MINUS_4: f64 = -13.287_712_379_549_449;
+    let log2_safe = c.safe.log2();
     let (t0, tf) = (opts.t0, opts.tf);
     let h_max = tol.h_max.unwrap_or(tf - t0);
     let h_min = |t: f64| 1e-14 * t.abs().max(tf - t0);
@@ -199,7 +200,6 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                 h *= 0.25;
                 continue;
             }
-            let log_err = 0.5 * step_factor::log2(err2);
             if err2 <= 1.0 {
                 if let Err(st) = dp.complete(rhs, t, &x, h, dense_needed) {
                     rec.rejected();
@@ -208,14 +208,20 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                     h *= 0.25;
                     continue;
                 }
-                // 1/fac = safety · ‖e‖^−expo₁ · ‖e_prev‖^β, multiplied rather than
-                // divided: a division's latency less before the next step
-                let grow = (c.safe * step_factor::exp2(c.beta * log_fac_old - c.expo1 * log_err))
-                    .clamp(c.fac_min, c.fac_max);
-                let mut h_new = (h * grow).min(h_max);
+                // g = safety · ‖e‖^−expo₁ · ‖e_prev‖^β = (‖e‖²)^(−expo₁/2) · 2^c;
+                // h_new = h·g clamped to [h·fac_min, min(h·fac_max, h_max)] (and to h
+                // after a rejection), the bounds known before g
+                let (g, log2_err2) = step_factor::scaled_power(
+                    err2,
+                    -0.5 * c.expo1,
+                    c.beta * log_fac_old + log2_safe,
+                );
+                let mut upper = (h * c.fac_max).min(h_max);
                 if rejected {
-                    h_new = h_new.min(h);
+                    upper = upper.min(h);
                 }
+                let h_new = (h * g).max(h * c.fac_min).min(upper);
+                let log_err = 0.5 * log2_err2;
                 log_fac_old = log_err.max(LOG2_1E_MINUS_4);
                 rec.accepted();
                 let t_new = if last { b } else { t + h };
@@ -234,7 +240,8 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                 rejected = false;
             } else {
                 rec.rejected();
-                h *= (c.safe * step_factor::exp2(-c.expo1 * log_err)).max(c.fac_min);
+                let (g, _) = step_factor::scaled_power(err2, -0.5 * c.expo1, log2_safe);
+                h *= g.max(c.fac_min);
                 rejected = true;
             }
         }
