@@ -84,7 +84,7 @@ impl Recorder {
     /// event's g crosses zero inside it: then the samples up to the located
     /// time tₑ are recorded and (tₑ, x(tₑ)) is returned, where the run ends.
     /// `dense(s, x)` writes the interpolated state at s inside the step.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn step_or_event<S: System + ?Sized>(
         &mut self,
         watch: Option<&mut Watch<'_>>,
@@ -109,7 +109,7 @@ impl Recorder {
     }
 
     /// Appends the sample (t, x, u(t, x), diagnostics).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn push<S: System + ?Sized>(&mut self, t: f64, x: &[f64], rhs: &mut Rhs<'_, S>) {
         let tr = &mut self.traj;
         tr.t.push(t);
@@ -125,7 +125,7 @@ impl Recorder {
 
     /// Records the accepted step (t_old, t_new] ending at x_new; `dense(s, x)`
     /// writes the interpolated state at s inside the step.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn step<S: System + ?Sized>(
         &mut self,
         t_new: f64,

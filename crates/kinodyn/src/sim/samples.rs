@@ -63,7 +63,7 @@ impl Samples {
     /// # Panics
     /// If rows are already present and `row` has a different width
     /// (programmer misuse).
-    #[inline]
+    #[inline(always)]
     pub fn push(&mut self, row: &[f64]) {
         if self.rows == 0 {
             self.width = row.len();
