@@ -47,18 +47,21 @@ pub fn xdot(x: &[f64; 4], u: &[f64; 2], out: &mut [f64; 4]) -> Result<(), usize>
     #[allow(dead_code)]
     mod kinodyn_trig {
         //! sin x and cos x together, one argument ([`sin_cos`]) or two ([`sin_cos2`]):
-        //! Cody–Waite reduction by π/2 and Taylor polynomials evaluated by Estrin's scheme.
+        //! Cody–Waite reduction by π/2 and minimax polynomials evaluated by Estrin's scheme.
         //!
         //! - Reduction: k = round(2x/π), r = x − k·π/2 with π/2 = P₁ + P₂ + P₃ split so
         //!   that P₁ and P₂ have 33 significant bits: for |x| ≤ 10⁵ (|k| < 2¹⁶) the
         //!   products k·P₁ and k·P₂ are exact, x − k·P₁ is exact (Sterbenz), and r is
         //!   within about an ulp of x − kπ/2, |r| ≤ π/4 (plus an ulp).
-        //! - Kernels on |r| ≤ π/4, z = r²: sin r = r + r z Σⱼ₌₁⁸ (−1)ʲ z^(j−1)/(2j+1)!,
-        //!   cos r = 1 − z/2 + z² Σⱼ₌₂⁹ (−1)ʲ z^(j−2)/(2j)!; the first omitted terms,
-        //!   r¹⁹/19! and r²⁰/20!, are below 2e-19 for |r| ≤ π/4. The sums are evaluated
-        //!   by Estrin's scheme (pairs in z, then z², then z⁴), so the dependency chain
-        //!   is three multiply-adds long rather than eight; 1 − z/2 keeps its rounding
-        //!   error ((1 − w) − z/2 with w = 1 − z/2) as in the classic cosine kernel.
+        //! - Kernels on |r| ≤ π/4, z = r²: sin r = r + r z Σⱼ₌₀⁵ Sⱼ zʲ and
+        //!   cos r = 1 − z/2 + z² Σⱼ₌₀⁵ Cⱼ zʲ, with coefficients minimax in the relative
+        //!   error (below 3.8e-18 for the sine and 6e-20 for the cosine, as rounded to
+        //!   f64; computed by `tools/trig_kernel_coefficients.py`). The sums are
+        //!   evaluated by Estrin's scheme (pairs in z, then z², then z⁴), so the
+        //!   dependency chain is three multiply-adds long rather than five; for one
+        //!   argument the sine's and the cosine's sums run in the two lanes of one
+        //!   evaluation. 1 − z/2 keeps its rounding error ((1 − w) − z/2 with
+        //!   w = 1 − z/2) as in the classic cosine kernel.
         //! - sin x, cos x from (sin r, cos r) by the quadrant k mod 4:
         //!   (sin r, cos r), (cos r, −sin r), (−sin r, −cos r), (−cos r, sin r).
         //! - For |x| < 0.785 (< π/4) the reduction is skipped: there k = 0 and r = x
@@ -94,27 +97,26 @@ pub fn xdot(x: &[f64; 4], u: &[f64; 2], out: &mut [f64; 4]) -> Result<(), usize>
         const TINY: f64 = 7.45e-9;
         /// Below this (< π/4), k = round(2x/π) = 0 and r = x exactly.
         const QUARTER: f64 = 0.785;
-        /// (−1)ʲ/(2j+1)!, j = 1..8.
-        const S: [f64; 8] = [
-            -1.0 / 6.0,
-            1.0 / 120.0,
-            -1.0 / 5040.0,
-            1.0 / 362_880.0,
-            -1.0 / 39_916_800.0,
-            1.0 / 6_227_020_800.0,
-            -1.0 / 1_307_674_368_000.0,
-            1.0 / 355_687_428_096_000.0,
+        /// The sine's coefficients: sin r ≈ r + r·z·Σⱼ S[j]·zʲ, z = r², minimax in the
+        /// relative error on |r| ≤ π/4 (below 3.8e-18, 0.034 ulp, with the coefficients
+        /// as rounded here): `tools/trig_kernel_coefficients.py`.
+        const S: [f64; 6] = [
+            -0.1666666666666663,
+            0.008333333333321893,
+            -0.0001984126982942911,
+            2.7557313570752697e-06,
+            -2.505074043378959e-08,
+            1.5895832993287873e-10,
         ];
-        /// (−1)ʲ/(2j)!, j = 2..9.
-        const C: [f64; 8] = [
-            1.0 / 24.0,
-            -1.0 / 720.0,
-            1.0 / 40_320.0,
-            -1.0 / 3_628_800.0,
-            1.0 / 479_001_600.0,
-            -1.0 / 87_178_291_200.0,
-            1.0 / 20_922_789_888_000.0,
-            -1.0 / 6_402_373_705_728_000.0,
+        /// The cosine's coefficients: cos r ≈ 1 − z/2 + z²·Σⱼ C[j]·zʲ, minimax in the
+        /// relative error on |r| ≤ π/4 (below 6e-20 as rounded here).
+        const C: [f64; 6] = [
+            0.041666666666666595,
+            -0.0013888888888873342,
+            2.48015872890021e-05,
+            -2.755731421705295e-07,
+            2.087570539917479e-09,
+            -1.1358749467652652e-11,
         ];
 
         /// (sin x, cos x), within 1.1 ulp of the standard library's.
@@ -142,21 +144,27 @@ pub fn xdot(x: &[f64; 4], u: &[f64; 2], out: &mut [f64; 4]) -> Result<(), usize>
             }
         }
 
-        /// (sin r, cos r) for |r| ≤ π/4 (plus an ulp) by the Taylor polynomials.
+        /// (sin r, cos r) for |r| ≤ π/4 (plus an ulp) by the polynomials [`S`] and [`C`],
+        /// whose sums share z and run in the two lanes of one [`estrin`].
         #[inline(always)]
         fn kernel(r: f64) -> (f64, f64) {
             let z = r * r;
             let z2 = z * z;
-            let z4 = z2 * z2;
-            let estrin = |c: &[f64; 8]| {
-                ((c[0] + c[1] * z) + (c[2] + c[3] * z) * z2)
-                    + ((c[4] + c[5] * z) + (c[6] + c[7] * z) * z2) * z4
-            };
-            let s = r + r * z * estrin(&S);
+            let sums = estrin(F2::splat(z), F2::splat(z2), |j| F2([S[j], C[j]]));
+            let s = r + r * z * sums.0[0];
             let hz = 0.5 * z;
             let w = 1.0 - hz;
-            let c = w + (((1.0 - w) - hz) + z2 * estrin(&C));
+            let c = w + (((1.0 - w) - hz) + z2 * sums.0[1]);
             (s, c)
+        }
+
+        /// Σⱼ₌₀⁵ cⱼ·zʲ lane by lane, by Estrin's scheme: ((c₀ + c₁z) + (c₂ + c₃z)·z²) +
+        /// (c₄ + c₅z)·z⁴, a dependency chain of three multiply-adds rather than five.
+        /// `c(j)` gives the lanes' j-th coefficients; `z2` = z².
+        #[inline(always)]
+        fn estrin(z: F2, z2: F2, c: impl Fn(usize) -> F2) -> F2 {
+            let z4 = z2 * z2;
+            ((c(0) + c(1) * z) + (c(2) + c(3) * z) * z2) + (c(4) + c(5) * z) * z4
         }
 
         /// sin x, from [`sin_cos`].
@@ -273,22 +281,17 @@ pub fn xdot(x: &[f64; 4], u: &[f64; 2], out: &mut [f64; 4]) -> Result<(), usize>
             (sin.0, cos.0)
         }
 
-        /// [`kernel`] in two lanes.
+        /// [`kernel`] in two lanes (two arguments): the same operations in the same
+        /// order, so each lane is bit for bit [`kernel`] of its argument.
         #[inline(always)]
         fn kernel2(r: F2) -> (F2, F2) {
             let z = r * r;
             let z2 = z * z;
-            let z4 = z2 * z2;
-            let estrin = |c: &[f64; 8]| {
-                let c = |i: usize| F2::splat(c[i]);
-                ((c(0) + c(1) * z) + (c(2) + c(3) * z) * z2)
-                    + ((c(4) + c(5) * z) + (c(6) + c(7) * z) * z2) * z4
-            };
-            let s = r + r * z * estrin(&S);
+            let s = r + r * z * estrin(z, z2, |j| F2::splat(S[j]));
             let hz = F2::splat(0.5) * z;
             let one = F2::splat(1.0);
             let w = one - hz;
-            let c = w + (((one - w) - hz) + z2 * estrin(&C));
+            let c = w + (((one - w) - hz) + z2 * estrin(z, z2, |j| F2::splat(C[j])));
             (s, c)
         }
 
