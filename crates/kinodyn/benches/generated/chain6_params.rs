@@ -679,9 +679,9 @@ pub fn xdot(x: &[f64; 12], u: &[f64; 6], p: &[f64; 25], out: &mut [f64; 12]) -> 
 
         /// (sin a, sin b), (cos a, cos b) for x = (a, b): each lane bit for bit
         /// [`sin_cos`] of its argument, so within 1.1 ulp of the standard library. About
-        /// half the instructions of two [`sin_cos`] calls (101 against 195 with reduction,
-        /// 72 against 140 below 0.785), and where the calls are independent about 0.8×
-        /// their time.
+        /// 0.6× the instructions of two [`sin_cos`] calls (in a loop, 128 against 216 per
+        /// pair with reduction, 99 against 159 below 0.785), and where the calls are
+        /// independent about 0.8× their time.
         // Always inlined: a call passes the arguments through memory, where two scalar
         // stores read back as one vector stall the load (store forwarding).
         #[inline(always)]
