@@ -5,12 +5,14 @@
 //!   with g = clamp(safety · ‖e‖^−expo₁ · ‖e_prev‖^β, fac_min, fac_max)
 //!   (PI control; ‖e_prev‖, of the last accepted step, not below 1e-4), not
 //!   larger than the rejected step after a rejection; a rejected step is retried
-//!   with h·max(fac_min, safety · ‖e‖^−expo₁). The powers come from fast
-//!   base-2 logarithms and exponentials (`step_factor`) of ‖e‖², without a
-//!   square root. Each pair gives its constants ([`Control`]).
+//!   with h·max(fac_min, safety · ‖e‖^−expo₁). The powers are taken of ‖e‖²,
+//!   without a square root, by tables for the pair's fixed exponents
+//!   (`step_factor::Power`). Each pair gives its constants ([`Control`]).
 //! - The controller's arithmetic is on the run's critical path: the next step's
 //!   first stage waits for h_new, which waits for ‖e‖, which waits for the last
-//!   stage. So it multiplies where it could divide and takes no square root.
+//!   stage. So it multiplies where it could divide, takes no square root, no
+//!   logarithm and no exponential, and computes safety·‖e_prev‖^β and the bounds
+//!   of h_new before ‖e‖ is known.
 //! - The initial step from Hairer's HINIT estimate for the pair's order unless
 //!   given.
 //! - A stage that is NaN or infinite, or where the system fails (a singular mass
@@ -23,7 +25,7 @@
 use super::Options;
 use super::record::Recorder;
 use super::rhs::Rhs;
-use super::step_factor;
+use super::step_factor::Power;
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
 
@@ -33,8 +35,6 @@ pub(crate) struct Control {
     pub(crate) safe: f64,
     /// β of the PI controller.
     pub(crate) beta: f64,
-    /// expo₁, the power of ‖e‖.
-    pub(crate) expo1: f64,
     /// Largest growth of the step.
     pub(crate) fac_max: f64,
     /// Smallest factor of the step: h_new ≥ fac_min·h after an accepted step,
@@ -42,6 +42,41 @@ pub(crate) struct Control {
     pub(crate) fac_min: f64,
     /// The order q of the initial step estimate: h^q·max(‖f0‖, ‖f″‖) = 0.01.
     pub(crate) order: f64,
+    /// x ↦ x^(−expo₁/2): ‖e‖^−expo₁ from ‖e‖².
+    pub(crate) error_power: Power,
+    /// x ↦ x^(β/2): ‖e_prev‖^β from ‖e_prev‖².
+    pub(crate) prev_power: Power,
+}
+
+impl Control {
+    /// The constants of a pair whose step factor is
+    /// safe · ‖e‖^−expo₁ · ‖e_prev‖^β, clamped to [fac_min, fac_max].
+    pub(crate) const fn new(
+        (safe, beta, expo1): (f64, f64, f64),
+        (fac_min, fac_max): (f64, f64),
+        order: f64,
+    ) -> Control {
+        Control {
+            safe,
+            beta,
+            fac_max,
+            fac_min,
+            order,
+            error_power: Power::new(-0.5 * expo1),
+            prev_power: Power::new(0.5 * beta),
+        }
+    }
+
+    /// safe · ‖e_prev‖^β from ‖e_prev‖² (taken as at least 1e-8: ‖e_prev‖ is
+    /// not below 1e-4), the factor of the next step that does not wait for it.
+    #[inline(always)]
+    fn history_factor(&self, err2_prev: f64) -> f64 {
+        if self.beta == 0.0 {
+            self.safe
+        } else {
+            self.safe * self.prev_power.of(err2_prev.max(1e-8))
+        }
+    }
 }
 
 /// The tolerances and step limits of a run (the fields common to the pairs'
@@ -147,9 +182,6 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
     breakpoints: &[f64],
 ) -> Trajectory {
     let c = &P::CONTROL;
-    // log₂ of the last accepted error norm, not below log₂ 1e-4
-    const LOG2_1E_MINUS_4: f64 = -13.287_712_379_549_449;
-    let log2_safe = c.safe.log2();
     let (t0, tf) = (opts.t0, opts.tf);
     let h_max = tol.h_max.unwrap_or(tf - t0);
     let h_min = |t: f64| 1e-14 * t.abs().max(tf - t0);
@@ -160,7 +192,8 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
     let mut x = x0.to_vec();
     let mut t = t0;
     let mut h = 0.0;
-    let mut log_fac_old = LOG2_1E_MINUS_4;
+    // safe · ‖e_prev‖^β of the last accepted step (‖e_prev‖ = 1e-4 before one)
+    let mut history = c.history_factor(1e-8);
     let mut ends: Vec<f64> = breakpoints.to_vec();
     ends.push(tf);
     for (interval, &b) in ends.iter().enumerate() {
@@ -208,21 +241,16 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                     h *= 0.25;
                     continue;
                 }
-                // g = safety · ‖e‖^−expo₁ · ‖e_prev‖^β = (‖e‖²)^(−expo₁/2) · 2^c;
+                // g = safety · ‖e_prev‖^β · ‖e‖^−expo₁, the first two known before ‖e‖;
                 // h_new = h·g clamped to [h·fac_min, min(h·fac_max, h_max)] (and to h
                 // after a rejection), the bounds known before g
-                let (g, log2_err2) = step_factor::scaled_power(
-                    err2,
-                    -0.5 * c.expo1,
-                    c.beta * log_fac_old + log2_safe,
-                );
+                let g = history * c.error_power.of(err2);
                 let mut upper = (h * c.fac_max).min(h_max);
                 if rejected {
                     upper = upper.min(h);
                 }
                 let h_new = (h * g).max(h * c.fac_min).min(upper);
-                let log_err = 0.5 * log2_err2;
-                log_fac_old = log_err.max(LOG2_1E_MINUS_4);
+                history = c.history_factor(err2);
                 rec.accepted();
                 let t_new = if last { b } else { t + h };
                 let (t_old, h_step) = (t, h);
@@ -240,8 +268,7 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                 rejected = false;
             } else {
                 rec.rejected();
-                let (g, _) = step_factor::scaled_power(err2, -0.5 * c.expo1, log2_safe);
-                h *= g.max(c.fac_min);
+                h *= (c.safe * c.error_power.of(err2)).max(c.fac_min);
                 rejected = true;
             }
         }

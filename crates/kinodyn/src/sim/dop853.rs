@@ -15,8 +15,8 @@
 //!   fac = clamp(‖e‖^expo₁ / ‖e_prev‖^β / 0.9, 1/6, 1/0.333), expo₁ = 1/8 − 0.2β,
 //!   β = 0 (DOP853's default: no PI stabilisation, so expo₁ = 1/8); not larger
 //!   than the rejected step after a rejection. A rejected step is retried with
-//!   h / min(1/0.333, ‖e‖^expo₁/0.9). The powers come from fast base-2
-//!   logarithms and exponentials (`step_factor`), as in DOPRI5.
+//!   h / min(1/0.333, ‖e‖^expo₁/0.9). The powers come from tables for the
+//!   fixed exponent (`step_factor`), as in DOPRI5.
 //! - The initial step from Hairer's HINIT estimate for order 8 unless given.
 //! - Dense output: the seventh-order continuous extension of DOP853 (CONTD8),
 //!   which costs three more evaluations (stages 14–16) at each accepted step where

@@ -18,14 +18,7 @@ struct Fixed<V>(Stages<V>);
 
 impl<V: Lanes> EmbeddedPair for Fixed<V> {
     /// β = 0 (no PI stabilisation), expo₁ = 1/8, fac clamped to [1/6, 1/0.333].
-    const CONTROL: Control = Control {
-        safe: 0.9,
-        beta: 0.0,
-        expo1: 1.0 / 8.0,
-        fac_max: 6.0,
-        fac_min: 0.333,
-        order: 8.0,
-    };
+    const CONTROL: Control = Control::new((0.9, 0.0, 1.0 / 8.0), (0.333, 6.0), 8.0);
 
     fn first_stage<S: System + ?Sized>(
         &mut self,

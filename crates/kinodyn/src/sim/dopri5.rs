@@ -9,7 +9,7 @@
 //! - a step is accepted where ‖e‖ ≤ 1; the next step is h·min(10, max(0.2,
 //!   0.9·‖e‖^−0.17·‖e_prev‖^0.04)) (PI control, β = 0.04, ‖e_prev‖ not below
 //!   1e-4), not larger than the rejected step after a rejection; the powers
-//!   come from fast base-2 logarithms and exponentials (`step_factor`);
+//!   come from tables for the fixed exponents (`step_factor`);
 //! - the initial step from Hairer's HINIT estimate unless given;
 //! - dense output: the fourth-order continuous extension (Shampine's, as in
 //!   DOPRI5's CONTD5), used for output on a grid and for event location.

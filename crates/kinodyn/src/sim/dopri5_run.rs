@@ -18,14 +18,7 @@ use super::trajectory::{Status, Trajectory};
 struct Fixed<V>(Stages<V>);
 
 impl<V: Lanes> EmbeddedPair for Fixed<V> {
-    const CONTROL: Control = Control {
-        safe: 0.9,
-        beta: 0.04,
-        expo1: 0.2 - 0.04 * 0.75,
-        fac_max: 10.0,
-        fac_min: 0.2,
-        order: 5.0,
-    };
+    const CONTROL: Control = Control::new((0.9, 0.04, 0.2 - 0.04 * 0.75), (0.2, 10.0), 5.0);
 
     fn first_stage<S: System + ?Sized>(
         &mut self,

@@ -1,195 +1,198 @@
-//! The step-size factor of an adaptive Runge–Kutta method, from fast base-2
-//! logarithms and exponentials.
+//! The step-size factor of an adaptive Runge–Kutta method: x^p for a fixed small
+//! p by tables of the exponent and of the mantissa's leading bits.
 //!
 //! The PI controller of DOPRI5 sets h_new = h·g with
 //! g = safety · ‖e‖^−α · ‖e_old‖^β (Hairer & Wanner, *Solving ODEs I*, §II.4;
-//! Gustafsson's PI control), i.e. g = (‖e‖²)^p · 2^c with p = −α/2 and
-//! c = β·log₂‖e_old‖ + log₂ safety. Two calls of `powf` per step cost as much as a
-//! cheap right-hand side, and the next step's first stage waits for g, so this
-//! latency is paid on every step. The factor needs only a few digits (it is
-//! clamped, and the safety factor is itself a rule of thumb), so
-//! [`scaled_power`] computes it from
+//! Gustafsson's PI control), i.e. g = safety · (‖e‖²)^(−α/2) · (‖e_old‖²)^(β/2).
+//! The next step's first stage waits for g, so its latency is paid on every step,
+//! and two calls of `powf` cost as much as a cheap right-hand side. With α and β
+//! fixed by the method, [`Power`] holds tables for one power p (|p| ≤ 1/8) and
+//! computes x^p for x = 2ᵏ·m, m ∈ [1, 2), as
 //!
-//! - x = 2ᵏ·m read from the bits of x with m ∈ [√½, √2), without a branch;
-//! - ln m = 2·atanh z, z = (m − 1)/(m + 1), |z| ≤ 0.172, by the odd series to z⁹
-//!   (relative error of ln m below 2·z¹⁰/11 < 1e-8);
-//! - 2^(p·k + c) by [`exp2`]: 2^y = 2ʳ·e^v, r the integer nearest to y,
-//!   v = (y − r)·ln 2, |v| ≤ 0.347, by the Taylor series to v⁸ (relative error
-//!   below 0.347⁹/9! < 2e-10), 2ʳ written into the exponent bits; it needs only
-//!   k, so it runs beside the logarithm of m;
-//! - e^(p·ln m), |p·ln m| ≤ 0.0434, by five terms of its Taylor series.
+//! x^p = 2^(p·(k + 1023)) · c_j^p · (1 + u)^p,  u = m/c_j − 1, |u| ≤ 1/33,
 //!
-//! All are free of branches and evaluate their polynomials by Estrin's scheme
-//! (powers first, then pairs), so that their dependency chains are short. The
-//! controller keeps log₂‖e‖ of the last accepted step (returned beside the
-//! factor) for the next step's c. The factor agrees with `powf` to better than
-//! 1e-9 relative (tested below).
+//! - 2^(p·(k + 1023)) from two tables indexed by the biased exponent field's high
+//!   seven and low four bits (128 and 16 values);
+//! - c_j = 1 + (2j + 1)/32, the centre of the sixteenth of [1, 2) that m's top
+//!   four mantissa bits j select, with c_j^p and 1/c_j from tables;
+//! - (1 + u)^p by its binomial series to u⁵ (relative error below
+//!   |C(p, 6)|·33⁻⁶ < 2e-11), evaluated by Estrin's scheme.
+//!
+//! So the chain from x to x^p is a few integer operations, two table loads, a
+//! short polynomial and two products: no logarithm, exponential or division. The
+//! tables are computed at compile time (`const fn`, with series for 2^y and
+//! ln c that are exact to rounding). x^p agrees with `powf` to 1e-9 relative for
+//! normal x (tested below); zero and subnormal x, whose exponent field is 0, give
+//! the power of about 2⁻¹⁰²³, which is finite.
 
-/// x = 2ᵏ·m with m ∈ [√½, √2), for finite x > 0 (x below 1e-300 is taken as
-/// 1e-300, so that a zero error has a finite logarithm): (k, m).
-///
-/// The split needs no branch: subtracting the bits of √½ from those of x carries
-/// into the exponent exactly where m ≥ √2 would.
-#[inline(always)]
-fn split(x: f64) -> (f64, f64) {
-    const SQRT_HALF_BITS: u64 = 0x3fe6_a09e_667f_3bcd;
-    let bits = x.max(1e-300).to_bits();
-    let shifted = bits.wrapping_sub(SQRT_HALF_BITS);
-    // the top 12 bits of the difference are k in two's complement
-    let k = (shifted as i64) >> 52;
-    let m = f64::from_bits(bits.wrapping_sub(shifted & (0xfff << 52)));
-    (k as f64, m)
+/// The tables of x^p for one p.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Power {
+    /// 2^(p·(16i − 1023)), i = 0..127: the exponent field's high bits.
+    high: [f64; 128],
+    /// 2^(p·l), l = 0..15: the exponent field's low four bits.
+    low: [f64; 16],
+    /// c_j^p for the centres c_j = 1 + (2j + 1)/32 of the mantissa's sixteenths.
+    centre_power: [f64; 16],
+    /// 1/c_j.
+    centre_inverse: [f64; 16],
+    /// The binomial coefficients C(p, i), i = 1..5.
+    binomial: [f64; 5],
 }
 
-/// (z, S) with ln m = 2z·S for m ∈ [√½, √2): z = (m − 1)/(m + 1), |z| ≤ 0.172,
-/// and S = atanh(z)/z = 1 + z²/3 + z⁴/5 + z⁶/7 + z⁸/9 by Estrin's scheme. The
-/// caller multiplies 2z by its own constant while S is summed.
-#[inline(always)]
-fn atanh_series(m: f64) -> (f64, f64) {
-    let z = (m - 1.0) / (m + 1.0);
-    let z2 = z * z;
-    let z4 = z2 * z2;
-    let sum = (1.0 + z2 * (1.0 / 3.0)) + z4 * ((1.0 / 5.0 + z2 * (1.0 / 7.0)) + z4 * (1.0 / 9.0));
-    (z, sum)
-}
-
-/// The largest |p| of [`scaled_power`].
+/// The largest |p| of a [`Power`].
 pub(crate) const POWER_MAX: f64 = 0.125;
 
-/// (2^c · x^p, log₂ x) for finite x > 0 (taken as at least 1e-300) and
-/// |p| ≤ [`POWER_MAX`]: the step factor safety · ‖e‖^−α · ‖e_prev‖^β is
-/// x^p·2^c with x = ‖e‖², p = −α/2 and c = β·log₂‖e_prev‖ + log₂ safety.
-///
-/// With x = 2ᵏ·m ([`split`]), x^p·2^c = 2^(p·k + c) · e^w, w = p·ln m. The
-/// exponential of p·k + c ([`exp2`]) waits only for the exponent bits of x, so it
-/// runs beside the logarithm of the mantissa; w is small (|w| ≤ 0.347·|p| ≤
-/// 0.0434), so e^w is five terms of its Taylor series (relative error below
-/// 0.0434⁶/6! < 1e-11). The chain from x to the factor is thus one logarithm and
-/// a short series, not a logarithm and then a full exponential: it is on the
-/// run's critical path (the next step waits for it).
-#[inline]
-pub(crate) fn scaled_power(x: f64, p: f64, c: f64) -> (f64, f64) {
-    debug_assert!(p.abs() <= POWER_MAX);
-    let (k, m) = split(x);
-    let scale = exp2(p * k + c);
-    let (z, sum) = atanh_series(m);
-    let w = (2.0 * p * z) * sum;
-    let w2 = w * w;
-    let e =
-        (1.0 + w) + (w2 * (0.5 + w * (1.0 / 6.0)) + (w2 * w2) * (1.0 / 24.0 + w * (1.0 / 120.0)));
-    let log2_x = k + (2.0 * std::f64::consts::LOG2_E) * z * sum;
-    (scale * e, log2_x)
+/// The mantissa bits of an f64.
+const MANTISSA: u64 = (1 << 52) - 1;
+
+impl Power {
+    /// The tables of x^p, for |p| ≤ [`POWER_MAX`] (so that every table value
+    /// 2^(p·n), |n| ≤ 1024, is a normal number).
+    pub(crate) const fn new(p: f64) -> Power {
+        assert!(p.abs() <= POWER_MAX, "Power::new: |p| > 1/8");
+        let mut table = Power {
+            high: [0.0; 128],
+            low: [0.0; 16],
+            centre_power: [0.0; 16],
+            centre_inverse: [0.0; 16],
+            binomial: [0.0; 5],
+        };
+        let mut i = 0;
+        while i < 128 {
+            table.high[i] = exp2_series(p * (16 * i as i64 - 1023) as f64);
+            i += 1;
+        }
+        let mut j = 0;
+        while j < 16 {
+            table.low[j] = exp2_series(p * j as f64);
+            let centre = 1.0 + (2 * j + 1) as f64 / 32.0;
+            table.centre_power[j] = exp2_series(p * ln_series(centre) / std::f64::consts::LN_2);
+            table.centre_inverse[j] = 1.0 / centre;
+            j += 1;
+        }
+        let mut coefficient = 1.0;
+        let mut i = 0;
+        while i < 5 {
+            coefficient = coefficient * (p - i as f64) / (i + 1) as f64;
+            table.binomial[i] = coefficient;
+            i += 1;
+        }
+        table
+    }
+
+    /// x^p for finite x ≥ 0 (see the module docs).
+    #[inline(always)]
+    pub(crate) fn of(&self, x: f64) -> f64 {
+        let bits = x.to_bits();
+        let exponent = ((bits >> 52) & 0x7ff) as usize;
+        let j = ((bits >> 48) & 0xf) as usize;
+        let m = f64::from_bits((bits & MANTISSA) | 1.0f64.to_bits());
+        let u = m * self.centre_inverse[j] - 1.0;
+        let u2 = u * u;
+        let [b1, b2, b3, b4, b5] = self.binomial;
+        let series = ((1.0 + b1 * u) + u2 * (b2 + b3 * u)) + (u2 * u2) * (b4 + b5 * u);
+        let scale = self.high[exponent >> 4] * self.low[exponent & 0xf];
+        scale * (self.centre_power[j] * series)
+    }
 }
 
-/// 2^y, for y clamped to [−1000, 1000] (2^±1000 is far beyond any step factor):
-/// 2^y = 2ʳ·e^w with r the integer nearest to y and w = (y − r)·ln 2,
-/// |w| ≤ 0.347, e^w by its Taylor series to w⁸ (relative error below
-/// 0.347⁹/9! < 2e-10) evaluated by Estrin's scheme, 2ʳ written into the exponent
-/// bits.
-#[inline]
-pub(crate) fn exp2(y: f64) -> f64 {
-    let y = y.clamp(-1000.0, 1000.0);
-    // adding 1.5·2⁵² rounds y to an integer r held in the low bits of the sum
-    // (`round` is a library call on the baseline x86-64 target)
-    const ROUND: f64 = 6_755_399_441_055_744.0;
-    let shifted = y + ROUND;
-    let r = shifted - ROUND;
-    let w = (y - r) * std::f64::consts::LN_2;
-    let w2 = w * w;
-    let w4 = w2 * w2;
-    let e = ((1.0 + w) + w2 * (1.0 / 2.0 + w * (1.0 / 6.0)))
-        + w4 * ((1.0 / 24.0 + w * (1.0 / 120.0))
-            + w2 * (1.0 / 720.0 + w * (1.0 / 5040.0))
-            + w4 * (1.0 / 40320.0));
-    // the low 32 bits of the sum are r in two's complement, |r| ≤ 1000
-    let r_int = i64::from(shifted.to_bits() as u32 as i32);
-    let two_r = f64::from_bits(((r_int + 1023) as u64) << 52);
-    e * two_r
+/// 2^y for |y| ≤ 1022 at compile time: 2ⁿ·e^w with n the integer nearest to y and
+/// w = (y − n)·ln 2, |w| ≤ 0.35, by 24 terms of the Taylor series (exact to
+/// rounding).
+const fn exp2_series(y: f64) -> f64 {
+    let n = if y >= 0.0 {
+        (y + 0.5) as i64
+    } else {
+        -((0.5 - y) as i64)
+    };
+    let w = (y - n as f64) * std::f64::consts::LN_2;
+    let (mut term, mut sum) = (1.0, 1.0);
+    let mut i = 1;
+    while i < 24 {
+        term = term * w / i as f64;
+        sum += term;
+        i += 1;
+    }
+    sum * f64::from_bits(((n + 1023) as u64) << 52)
+}
+
+/// ln c for c ∈ [1, 2] at compile time: 2·atanh z, z = (c − 1)/(c + 1) ≤ 1/3, by
+/// 30 terms of the odd series (exact to rounding).
+const fn ln_series(c: f64) -> f64 {
+    let z = (c - 1.0) / (c + 1.0);
+    let z2 = z * z;
+    let (mut power, mut sum) = (z, 0.0);
+    let mut i = 0;
+    while i < 30 {
+        sum += power / (2 * i + 1) as f64;
+        power *= z2;
+        i += 1;
+    }
+    2.0 * sum
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// log₂ x, as the controller gets it.
-    fn log2(x: f64) -> f64 {
-        scaled_power(x, 0.0, 0.0).1
-    }
-
     #[test]
-    fn log2_and_exp2_agree_with_the_standard_library() {
-        let mut worst = (0.0f64, 0.0f64);
-        let mut x = 1e-290;
-        while x < 1e290 {
-            let rel = (log2(x) - x.log2()).abs() / x.log2().abs().max(1.0);
-            worst.0 = worst.0.max(rel);
-            x *= 1.37;
-        }
-        let mut y = -1000.0;
-        while y < 1000.0 {
-            let rel = (exp2(y) - y.exp2()).abs() / y.exp2();
-            worst.1 = worst.1.max(rel);
-            y += 0.0917;
-        }
-        assert!(worst.0 < 1e-9 && worst.1 < 1e-9, "{worst:?}");
-    }
-
-    #[test]
-    fn log2_is_continuous_across_the_split_at_the_square_root_of_two() {
-        for k in [-900, -3, -1, 0, 1, 7, 900] {
-            let p = 2f64.powi(k);
-            assert_eq!(log2(p), f64::from(k), "2^{k}");
-            let s = std::f64::consts::SQRT_2 * p;
-            for x in [s * (1.0 - 1e-15), s, s * (1.0 + 1e-15), 0.5 * s, 2.0 * s] {
-                // log₂ m to about 1e-9 (the series' truncation at m = √½)
-                assert!((log2(x) - x.log2()).abs() < 2e-9, "{x}: {}", log2(x));
-            }
-        }
-    }
-
-    #[test]
-    fn exp2_rounds_halves_either_way_and_is_exact_at_integers() {
-        for i in [-1000, -999, -3, -1, 0, 1, 2, 999, 1000] {
-            assert_eq!(exp2(f64::from(i)), f64::from(i).exp2(), "2^{i}");
-        }
-        for y in [-2.5, -0.5, 0.5, 1.5, 2.5, 999.5, -999.5] {
-            let rel = (exp2(y) / y.exp2() - 1.0).abs();
-            assert!(rel < 1e-9, "2^{y}: {rel}");
-        }
-    }
-
-    #[test]
-    fn scaled_power_agrees_with_powf() {
-        let mut worst = 0.0f64;
+    fn powers_agree_with_powf() {
         for p in [-POWER_MAX, -0.085, -0.0625, -0.01, 0.0, 0.02, POWER_MAX] {
-            for c in [-2.0, -0.152, 0.0, 0.7] {
-                let mut x = 1e-290;
-                while x < 1e290 {
-                    let (v, l) = scaled_power(x, p, c);
-                    let want = x.powf(p) * c.exp2();
-                    worst = worst.max((v / want - 1.0).abs());
-                    assert!((l - x.log2()).abs() <= 1e-9 * x.log2().abs().max(1.0));
-                    x *= 1.37;
+            let power = Power::new(p);
+            let mut worst = 0.0f64;
+            let mut x = 2.3e-308;
+            while x < 1e308 {
+                for y in [x, x * (1.0 + 1e-15), x * 0.999_999_7] {
+                    worst = worst.max((power.of(y) / y.powf(p) - 1.0).abs());
+                }
+                x *= 1.0137;
+            }
+            assert!(worst < 1e-9, "p = {p}: {worst:e}");
+        }
+    }
+
+    #[test]
+    fn powers_are_exact_enough_at_the_table_boundaries() {
+        // powers of two, the ends of the mantissa's sixteenths and their centres
+        let power = Power::new(-0.085);
+        for k in [-1022, -600, -17, -1, 0, 1, 16, 17, 900, 1022] {
+            for j in 0..=32 {
+                let x = (1.0 + f64::from(j) / 32.0) * 2f64.powi(k);
+                for y in [x, f64::from_bits(x.to_bits() - 1)] {
+                    let rel = (power.of(y) / y.powf(-0.085) - 1.0).abs();
+                    assert!(rel < 1e-9, "{y:e}: {rel:e}");
                 }
             }
         }
-        assert!(worst < 1e-9, "{worst:e}");
-        // across the split at √2 and at powers of two
-        for x in [std::f64::consts::SQRT_2, 1.0, 0.5, 2.0, 1.0 - 1e-16, 1e-8] {
-            for y in [x * (1.0 - 1e-15), x, x * (1.0 + 1e-15)] {
-                let v = scaled_power(y, -0.085, 0.0).0;
-                assert!((v / y.powf(-0.085) - 1.0).abs() < 1e-9, "{y}: {v}");
-            }
+    }
+
+    #[test]
+    fn zero_and_subnormal_errors_give_finite_factors() {
+        let power = Power::new(-0.085);
+        for x in [0.0, 5e-324, 1e-310] {
+            let v = power.of(x);
+            assert!(v.is_finite() && v > 1e26, "{x:e}: {v:e}");
+        }
+        // and the factor falls as the error grows, across every table entry
+        let mut x = 0.0f64;
+        let mut last = f64::INFINITY;
+        while x < 1e300 {
+            let v = power.of(x);
+            assert!(v <= last * (1.0 + 1e-12), "{x:e}");
+            last = v;
+            x = if x == 0.0 { 1e-307 } else { x * 1.07 };
         }
     }
 
     #[test]
-    fn a_zero_error_has_a_finite_logarithm() {
-        assert!((log2(0.0) - 1e-300f64.log2()).abs() < 1e-9);
-        let fac = exp2(0.17 * log2(0.0));
-        assert!((fac / 1e-300f64.powf(0.17) - 1.0).abs() < 1e-9, "{fac}");
-        let (fac, l) = scaled_power(0.0, -0.085, 0.0);
-        assert!((fac / 1e-300f64.powf(-0.085) - 1.0).abs() < 1e-9, "{fac}");
-        assert!((l - 1e-300f64.log2()).abs() < 1e-9);
+    fn compile_time_series_are_exact_to_rounding() {
+        for y in [-1022.0, -300.3, -1.5, -0.5, 0.0, 0.25, 0.5, 7.9, 1000.0] {
+            let rel = (exp2_series(y) / f64::exp2(y) - 1.0).abs();
+            assert!(rel < 4e-16, "2^{y}: {rel:e}");
+        }
+        for c in [1.0, 1.03125, 1.5, 1.96875, 2.0] {
+            assert!((ln_series(c) - f64::ln(c)).abs() < 3e-16, "ln {c}");
+        }
     }
 }
