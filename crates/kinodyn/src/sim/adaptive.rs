@@ -241,15 +241,15 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                     h *= 0.25;
                     continue;
                 }
-                // g = safety · ‖e_prev‖^β · ‖e‖^−expo₁, the first two known before ‖e‖;
-                // h_new = h·g clamped to [h·fac_min, min(h·fac_max, h_max)] (and to h
+                // h·g, g = safety · ‖e_prev‖^β · ‖e‖^−expo₁, h and the first two known
+                // before ‖e‖; h_new = h·g clamped to [h·fac_min, min(h·fac_max, h_max)] (and to h
                 // after a rejection), the bounds known before g
-                let g = history * c.error_power.of(err2);
                 let mut upper = (h * c.fac_max).min(h_max);
                 if rejected {
                     upper = upper.min(h);
                 }
-                let h_new = (h * g).max(h * c.fac_min).min(upper);
+                let h_grown = c.error_power.scaled(err2, h * history);
+                let h_new = h_grown.max(h * c.fac_min).min(upper);
                 history = c.history_factor(err2);
                 rec.accepted();
                 let t_new = if last { b } else { t + h };
@@ -268,7 +268,7 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                 rejected = false;
             } else {
                 rec.rejected();
-                h *= (c.safe * c.error_power.of(err2)).max(c.fac_min);
+                h *= c.error_power.scaled(err2, c.safe).max(c.fac_min);
                 rejected = true;
             }
         }

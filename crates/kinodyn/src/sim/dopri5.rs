@@ -259,7 +259,8 @@ impl<V: Lanes> Stages<V> {
             let r = (e6 + h7 * k7[i]) * inv_sc;
             sum[i % 2] += r * r;
         }
-        (sum[0] + sum[1]) / n.max(1) as f64
+        // times 1/n, a constant where n is: no division on the way to h_new
+        (sum[0] + sum[1]) * (1.0 / n.max(1) as f64)
     }
 
     /// The dense output's coefficients of the last step h from x (see

@@ -9,17 +9,20 @@
 //! fixed by the method, [`Power`] holds tables for one power p (|p| ≤ 1/8) and
 //! computes x^p for x = 2ᵏ·m, m ∈ [1, 2), as
 //!
-//! x^p = 2^(p·(k + 1023)) · c_j^p · (1 + u)^p,  u = m/c_j − 1, |u| ≤ 1/33,
+//! x^p = 2^(p·(k + 1023)) · m^p,  m^p = c_j^p · (1 + d/c_j)^p, |d| ≤ 1/32,
 //!
 //! - 2^(p·(k + 1023)) from two tables indexed by the biased exponent field's high
 //!   seven and low four bits (128 and 16 values);
 //! - c_j = 1 + (2j + 1)/32, the centre of the sixteenth of [1, 2) that m's top
-//!   four mantissa bits j select, with c_j^p and 1/c_j from tables;
-//! - (1 + u)^p by its binomial series to u⁵ (relative error below
-//!   |C(p, 6)|·33⁻⁶ < 2e-11), evaluated by Estrin's scheme.
+//!   four mantissa bits j select, and d = m − c_j;
+//! - m^p by the binomial series in d to d⁵, c_j^p·Σᵢ C(p, i)·(d/c_j)ⁱ, its six
+//!   coefficients tabled for each j (relative error below |C(p, 6)|·33⁻⁶ < 2e-11),
+//!   evaluated by Estrin's scheme.
 //!
-//! So the chain from x to x^p is a few integer operations, two table loads, a
-//! short polynomial and two products: no logarithm, exponential or division. The
+//! So the chain from x to x^p is a few integer operations, table loads, one
+//! subtraction, a short polynomial and one product: no logarithm, exponential or
+//! division; a factor for the result ([`Power::scaled`]) multiplies the
+//! exponent's part, off that chain. The
 //! tables are computed at compile time (`const fn`, with series for 2^y and
 //! ln c that are exact to rounding). x^p agrees with `powf` to 1e-9 relative for
 //! normal x (tested below); zero and subnormal x, whose exponent field is 0, give
@@ -32,12 +35,10 @@ pub(crate) struct Power {
     high: [f64; 128],
     /// 2^(p·l), l = 0..15: the exponent field's low four bits.
     low: [f64; 16],
-    /// c_j^p for the centres c_j = 1 + (2j + 1)/32 of the mantissa's sixteenths.
-    centre_power: [f64; 16],
-    /// 1/c_j.
-    centre_inverse: [f64; 16],
-    /// The binomial coefficients C(p, i), i = 1..5.
-    binomial: [f64; 5],
+    /// The centres c_j = 1 + (2j + 1)/32 of the mantissa's sixteenths.
+    centre: [f64; 16],
+    /// The series of m^p about c_j in d = m − c_j: c_j^p·C(p, i)/c_jⁱ, i = 0..5.
+    series: [[f64; 6]; 16],
 }
 
 /// The largest |p| of a [`Power`].
@@ -54,9 +55,8 @@ impl Power {
         let mut table = Power {
             high: [0.0; 128],
             low: [0.0; 16],
-            centre_power: [0.0; 16],
-            centre_inverse: [0.0; 16],
-            binomial: [0.0; 5],
+            centre: [0.0; 16],
+            series: [[0.0; 6]; 16],
         };
         let mut i = 0;
         while i < 128 {
@@ -67,33 +67,41 @@ impl Power {
         while j < 16 {
             table.low[j] = exp2_series(p * j as f64);
             let centre = 1.0 + (2 * j + 1) as f64 / 32.0;
-            table.centre_power[j] = exp2_series(p * ln_series(centre) / std::f64::consts::LN_2);
-            table.centre_inverse[j] = 1.0 / centre;
+            table.centre[j] = centre;
+            // c^p·C(p, i)/cⁱ, C(p, 0) = 1 and C(p, i) = C(p, i − 1)·(p − i + 1)/i
+            let mut coefficient = exp2_series(p * ln_series(centre) / std::f64::consts::LN_2);
+            let mut i = 0;
+            while i < 6 {
+                table.series[j][i] = coefficient;
+                coefficient = coefficient * (p - i as f64) / ((i + 1) as f64 * centre);
+                i += 1;
+            }
             j += 1;
-        }
-        let mut coefficient = 1.0;
-        let mut i = 0;
-        while i < 5 {
-            coefficient = coefficient * (p - i as f64) / (i + 1) as f64;
-            table.binomial[i] = coefficient;
-            i += 1;
         }
         table
     }
 
-    /// x^p for finite x ≥ 0 (see the module docs).
+    /// factor · x^p for finite x ≥ 0 (see the module docs): the factor multiplies
+    /// the exponent's part, which is known before the mantissa's, so that it costs
+    /// nothing on the chain from x.
     #[inline(always)]
-    pub(crate) fn of(&self, x: f64) -> f64 {
+    pub(crate) fn scaled(&self, x: f64, factor: f64) -> f64 {
         let bits = x.to_bits();
         let exponent = ((bits >> 52) & 0x7ff) as usize;
         let j = ((bits >> 48) & 0xf) as usize;
         let m = f64::from_bits((bits & MANTISSA) | 1.0f64.to_bits());
-        let u = m * self.centre_inverse[j] - 1.0;
-        let u2 = u * u;
-        let [b1, b2, b3, b4, b5] = self.binomial;
-        let series = ((1.0 + b1 * u) + u2 * (b2 + b3 * u)) + (u2 * u2) * (b4 + b5 * u);
-        let scale = self.high[exponent >> 4] * self.low[exponent & 0xf];
-        scale * (self.centre_power[j] * series)
+        let d = m - self.centre[j];
+        let d2 = d * d;
+        let [a0, a1, a2, a3, a4, a5] = self.series[j];
+        let series = ((a0 + a1 * d) + d2 * (a2 + a3 * d)) + (d2 * d2) * (a4 + a5 * d);
+        let scale = (factor * self.high[exponent >> 4]) * self.low[exponent & 0xf];
+        scale * series
+    }
+
+    /// x^p for finite x ≥ 0.
+    #[inline(always)]
+    pub(crate) fn of(&self, x: f64) -> f64 {
+        self.scaled(x, 1.0)
     }
 }
 
