@@ -241,7 +241,7 @@ impl<V: Lanes> Stages<V> {
     }
 
     /// ‖e‖² of the last step (see [`Dopri5::error_norm`]). 1/scᵢ and the sum
-    /// over k₁ … k₆ do not wait for k₇, which enters last, by one multiply-add.
+    /// over k₁ … k₆ do not wait for k₇, which enters last.
     #[inline]
     pub(super) fn error_norm_squared(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64 {
         let y = self.y.as_ref();
@@ -250,17 +250,19 @@ impl<V: Lanes> Stages<V> {
         let [k1, _, k3, k4, k5, k6, k7] = &self.k;
         let (k1, k3, k4) = (&k1.as_ref()[..n], &k3.as_ref()[..n], &k4.as_ref()[..n]);
         let (k5, k6, k7) = (&k5.as_ref()[..n], &k6.as_ref()[..n], &k7.as_ref()[..n]);
-        let h7 = h * E7;
+        // 1/√n folded into the weights 1/scᵢ, so that the sum is already the mean
+        // (1/√n is a constant where n is)
+        let root_mean = 1.0 / (n.max(1) as f64).sqrt();
         // two partial sums, so that the additions form two chains of n/2
         let mut sum = [0.0; 2];
         for i in 0..n {
-            let inv_sc = 1.0 / (atol + rtol * x[i].abs().max(y[i].abs()));
+            let w = root_mean / (atol + rtol * x[i].abs().max(y[i].abs()));
             let e6 = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i]);
-            let r = (e6 + h7 * k7[i]) * inv_sc;
+            // k₇ enters last, by one multiply and one addition
+            let r = e6 * w + (h * E7 * w) * k7[i];
             sum[i % 2] += r * r;
         }
-        // times 1/n, a constant where n is: no division on the way to h_new
-        (sum[0] + sum[1]) * (1.0 / n.max(1) as f64)
+        sum[0] + sum[1]
     }
 
     /// The dense output's coefficients of the last step h from x (see
