@@ -2,7 +2,11 @@
 //! interleaved: each round times one SciPy run, then each kinodyn system on the
 //! same method, and the ratio SciPy / kinodyn of the round is kept; the medians
 //! over the rounds are printed. On a shared machine whose speed drifts by up to 2×
-//! within minutes, only ratios taken this close together mean something.
+//! within minutes, only ratios taken this close together mean something. Beside
+//! them the bench prints the ratio of the fastest times of each side: load only
+//! ever adds time, and SciPy's interpreter suffers more from it than kinodyn's
+//! straight-line code, so the fastest of each is the least disturbed estimate of
+//! its cost.
 //!
 //! SciPy runs in one Python process fed one case per line; its right-hand sides are
 //! the peers' own (`make_2link` and `unicycle` of `peers/scipy_sim.py`: scalar
@@ -127,17 +131,21 @@ fn compare(scipy: &mut SciPy, (case, method): (&str, &str), ours: &[Timed<'_>], 
             ratios[k].push(ms / t);
         }
     }
+    let fastest = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
     println!(
-        "{case}, SciPy {method}: {:.1} ms ({nfev} RHS evaluations)",
-        median(peer)
+        "{case}, SciPy {method}: {:.1} ms, fastest {:.1} ms ({nfev} RHS evaluations)",
+        median(peer.clone()),
+        fastest(&peer)
     );
     for (k, (label, _)) in ours.iter().enumerate() {
         println!(
-            "    {label}: {:.3} ms, SciPy / kinodyn {:.0}× (median of {rounds} interleaved rounds; range {:.0}–{:.0}×)",
+            "    {label}: {:.3} ms, SciPy / kinodyn {:.0}× (median of {rounds} interleaved rounds; range {:.0}–{:.0}×); fastest {:.3} ms, fastest / fastest {:.0}×",
             median(times[k].clone()),
             median(ratios[k].clone()),
-            ratios[k].iter().copied().fold(f64::INFINITY, f64::min),
+            fastest(&ratios[k]),
             ratios[k].iter().copied().fold(0.0, f64::max),
+            fastest(&times[k]),
+            fastest(&peer) / fastest(&times[k]),
         );
     }
 }
