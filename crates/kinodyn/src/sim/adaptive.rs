@@ -241,9 +241,10 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                     h *= 0.25;
                     continue;
                 }
-                // h·g, g = safety · ‖e_prev‖^β · ‖e‖^−expo₁, h and the first two known
-                // before ‖e‖; h_new = h·g clamped to [h·fac_min, min(h·fac_max, h_max)] (and to h
-                // after a rejection), the bounds known before g
+                // h·g with g = safety · ‖e_prev‖^β · ‖e‖^−expo₁, where h and the first
+                // two factors are known before ‖e‖; h_new = h·g clamped to
+                // [h·fac_min, min(h·fac_max, h_max)] (and to h after a rejection), the
+                // bounds also known before ‖e‖
                 let mut upper = (h * c.fac_max).min(h_max);
                 if rejected {
                     upper = upper.min(h);
