@@ -9,10 +9,10 @@
 //! fixed by the method, [`Power`] holds tables for one power p (|p| ≤ 1/8) and
 //! computes x^p for x = 2ᵏ·m, m ∈ [1, 2), as
 //!
-//! x^p = 2^(p·(k + 1023)) · m^p,  m^p = c_j^p · (1 + d/c_j)^p, |d| ≤ 1/32,
+//! x^p = 2^(p·k) · m^p,  m^p = c_j^p · (1 + d/c_j)^p, |d| ≤ 1/32,
 //!
-//! - 2^(p·(k + 1023)) from two tables indexed by the biased exponent field's high
-//!   seven and low four bits (128 and 16 values);
+//! - 2^(p·k) as the product of two tables indexed by the high seven and the low
+//!   four bits of the biased exponent field k + 1023 (128 and 16 values);
 //! - c_j = 1 + (2j + 1)/32, the centre of the sixteenth of [1, 2) that m's top
 //!   four mantissa bits j select, and d = m − c_j;
 //! - m^p by the binomial series in d to d⁵, c_j^p·Σᵢ C(p, i)·(d/c_j)ⁱ, its six
@@ -22,9 +22,8 @@
 //! So the chain from x to x^p is a few integer operations, table loads, one
 //! subtraction, a short polynomial and one product: no logarithm, exponential or
 //! division; a factor for the result ([`Power::scaled`]) multiplies the
-//! exponent's part, off that chain. The
-//! tables are computed at compile time (`const fn`, with series for 2^y and
-//! ln c that are exact to rounding). x^p agrees with `powf` to 1e-9 relative for
+//! exponent's part, off that chain. The tables are computed at compile time
+//! (`const fn`, with series for 2^y and ln c that are exact to rounding). x^p agrees with `powf` to 1e-9 relative for
 //! normal x (tested below); zero and subnormal x, whose exponent field is 0, give
 //! the power of about 2⁻¹⁰²³, which is finite.
 
