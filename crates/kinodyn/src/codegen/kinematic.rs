@@ -1,7 +1,7 @@
 //! The generated ẋ = G(q)v function of a kinematic model.
 
 use super::names::{InputName, input_names};
-use super::prelude::{Function, bind, function_text, prelude, symbol_list};
+use super::prelude::{Function, bind, function_text, parameter_argument, prelude, symbol_list};
 use super::{CodegenError, Parameters, Target};
 use crate::compiled::fold;
 use kinodyn_sym::{Expr, Symbol};
@@ -91,20 +91,12 @@ pub fn kinematic_xdot_function(
         let sum = if sum.is_empty() { "0.0".into() } else { sum };
         body.push(format!("out[{i}] = {sum};"));
     }
-    let p_arg = match (param_syms.is_empty(), rust) {
-        (true, _) => String::new(),
-        (false, true) => format!(" p: &[f64; {}],", param_syms.len()),
-        (false, false) => " const double *p,".to_string(),
-    };
+    let (p_arg, arrays) =
+        parameter_argument(rust, (!param_syms.is_empty()).then_some(param_syms.len()));
     let signature = if rust {
         format!("pub fn {name}(x: &[f64; {n}], u: &[f64; {m}],{p_arg} out: &mut [f64; {n}])")
     } else {
         format!("void {name}(const double *x, const double *u,{p_arg} double *out)")
-    };
-    let arrays: &[&str] = if param_syms.is_empty() {
-        &["u"]
-    } else {
-        &["u", "p"]
     };
     let function = Function {
         name,
@@ -119,15 +111,14 @@ pub fn kinematic_xdot_function(
 
 /// The doc comment lines: what the function computes and the layout of its arrays.
 fn header(kin: &Kinematics<'_>, params: &[Symbol]) -> Vec<String> {
-    let list = symbol_list;
     let mut h = vec![
         "xdot = G(q) u, the kinematic model q_dot = G(q) v (x = q, u = v).".to_string(),
         String::new(),
-        format!("- `x` ({}): {}", kin.q.len(), list(kin.q)),
-        format!("- `u` ({}): {}", kin.v.len(), list(kin.v)),
+        format!("- `x` ({}): {}", kin.q.len(), symbol_list(kin.q)),
+        format!("- `u` ({}): {}", kin.v.len(), symbol_list(kin.v)),
     ];
     if !params.is_empty() {
-        h.push(format!("- `p` ({}): {}", params.len(), list(params)));
+        h.push(format!("- `p` ({}): {}", params.len(), symbol_list(params)));
     }
     h.push(format!("- `out` ({}): d/dt of x", kin.q.len()));
     h

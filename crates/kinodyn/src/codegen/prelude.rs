@@ -25,6 +25,20 @@ pub(super) fn bind(rust: bool, body: &mut Vec<String>, local: &str, value: &str)
     });
 }
 
+/// The signature's parameter argument (`" p: &[f64; k],"` in Rust,
+/// `" const double *p,"` in C, empty for `None`) for `k` parameters read from `p`,
+/// and the arrays that the body may leave unread ([`Function::arrays`]).
+pub(super) fn parameter_argument(
+    rust: bool,
+    k: Option<usize>,
+) -> (String, &'static [&'static str]) {
+    match (k, rust) {
+        (None, _) => (String::new(), &["u"]),
+        (Some(k), true) => (format!(" p: &[f64; {k}],"), &["u", "p"]),
+        (Some(_), false) => (" const double *p,".to_string(), &["u", "p"]),
+    }
+}
+
 /// The lines that compute what `exprs` read, and the text of each expression in
 /// terms of them; `names` are the inputs, `what` names the function in errors.
 pub(super) fn prelude(

@@ -2,7 +2,7 @@
 
 use super::cholesky::{self, Term};
 use super::names::{InputName, input_names};
-use super::prelude::{Function, bind, function_text, prelude, symbol_list};
+use super::prelude::{Function, bind, function_text, parameter_argument, prelude, symbol_list};
 use super::{CodegenError, Parameters, Target};
 use crate::compiled::fold;
 use crate::mechanics::EquationsOfMotion;
@@ -112,13 +112,7 @@ pub fn xdot_function(
     let folded = matches!(parameters, Parameters::Folded(_));
     let mut doc = header(eom, param_syms, folded);
     doc.push(String::new());
-    let p_arg = if folded {
-        String::new()
-    } else if target.is_rust() {
-        format!(" p: &[f64; {}],", param_syms.len())
-    } else {
-        " const double *p,".to_string()
-    };
+    let (p_arg, arrays) = parameter_argument(rust, (!folded).then_some(param_syms.len()));
     let w = 2 * n;
     let signature = if target.is_rust() {
         doc.push(
@@ -135,7 +129,6 @@ pub fn xdot_function(
         );
         format!("int {name}(const double *x, const double *u,{p_arg} double *out)")
     };
-    let arrays: &[&str] = if folded { &["u"] } else { &["u", "p"] };
     let last = if target.is_rust() {
         "Ok(())"
     } else {
@@ -155,18 +148,17 @@ pub fn xdot_function(
 /// The doc comment lines: what the function computes and the layout of its arrays.
 fn header(eom: &EquationsOfMotion, params: &[Symbol], folded: bool) -> Vec<String> {
     let (n, m) = (eom.q.len(), eom.inputs.len());
-    let list = symbol_list;
     let mut state = eom.q.clone();
     state.extend_from_slice(&eom.qdot);
     let mut h = vec![
         "xdot = f(x) + g(x) u = (q_dot, q_ddot), M(q) q_ddot = B(q) u - b(q, q_dot),".to_string(),
         "solved by an unrolled Cholesky factorisation M = L L^T.".to_string(),
         String::new(),
-        format!("- `x` ({}): {}", 2 * n, list(&state)),
-        format!("- `u` ({m}): {}", list(&eom.inputs)),
+        format!("- `x` ({}): {}", 2 * n, symbol_list(&state)),
+        format!("- `u` ({m}): {}", symbol_list(&eom.inputs)),
     ];
     if !folded {
-        h.push(format!("- `p` ({}): {}", params.len(), list(params)));
+        h.push(format!("- `p` ({}): {}", params.len(), symbol_list(params)));
     }
     h.push(format!("- `out` ({}): d/dt of x", 2 * n));
     h.push(String::new());
