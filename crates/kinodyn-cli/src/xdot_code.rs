@@ -100,7 +100,7 @@ fn dynamic_code(
         let mut eom = eom.clone();
         if !map.is_empty() {
             eom.mass_matrix = substituted(&eom.mass_matrix, &map);
-            eom.b = eom.b.iter().map(|e| normal(&subs(e, &map))).collect();
+            eom.b = eom.b.iter().map(|e| substituted_one(e, &map)).collect();
             eom.input_matrix = substituted(&eom.input_matrix, &map);
         }
         xdot_function(&eom, target, &Parameters::Inputs(&left_symbolic(d)), NAME)?
@@ -110,8 +110,13 @@ fn dynamic_code(
 /// The rows with the `--param` values substituted (`map`), in normal form.
 fn substituted(rows: &[Vec<Expr>], map: &rustc_hash::FxHashMap<Symbol, Expr>) -> Vec<Vec<Expr>> {
     rows.iter()
-        .map(|r| r.iter().map(|e| normal(&subs(e, map))).collect())
+        .map(|r| r.iter().map(|e| substituted_one(e, map)).collect())
         .collect()
+}
+
+/// `e` with the `--param` values substituted (`map`), in normal form.
+fn substituted_one(e: &Expr, map: &rustc_hash::FxHashMap<Symbol, Expr>) -> Expr {
+    normal(&subs(e, map))
 }
 
 /// The parameters left symbolic (not given by `--param`), in file order: the

@@ -112,7 +112,7 @@ pub(crate) trait EmbeddedPair {
         h: f64,
     ) -> Result<(), Status>;
     /// ‖e‖² of the last step (the square, so that no square root stands between
-    /// the last stage and the next step: log₂‖e‖ = ½ log₂‖e‖²).
+    /// the last stage and the next step: the controller takes powers of ‖e‖²).
     fn error_norm_squared(&self, x: &[f64], h: f64, rtol: f64, atol: f64) -> f64;
     /// The work after ‖e‖ ≤ 1 before the step is taken (stages at its end, dense
     /// output where `dense_needed`); a failure rejects the step.

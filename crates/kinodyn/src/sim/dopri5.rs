@@ -326,8 +326,9 @@ impl<V: Lanes> Stages<V> {
 ///
 /// The last slope k_J, just computed, enters last, as
 /// out = (x + h Σⱼ₍<J₎ aⱼkⱼ) + (h·a_J)·k_J, so that the next stage waits one
-/// multiply and one addition for it rather than four operations. With one slope, h·(a₁k₁) waits for h instead (the
-/// first stage of a step, whose slope is known before h).
+/// multiply and one addition for it rather than four operations. With one slope,
+/// h·(a₁k₁) waits for h instead (the first stage of a step, whose slope is known
+/// before h).
 #[inline(always)]
 fn axpy_sum<const J: usize>(out: &mut [f64], x: &[f64], h: f64, a: [f64; J], k: [&[f64]; J]) {
     let n = out.len();
