@@ -86,4 +86,20 @@ pub enum PlanError {
     /// The simulation of a plan could not start (its options or sizes).
     #[error("simulating the plan: {0}")]
     Simulation(crate::sim::SimError),
+    /// A symbol of a matched vehicle's input map or wheelbase without a value.
+    #[error("the parameter `{symbol}` has no value")]
+    Unbound {
+        /// The symbol's name.
+        symbol: String,
+    },
+    /// A matched vehicle whose input map T (canonical inputs w = T v) is singular at
+    /// the parameters' values: the model's inputs do not reach every canonical input.
+    #[error(
+        "the map from the model's inputs to the vehicle's (w = T v) has det T = {determinant} \
+         at the parameters' values: it is not invertible"
+    )]
+    SingularInputMap {
+        /// det T.
+        determinant: f64,
+    },
 }

@@ -15,7 +15,11 @@
 //! - [`car_plan`](mod@car_plan): the word of a Dubins or Reeds–Shepp path as the car's inputs
 //!   (drive velocity v, steering rate ω), for rear- and front-wheel drive;
 //! - [`sinusoids`](mod@sinusoids): Murray–Sastry steering of chained form by sinusoids, with the
-//!   unicycle and the rear-wheel-drive car brought to chained form ([`chained`]).
+//!   unicycle and the rear-wheel-drive car brought to chained form ([`chained`]);
+//! - [`vehicle_match`](mod@vehicle_match): which of these vehicles a model's
+//!   q̇ = G(q)v is, decided on the symbolic G under a renaming of the coordinates and
+//!   a constant change of inputs, and [`vehicle_frame`](mod@vehicle_frame): the map
+//!   between the planners' canonical poses and inputs and the model's.
 //!
 //! Poses are `[x, y, θ]` (m, m, rad). Angles are compared wrapped to (−π, π]
 //! ([`wrap_angle`]).
@@ -31,6 +35,8 @@ pub mod rotate_drive_rotate;
 pub mod segment;
 pub mod simulate_plan;
 pub mod sinusoids;
+pub mod vehicle_frame;
+pub mod vehicle_match;
 
 pub use car_plan::{CarDrive, CarLimits, car_plan};
 pub use dubins::dubins;
@@ -42,6 +48,8 @@ pub use rotate_drive_rotate::{UnicycleBounds, rotate_drive_rotate};
 pub use segment::{Plan, Segment, SegmentInputs};
 pub use simulate_plan::{PlanSimulation, simulate_plan};
 pub use sinusoids::{SinusoidOptions, sinusoids_car, sinusoids_chained, sinusoids_unicycle};
+pub use vehicle_frame::VehicleFrame;
+pub use vehicle_match::{VehicleMatch, VehicleStructure, match_vehicle};
 
 /// A planar pose `[x, y, θ]`: position (m) and heading (rad, counterclockwise from
 /// the x axis).
