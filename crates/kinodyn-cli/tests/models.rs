@@ -103,6 +103,37 @@ fn show_says_which_variant_and_parameters_apply() {
 }
 
 #[test]
+fn show_with_a_variant_prints_the_merged_model() {
+    let text = stdout(&[
+        "show",
+        "planar_2link",
+        "--variant",
+        "joint1_only",
+        "--param",
+        "l1=2",
+    ]);
+    assert!(!text.contains("[variants"), "{text}");
+    let shown = Model::from_str(&text, "shown.toml").expect("the merged model loads");
+    let want = Model::load("planar_2link")
+        .unwrap()
+        .with_variant("joint1_only")
+        .unwrap();
+    // The variant's B (torque at joint 1 only) and the --param value are in the file.
+    let b = shown.input_matrix().expect("a dynamic model");
+    let want_b = want.input_matrix().unwrap();
+    for (r, w) in b.iter().zip(want_b) {
+        for (x, y) in r.iter().zip(w) {
+            assert!(kinodyn_sym::equivalent(x, y), "{x} vs {y}");
+        }
+    }
+    assert_eq!(shown.parameters()[0].value, 2.0);
+    let j = json(&["show", "car_rwd", "--variant", "dynamic"]);
+    let merged = j["merged"].as_str().expect("a merged text");
+    let m = Model::from_str(merged, "merged.toml").expect("it loads");
+    assert_eq!(m.kind().as_str(), "dynamic_extension");
+}
+
+#[test]
 fn a_model_file_with_a_syntax_error_shows_file_line_and_column() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
     let path = dir.join("syntax_error.toml");

@@ -68,7 +68,7 @@ fn every_builtin_loads_and_is_listed_with_its_title() {
         );
         assert_eq!(m.text(), builtin::get(name).unwrap().text);
         if *name != "planar_2link" {
-            // planar_2link keeps DESIGN.md's plain `l1 = 1.0` form, with comments.
+            // planar_2link keeps the plain `l1 = 1.0` form of parameters, with comments.
             for p in m.parameters() {
                 assert!(
                     p.unit.is_some() && p.doc.is_some(),

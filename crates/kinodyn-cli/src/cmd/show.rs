@@ -1,9 +1,13 @@
-//! `kinodyn show MODEL`: the model file's text. With `--variant` or `--param`, comment
-//! lines first say which variant and parameter values apply. With `--json`, one object:
+//! `kinodyn show MODEL`: the model file's text. With `--variant` or `--param`, the
+//! merged model ([`Model::merged_text`]): comment lines first say which variant and
+//! parameter values apply, then the file with the variant's keys in place of the file's,
+//! the parameter values written in and no `[variants]` table, itself a model file that
+//! loads to the same model. With `--json`, one object:
 //! `name`, `title`, `source`, `kind`, `variant` (when applied), `coordinates`
 //! (`name`, `kind`, `unit`, `doc`), `parameters` (`name`, `value`, `unit`, `doc`),
 //! `inputs` (the pseudo-velocities of a kinematic model, else `[inputs] names`) and
-//! `text`. `unit` and `doc` appear where the file gives them.
+//! `text` (the file as written), and `merged` (the merged model) where a variant or
+//! `--param` applies. `unit` and `doc` appear where the file gives them.
 
 use crate::args::ModelArgs;
 use clap::Args;
@@ -35,8 +39,7 @@ pub fn run(args: ShowArgs) -> anyhow::Result<()> {
             .find(|(n, _)| n == v)
             .and_then(|(_, d)| d.as_deref())
             .map_or(String::new(), |d| format!(": {d}"));
-        text +=
-            &format!("# variant `{v}` applied{doc}; its keys replace those of the file below\n");
+        text += &format!("# variant `{v}` merged in{doc}\n");
     }
     for b in &loaded.overrides {
         if let Some(p) = m.parameters().iter().find(|p| p.symbol == b.name) {
@@ -46,8 +49,13 @@ pub fn run(args: ShowArgs) -> anyhow::Result<()> {
             );
         }
     }
-    text += m.text();
-    if !m.text().ends_with('\n') {
+    let body = if m.variant().is_some() || !loaded.overrides.is_empty() {
+        m.merged_text()
+    } else {
+        m.text().to_string()
+    };
+    text += &body;
+    if !body.ends_with('\n') {
         text.push('\n');
     }
     crate::stdout::print(&text)
@@ -111,5 +119,8 @@ fn as_json(m: &Model) -> Value {
     obj["parameters"] = Value::from(parameters);
     obj["inputs"] = Value::from(input_names(m));
     obj["text"] = Value::from(m.text());
+    if m.variant().is_some() || !m.parameter_overrides().is_empty() {
+        obj["merged"] = Value::from(m.merged_text());
+    }
     obj
 }

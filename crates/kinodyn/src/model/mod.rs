@@ -7,8 +7,8 @@
 //! Pfaffian constraints A(q)ᵀq̇ = 0 (k rows of length n), holonomic constraints
 //! h(q) = 0, and a kinematic model q̇ = G(q)v (G is n × m).
 //!
-//! The file format is the contract of DESIGN.md ("Model file (TOML)"). Where that
-//! contract is silent, this module decides:
+//! The file format is documented key by key in docs/model-format.md. The decisions
+//! behind it:
 //!
 //! - **Order.** Coordinates and parameters keep the order of the file; q is the
 //!   coordinates in that order.
@@ -43,7 +43,7 @@
 //! - **Extension** `extension = "dynamic"` (at the top of the file, or in a variant)
 //!   turns a kinematic model q̇ = G(q)v into its dynamic extension v̇ = a: state
 //!   x = (q, v), inputs the pseudo-accelerations `<v>_dot` ([`ModelKind::DynamicExtension`]).
-//!   It needs `kinematics.G` and no dynamics. See docs/model-format-extensions.md.
+//!   It needs `kinematics.G` and no dynamics. See docs/model-format.md.
 //! - **Built-in names** win over files in [`Model::load`].
 //!
 //! Nothing is derived here: Euler-Lagrange and the constraint analyses work on top.
@@ -67,6 +67,7 @@ mod error;
 mod expression;
 mod file;
 mod load;
+mod merged;
 mod scope;
 mod types;
 mod variant;
@@ -215,6 +216,28 @@ impl Model {
     /// The model file's text, as written.
     pub fn text(&self) -> &str {
         &self.text
+    }
+    /// The model as one model file of its own: the file's text with the variant merged
+    /// in (its keys replacing the file's, the `[variants]` table dropped) and the
+    /// parameter overrides written as the parameters' values. Comments and layout are
+    /// kept where the variant does not replace them. Loading it gives this model.
+    ///
+    /// ```
+    /// use kinodyn::model::Model;
+    /// let m = Model::load("planar_2link").unwrap().with_variant("joint1_only").unwrap();
+    /// let m = m.with_params(&[("l1", 2.0)]).unwrap();
+    /// let again = Model::from_str(&m.merged_text(), "merged.toml").unwrap();
+    /// assert_eq!(again.parameters()[0].value, 2.0);
+    /// assert!(again.variants().is_empty());
+    /// ```
+    pub fn merged_text(&self) -> String {
+        merged::merged_text(&self.text, self.variant(), &self.overrides)
+            .unwrap_or_else(|| self.text.to_string())
+    }
+    /// The parameter values set by [`Model::with_params`], in the order they were set:
+    /// (name, value).
+    pub fn parameter_overrides(&self) -> &[(String, f64)] {
+        &self.overrides
     }
     /// The variant merged in, if any.
     pub fn variant(&self) -> Option<&str> {
