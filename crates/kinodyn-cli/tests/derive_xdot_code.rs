@@ -8,6 +8,7 @@
 
 mod common;
 
+use common::compile::{c_build, c_compiler, compile_and_run, rust_build, rustc};
 use common::{failure, json, numbers, stdout};
 
 /// `{a, b, …}`: a C initialiser.
@@ -26,12 +27,7 @@ fn run_c(
     call: &str,
     n: usize,
 ) -> Option<Vec<f64>> {
-    let cc = ["cc", "gcc", "clang"].into_iter().find(|c| {
-        std::process::Command::new(c)
-            .arg("--version")
-            .output()
-            .is_ok_and(|o| o.status.success())
-    })?;
+    let cc = c_compiler()?;
     let p_decl = p.map_or_else(String::new, |p| format!("double p[] = {};", c_list(p)));
     let main = format!(
         "#include <stdio.h>\nint main(void) {{\n    double x[] = {};\n    double u[] = {};\n    {p_decl}\n    double out[{n}];\n    {call}\n    for (int i = 0; i < {n}; i++) printf(\"%.17g\\n\", out[i]);\n    return s;\n}}\n",
@@ -42,45 +38,8 @@ fn run_c(
         tag,
         "c",
         format!("{code}\n{main}"),
-        |src, exe| {
-            let mut cc = std::process::Command::new(cc);
-            cc.args(["-std=c99", "-Wall", "-Werror", "-O1"])
-                .arg(src)
-                .arg("-o")
-                .arg(exe)
-                .arg("-lm");
-            cc
-        },
+        |src, exe| c_build(cc, &[src], exe),
     ))
-}
-
-/// Writes `source` to a temporary file (extension `ext`), builds it by the command
-/// `build(source file, executable)`, runs it and returns the numbers it prints,
-/// one a line; asserts that the build and the run succeed.
-fn compile_and_run(
-    tag: &str,
-    ext: &str,
-    source: String,
-    build: impl FnOnce(&std::path::Path, &std::path::Path) -> std::process::Command,
-) -> Vec<f64> {
-    let dir = std::env::temp_dir();
-    let src = dir.join(format!("kinodyn_xdot_{tag}_{}.{ext}", std::process::id()));
-    let exe = src.with_extension("bin");
-    std::fs::write(&src, source).expect("a temporary source file");
-    let out = build(&src, &exe).output().expect("the compiler runs");
-    let _ = std::fs::remove_file(&src);
-    assert!(
-        out.status.success(),
-        "{tag}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let run = std::process::Command::new(&exe).output().expect("runs");
-    let _ = std::fs::remove_file(&exe);
-    assert!(run.status.success(), "{tag}: status {:?}", run.status);
-    String::from_utf8_lossy(&run.stdout)
-        .lines()
-        .map(|l| l.trim().parse().expect("a number"))
-        .collect()
 }
 
 /// Each run that happened (a compiler was there) printed `want`, to 1e-12.
@@ -159,12 +118,7 @@ fn fold_parameters_needs_a_code_format() {
 /// writes `out`, n values) and prints `out`; returns what it prints, or None
 /// without a `rustc`.
 fn run_rust(code: &str, tag: &str, call: &str, n: usize) -> Option<Vec<f64>> {
-    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".to_string());
-    std::process::Command::new(&rustc)
-        .arg("--version")
-        .output()
-        .ok()
-        .filter(|o| o.status.success())?;
+    let rustc = rustc()?;
     let main = format!(
         "fn main() {{\n    let mut out = [0.0; {n}];\n    {call}\n    for v in out {{ println!(\"{{v:?}}\"); }}\n}}\n"
     );
@@ -173,22 +127,7 @@ fn run_rust(code: &str, tag: &str, call: &str, n: usize) -> Option<Vec<f64>> {
         tag,
         "rs",
         format!("{code}\n{main}"),
-        |src, exe| {
-            let mut rustc = std::process::Command::new(&rustc);
-            rustc
-                .args([
-                    "--edition",
-                    "2021",
-                    "-D",
-                    "warnings",
-                    "-A",
-                    "dead_code",
-                    "-o",
-                ])
-                .arg(exe)
-                .arg(src);
-            rustc
-        },
+        |src, exe| rust_build(&rustc, src, exe),
     ))
 }
 

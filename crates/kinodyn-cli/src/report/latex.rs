@@ -2,6 +2,7 @@
 //! (`M(q) &= \begin{bmatrix} … \end{bmatrix}`), that compiles with `amsmath`.
 
 use super::{Element, Report};
+use kinodyn_sym::print::latex_comment;
 
 /// The report as a LaTeX display block, ending in a newline.
 pub fn latex<T: Element>(r: &Report<T>) -> String {
@@ -16,13 +17,14 @@ pub fn latex<T: Element>(r: &Report<T>) -> String {
         };
         lines.push(format!("{} &= {rhs}", e.key.latex(r.kind)));
     }
-    let mut s = format!(
-        "% {} ({}): state ({}), inputs ({}); needs \\usepackage{{amsmath}}\n",
+    let title = format!(
+        "{} ({}): state ({}), inputs ({}); needs \\usepackage{{amsmath}}",
         r.model,
         r.kind,
         r.state.join(", "),
         r.inputs.join(", ")
     );
+    let mut s = format!("% {}\n", latex_comment(&title));
     s.push_str("\\[\n\\begin{aligned}\n");
     s.push_str(&lines.join(" \\\\[1ex]\n"));
     if !lines.is_empty() {

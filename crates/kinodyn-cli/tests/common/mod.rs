@@ -2,6 +2,8 @@
 
 #![allow(dead_code)]
 
+pub mod compile;
+
 use serde_json::Value;
 use std::path::PathBuf;
 use std::process::{Command, Output};

@@ -100,6 +100,9 @@ fn subscript_piece(p: &str) -> String {
 
 /// Writes a symbol name in LaTeX; see [`latex_symbol`].
 pub fn write_latex_symbol(out: &mut dyn Write, name: &str) -> fmt::Result {
+    if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        return write!(out, "\\mathrm{{{}}}", super::comment::latex_mathrm(name));
+    }
     let (stem, accent) = if let Some(s) = name.strip_suffix("_ddot") {
         (s, Some("ddot"))
     } else if let Some(s) = name.strip_suffix("_dot") {
@@ -142,7 +145,10 @@ pub fn write_latex_symbol(out: &mut dyn Write, name: &str) -> fmt::Result {
 /// 3. the base is a Greek name spelled out (`theta` is `\theta`, `Omega` is `\Omega`) or
 ///    one letter; what follows it is a subscript when it is letters and digits with at
 ///    least one digit (`q1` is `q_{1}`, `lc2` is `l_{c2}`, `theta1` is `\theta_{1}`);
-/// 4. any other name is set upright as a word (`mass` is `\mathrm{mass}`).
+/// 4. any other name is set upright as a word (`mass` is `\mathrm{mass}`); a name
+///    with characters other than ASCII letters, digits and `_` (none a model file
+///    accepts) is set upright with TeX's special characters escaped
+///    ([`latex_mathrm`](super::latex_mathrm)).
 ///
 /// ```
 /// use kinodyn_sym::print::latex_symbol;
@@ -439,6 +445,8 @@ mod tests {
             ("q1_ref", "q_{1,\\mathrm{ref}}"),
             ("lc2_dot", "\\dot{l}_{c2}"),
             ("q1_dot_dot", "\\dot{q}_{1,\\mathrm{dot}}"),
+            ("a}b\\c$", "\\mathrm{a\\}b\\backslash{}c\\$}"),
+            ("x\ny", "\\mathrm{x<U+000A>y}"),
         ];
         for (name, want) in cases {
             assert_eq!(latex_symbol(name), want, "{name}");

@@ -1,12 +1,14 @@
 //! Printers: plain text (the expression language), LaTeX, and Rust and C code.
 
 pub mod code;
+pub mod comment;
 pub mod cse;
 pub mod latex;
 mod signed;
 pub mod text;
 
 pub use code::{CodeError, Statements, c_function, is_local_name, rust_function, statements};
+pub use comment::{c_comment, latex_comment, latex_mathrm, rust_comment};
 pub use cse::common_subexpressions;
 pub use latex::{latex, latex_matrix, latex_symbol, write_latex, write_latex_symbol};
 pub use text::write_text;
