@@ -4,27 +4,17 @@
 //! Jacobians ∂ẋ/∂x and ∂ẋ/∂v.
 
 use crate::report::{Entry, Key, Report, Value};
+use kinodyn::derive::{DeriveError, kinematics};
 use kinodyn::model::Model;
 use kinodyn_sym::{Expr, Symbol, jacobian, normal};
 
-/// G(q) is not in the model file, and deriving it from the constraints is not part of
-/// this build.
-#[derive(Debug, Clone, thiserror::Error)]
-#[error(
-    "`{0}` gives constraints but no kinematics.G, and deriving G(q) from the constraints is not available in this build; give G in [kinematics]"
-)]
-pub struct NoKinematics(pub String);
-
 /// The symbolic report of the kinematic model `model`.
-pub fn report(model: &Model, jacobians: bool) -> Result<Report<Expr>, NoKinematics> {
-    let g = model
-        .kinematics_g()
-        .ok_or_else(|| NoKinematics(model.name().to_string()))?;
+pub fn report(model: &Model, jacobians: bool) -> Result<Report<Expr>, DeriveError> {
+    let k = kinematics(model)?;
+    let g = &k.g;
     let q = model.coordinate_symbols();
-    let v_names: Vec<String> = model
-        .kinematics_inputs()
-        .map_or_else(Vec::new, <[String]>::to_vec);
-    let v: Vec<Symbol> = v_names.iter().map(|n| Symbol::new(n)).collect();
+    let v: Vec<Symbol> = k.inputs.clone();
+    let v_names: Vec<String> = v.iter().map(Symbol::to_string).collect();
     let state = model
         .coordinate_names()
         .into_iter()

@@ -10,6 +10,7 @@ pub mod codegen;
 pub mod compiled;
 pub mod constrained_dynamics;
 pub mod constraints;
+pub mod derive;
 pub mod dynamic_extension;
 pub mod gaussian_control_form;
 pub mod lie;

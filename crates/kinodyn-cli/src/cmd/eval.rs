@@ -74,7 +74,8 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let coords = names(m.coordinate_names());
     let velocities: Vec<String> = m.velocity_symbols().iter().map(|s| s.to_string()).collect();
     let accelerations: Vec<String> = coords.iter().map(|c| format!("{c}_ddot")).collect();
-    let inputs = input_names(m);
+    let d = derive(&loaded, args.jacobians)?;
+    let inputs = d.report.inputs.clone();
 
     let not_for = |flag: &str, why: &str| {
         BadInput(format!(
@@ -120,9 +121,10 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
             }
         }
     }
-    let v_names = m
-        .kinematics_inputs()
-        .map_or_else(Vec::new, <[String]>::to_vec);
+    let v_names: Vec<String> = match kind {
+        ModelKind::DynamicExtension => d.report.state[coords.len()..].to_vec(),
+        _ => Vec::new(),
+    };
     match &args.v {
         Some(s) => bind(&mut point, &mut notes, "v", s, &v_names)?,
         None if kind == ModelKind::DynamicExtension => {
@@ -140,7 +142,6 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     }
     notes.extend(parameters_note(m));
 
-    let d = derive(&loaded, args.jacobians)?;
     let mut values = evaluate_at(&d.report, &point, args.u.is_some(), args.qddot.is_some())?;
     values.notes = notes;
     if let (ModelKind::Dynamic, Some(eom)) = (kind, &d.equations) {

@@ -71,9 +71,11 @@ mod merged;
 mod scope;
 mod types;
 mod variant;
+mod wrong_kind;
 
 pub use error::{ErrorKind, ModelError};
 pub use types::{Body, Coordinate, CoordinateKind, Extension, ModelKind, Parameter};
+pub use wrong_kind::WrongKind;
 
 use kinodyn_sym::{Expr, Symbol};
 use std::collections::HashMap;
