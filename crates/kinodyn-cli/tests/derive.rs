@@ -126,14 +126,16 @@ fn code_has_one_function_per_object() {
 }
 
 #[test]
-fn constraints_without_g_say_what_is_missing() {
+fn constraints_without_g_derive_it() {
     let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("constraints_only.toml");
     std::fs::write(
         &path,
         "[coordinates]\nx = {}\ny = {}\ntheta = { kind = \"angle\" }\n[constraints]\npfaffian = [[\"sin(theta)\", \"-cos(theta)\", 0]]\n",
     )
     .expect("a temporary file");
-    let (code, err) = common::failure(&["derive", path.to_str().expect("a UTF-8 path")]);
-    assert_eq!(code, 1);
-    assert!(err.contains("no kinematics.G"), "{err}");
+    let d = common::json(&["derive", path.to_str().expect("a UTF-8 path")]);
+    assert_eq!(
+        d["G"],
+        serde_json::json!([["cos(theta)", "0"], ["sin(theta)", "0"], ["0", "1"]])
+    );
 }
