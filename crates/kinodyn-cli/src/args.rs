@@ -43,7 +43,7 @@ impl ModelArgs {
     /// flag.
     pub fn load(&self) -> anyhow::Result<LoadedModel> {
         let overrides = self.overrides()?;
-        let mut model = Model::load(&self.model)?;
+        let mut model = Model::load_bounded(&self.model, crate::bounds::max_file_bytes())?;
         if let Some(v) = &self.variant {
             model = model.with_variant(v).map_err(|e| match e.kind() {
                 ErrorKind::UnknownVariant => {

@@ -16,6 +16,7 @@
 #![warn(clippy::print_stdout)]
 
 mod args;
+mod bounds;
 mod cmd;
 mod constrained;
 mod derivation;
@@ -37,6 +38,8 @@ use std::process::ExitCode;
 #[derive(Debug, Parser)]
 #[command(name = "kinodyn", version, propagate_version = true)]
 struct Cli {
+    #[command(flatten)]
+    bounds: bounds::BoundArgs,
     #[command(subcommand)]
     command: Command,
 }
@@ -86,6 +89,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    bounds::set(cli.bounds.clone());
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {

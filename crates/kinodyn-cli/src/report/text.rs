@@ -56,16 +56,27 @@ fn grid<T: Element>(rows: &[Vec<&T>], right: bool) -> String {
         let padded: Vec<String> = (0..cols)
             .map(|j| {
                 let c = r.get(j).map_or("", String::as_str);
-                if right {
-                    format!("{c:>w$}", w = width[j])
-                } else {
-                    format!("{c:<w$}", w = width[j])
-                }
+                pad(c, width[j], right)
             })
             .collect();
         let _ = writeln!(s, "  [ {} ]", padded.join("  "));
     }
     s
+}
+
+/// `c` padded with spaces to `width` characters, on the left when `right`. Padding is
+/// written out rather than passed as a format width, which the formatter limits to
+/// 65,535: a cell may be any length.
+fn pad(c: &str, width: usize, right: bool) -> String {
+    let fill = " ".repeat(width.saturating_sub(c.chars().count()));
+    if right {
+        fill + c
+    } else {
+        let mut s = String::with_capacity(c.len() + fill.len());
+        s.push_str(c);
+        s.push_str(&fill);
+        s
+    }
 }
 
 #[cfg(test)]
@@ -88,5 +99,25 @@ mod tests {
         assert!(t.contains("inputs: (none)"), "{t}");
         assert!(t.contains("B(q) = (2 x 0, empty)"), "{t}");
         assert!(t.contains("  [ 1.5   -20 ]\n  [ 100  0.25 ]\n"), "{t}");
+    }
+
+    #[test]
+    fn a_cell_wider_than_the_formatter_width_limit_is_laid_out() {
+        // Format widths are limited to u16::MAX; a 70,000-character cell once panicked.
+        let long = kinodyn_sym::Expr::symbol(kinodyn_sym::Symbol::new(&"x".repeat(70_000)));
+        let (ab, y) = (
+            kinodyn_sym::Expr::symbol(kinodyn_sym::Symbol::new("ab")),
+            kinodyn_sym::Expr::symbol(kinodyn_sym::Symbol::new("y")),
+        );
+        let g = grid(&[vec![&long, &ab], vec![&y, &long]], false);
+        let lines: Vec<&str> = g.lines().collect();
+        assert_eq!(lines.len(), 2);
+        // Both columns are 70,000 wide: the rows are as long as each other.
+        assert_eq!(lines[0].chars().count(), lines[1].chars().count());
+        assert_eq!(lines[0].chars().count(), 4 + 70_000 + 2 + 70_000 + 2);
+        assert!(lines[1].starts_with(&format!("  [ y{}  x", " ".repeat(69_999))));
+        assert_eq!(pad("ab", 5, true), "   ab");
+        assert_eq!(pad("ab", 5, false), "ab   ");
+        assert_eq!(pad("abcdef", 3, true), "abcdef");
     }
 }

@@ -38,6 +38,9 @@ pub enum ErrorKind {
     UnknownVariant,
     /// `with_params` names no parameter of the model.
     UnknownParameter,
+    /// A bound was hit: a model file longer than its size limit, or an expression
+    /// whose normal form exceeds the symbolic engine's size limits.
+    TooLarge,
 }
 
 /// A bad model file or override: a typed error with its position.

@@ -79,7 +79,41 @@ pub use wrong_kind::WrongKind;
 
 use kinodyn_sym::{Expr, Symbol};
 use std::collections::HashMap;
+use std::io::Read;
 use std::sync::Arc;
+
+/// The longest model file [`Model::load`] reads, in bytes (4 MiB; the built-in models
+/// are a few kilobytes). [`Model::load_bounded`] takes another bound.
+pub const DEFAULT_MAX_FILE_BYTES: u64 = 4 << 20;
+
+/// Why a file could not be read as text within its bound.
+enum ReadError {
+    Io(std::io::Error),
+    TooLarge,
+    NotText(usize),
+}
+
+/// The text of the file at `path`, read through a reader that stops after
+/// `max_bytes + 1` bytes, so that neither a large file nor an endless device
+/// (`/dev/zero`) is read to the end.
+fn read_bounded(path: &str, max_bytes: u64) -> Result<String, ReadError> {
+    let file = std::fs::File::open(path).map_err(ReadError::Io)?;
+    let meta = file.metadata().map_err(ReadError::Io)?;
+    if meta.is_dir() {
+        return Err(ReadError::Io(std::io::Error::other("it is a directory")));
+    }
+    if meta.is_file() && meta.len() > max_bytes {
+        return Err(ReadError::TooLarge);
+    }
+    let mut bytes = Vec::new();
+    file.take(max_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(ReadError::Io)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(ReadError::TooLarge);
+    }
+    String::from_utf8(bytes).map_err(|e| ReadError::NotText(e.utf8_error().valid_up_to()))
+}
 
 /// The symbolic dynamics of a model: T = ½ q̇ᵀM(q)q̇ (given or from bodies), V(q),
 /// f_ext(q, q̇), R(q, q̇) and B(q).
@@ -130,19 +164,26 @@ impl Model {
     }
 
     /// Loads a built-in model by name (see [`builtin::list`]), or else the file at
-    /// `path_or_name`. A built-in name wins over a file of the same name; write
-    /// `./unicycle` for the file.
+    /// `path_or_name`, read up to [`DEFAULT_MAX_FILE_BYTES`]. A built-in name wins over
+    /// a file of the same name; write `./unicycle` for the file.
     pub fn load(path_or_name: &str) -> Result<Model, ModelError> {
+        Model::load_bounded(path_or_name, DEFAULT_MAX_FILE_BYTES)
+    }
+
+    /// [`Model::load`], reading at most `max_bytes` of a model file: a longer file (or
+    /// an endless one, such as a device) is refused with [`ErrorKind::TooLarge`]
+    /// after reading `max_bytes + 1` bytes, never read to the end. A directory is
+    /// refused with [`ErrorKind::Io`].
+    pub fn load_bounded(path_or_name: &str, max_bytes: u64) -> Result<Model, ModelError> {
         if let Some(b) = builtin::get(path_or_name) {
             return Model::from_str(b.text, &format!("{}.toml", b.name));
         }
-        match std::fs::read_to_string(path_or_name) {
-            Ok(text) => Model::from_str(&text, path_or_name),
-            Err(e) => Err(ModelError::at(
+        let fail = |kind: ErrorKind, message: String| {
+            ModelError::at(kind, path_or_name, &Arc::from(""), None, message)
+        };
+        let text = read_bounded(path_or_name, max_bytes).map_err(|e| match e {
+            ReadError::Io(e) => fail(
                 ErrorKind::Io,
-                path_or_name,
-                &Arc::from(""),
-                None,
                 format!(
                     "cannot read the model file ({e}), and it is not a built-in model ({})",
                     builtin::list()
@@ -151,8 +192,20 @@ impl Model {
                         .collect::<Vec<_>>()
                         .join(", ")
                 ),
-            )),
-        }
+            ),
+            ReadError::TooLarge => fail(
+                ErrorKind::TooLarge,
+                format!(
+                    "the model file is longer than {max_bytes} bytes, the limit of a model \
+                     file (raise it with --max-file-bytes)"
+                ),
+            ),
+            ReadError::NotText(at) => fail(
+                ErrorKind::Io,
+                format!("the model file is not UTF-8 text (invalid byte at offset {at})"),
+            ),
+        })?;
+        Model::from_str(&text, path_or_name)
     }
 
     /// The model with the variant `[variants.NAME]` merged in, key by key; parameter
