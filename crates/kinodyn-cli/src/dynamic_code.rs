@@ -1,7 +1,7 @@
 //! The derivatives a dynamic model's generated code needs for ∂ẋ/∂x and ∂ẋ/∂u (what an
 //! MPC or iLQR user needs), without a symbolic M⁻¹:
 //!
-//! - `dmass_dq`: ∂M_ij/∂q_k, n × n × n, at `out[(i n + j) n + k]`;
+//! - `dmass_dq` (each name after the model's prefix, `<prefix>_dmass_dq`): ∂M_ij/∂q_k, n × n × n, at `out[(i n + j) n + k]`;
 //! - `db_dx`: ∂b_i/∂x_j, n × 2n, x = (q, q̇);
 //! - `dinput_matrix_dq`: ∂B_ij/∂q_k, n × m × n, at `out[(i m + j) n + k]`.
 //!
@@ -75,9 +75,15 @@ pub fn derivative_blocks(eom: &EquationsOfMotion) -> Vec<Block> {
     ]
 }
 
-/// The blocks as Rust (`rust = true`) or C functions reading `args` (the state, then
-/// the parameters left symbolic); blocks without entries are left out.
-pub fn functions(blocks: &[Block], args: &[Symbol], rust: bool) -> Result<String, CodeError> {
+/// The blocks as Rust (`rust = true`) or C functions `{prefix}_{name}` reading `args`
+/// (the state, then the parameters left symbolic); blocks without entries are left
+/// out.
+pub fn functions(
+    blocks: &[Block],
+    args: &[Symbol],
+    rust: bool,
+    prefix: &str,
+) -> Result<String, CodeError> {
     let (open, close) = if rust { ("//", "") } else { ("/*", " */") };
     let mut out = format!(
         "\n{open} Jacobians: q_ddot = M^-1 (B u - b) (one solve with M);{close}\n\
@@ -89,14 +95,11 @@ pub fn functions(blocks: &[Block], args: &[Symbol], rust: bool) -> Result<String
             continue;
         }
         let outputs = [(b.layout.as_str(), b.entries.clone())];
+        let name = format!("{prefix}_{}", b.name);
         let f = if rust {
-            kinodyn_sym::rust_function(b.name, args, &outputs)?
+            kinodyn_sym::rust_function(&name, args, &outputs)?
         } else {
-            kinodyn_sym::c_function(b.name, args, &outputs)?.replacen(
-                "#include <math.h>\n\n",
-                "",
-                1,
-            )
+            kinodyn_sym::c_function(&name, args, &outputs)?.replacen("#include <math.h>\n\n", "", 1)
         };
         out.push('\n');
         out.push_str(&f);

@@ -117,14 +117,15 @@ impl DynamicExtras {
         }
         report
     }
-    /// The derivative functions, reading the state then the parameters of `d`.
-    pub fn code(&self, d: &Derived, rust: bool) -> anyhow::Result<String> {
+    /// The derivative functions (named after `prefix`), reading the state then the
+    /// parameters of `d`.
+    pub fn code(&self, d: &Derived, rust: bool, prefix: &str) -> anyhow::Result<String> {
         if self.blocks.is_empty() {
             return Ok(String::new());
         }
         let mut args: Vec<Symbol> = d.report.state.iter().map(|s| Symbol::new(s)).collect();
         args.extend(d.parameters.iter().map(|p| Symbol::new(p)));
-        Ok(functions(&self.blocks, &args, rust)?)
+        Ok(functions(&self.blocks, &args, rust, prefix)?)
     }
 }
 

@@ -1,9 +1,9 @@
 //! The ẋ function that `derive --format rust|c` adds, self-contained and
 //! allocation-free ([`kinodyn::codegen`]):
 //!
-//! - `xdot_cholesky` for a dynamic model: ẋ = (q̇, q̈) with M(q) q̈ = B(q)u − b(q, q̇)
+//! - `<prefix>_xdot_cholesky` for a dynamic model: ẋ = (q̇, q̈) with M(q) q̈ = B(q)u − b(q, q̇)
 //!   solved by an unrolled Cholesky factorisation;
-//! - `xdot_kinematic` for a kinematic model: ẋ = G(q)u, the state x = q and the
+//! - `<prefix>_xdot_kinematic` for a kinematic model: ẋ = G(q)u, the state x = q and the
 //!   input u = v in two arrays, the sines and cosines by the bundled kernel in Rust
 //!   (the report's `xdot` reads q and v from one array and calls `f64::sin`).
 //!
@@ -18,24 +18,33 @@ use kinodyn::codegen::{Kinematics, Parameters, Target, kinematic_xdot_function, 
 use kinodyn::model::ModelKind;
 use kinodyn_sym::{Expr, Symbol, normal, subs};
 
-/// The generated function's name (`xdot` is the explicit-inverse entry's).
+/// The generated function's name after the prefix (`xdot` is the explicit-inverse
+/// entry's).
 pub const NAME: &str = "xdot_cholesky";
 
-/// The kinematic model's generated function's name (`xdot` is the report's entry).
+/// The kinematic model's generated function's name after the prefix (`xdot` is the
+/// report's entry).
 pub const KINEMATIC_NAME: &str = "xdot_kinematic";
 
-/// The `xdot_cholesky` function of a dynamic model, or the `xdot_kinematic`
-/// function of a kinematic one, in Rust (`rust = true`) or C, after a blank line;
-/// empty for the other kinds.
+/// The `{prefix}_xdot_cholesky` function of a dynamic model, or the
+/// `{prefix}_xdot_kinematic` function of a kinematic one, in Rust (`rust = true`) or
+/// C, after a blank line; empty for the other kinds.
 pub fn xdot_code(
     d: &Derived,
     loaded: &LoadedModel,
     rust: bool,
     fold: bool,
+    prefix: &str,
 ) -> anyhow::Result<String> {
     let target = if rust { Target::Rust } else { Target::C };
     let code = if loaded.model.kind() == ModelKind::Kinematic {
-        match kinematic_code(d, loaded, target, fold)? {
+        match kinematic_code(
+            d,
+            loaded,
+            target,
+            fold,
+            &format!("{prefix}_{KINEMATIC_NAME}"),
+        )? {
             Some(code) => code,
             None => return Ok(String::new()),
         }
@@ -46,7 +55,7 @@ pub fn xdot_code(
         if eom.kind != ModelKind::Dynamic {
             return Ok(String::new());
         }
-        dynamic_code(eom, d, loaded, target, fold)?
+        dynamic_code(eom, d, loaded, target, fold, &format!("{prefix}_{NAME}"))?
     };
     Ok(if rust {
         format!("\n{code}")
@@ -61,6 +70,7 @@ fn kinematic_code(
     loaded: &LoadedModel,
     target: Target,
     fold: bool,
+    name: &str,
 ) -> anyhow::Result<Option<String>> {
     let model = &loaded.model;
     let (Some(g), Some(v_names)) = (model.kinematics_g(), model.kinematics_inputs()) else {
@@ -71,7 +81,7 @@ fn kinematic_code(
     Ok(Some(if fold {
         let values = model.parameter_bindings();
         let kin = Kinematics { q: &q, v: &v, g };
-        kinematic_xdot_function(&kin, target, &Parameters::Folded(&values), KINEMATIC_NAME)?
+        kinematic_xdot_function(&kin, target, &Parameters::Folded(&values), name)?
     } else {
         let g = substituted(g, &loaded.override_map());
         let kin = Kinematics {
@@ -80,7 +90,7 @@ fn kinematic_code(
             g: &g,
         };
         let params = left_symbolic(d);
-        kinematic_xdot_function(&kin, target, &Parameters::Inputs(&params), KINEMATIC_NAME)?
+        kinematic_xdot_function(&kin, target, &Parameters::Inputs(&params), name)?
     }))
 }
 
@@ -91,10 +101,11 @@ fn dynamic_code(
     loaded: &LoadedModel,
     target: Target,
     fold: bool,
+    name: &str,
 ) -> anyhow::Result<String> {
     Ok(if fold {
         let values = loaded.model.parameter_bindings();
-        xdot_function(eom, target, &Parameters::Folded(&values), NAME)?
+        xdot_function(eom, target, &Parameters::Folded(&values), name)?
     } else {
         let map = loaded.override_map();
         let mut eom = eom.clone();
@@ -103,7 +114,7 @@ fn dynamic_code(
             eom.b = eom.b.iter().map(|e| substituted_one(e, &map)).collect();
             eom.input_matrix = substituted(&eom.input_matrix, &map);
         }
-        xdot_function(&eom, target, &Parameters::Inputs(&left_symbolic(d)), NAME)?
+        xdot_function(&eom, target, &Parameters::Inputs(&left_symbolic(d)), name)?
     })
 }
 

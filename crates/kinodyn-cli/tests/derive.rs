@@ -108,18 +108,23 @@ fn code_has_one_function_per_object() {
     let rust = stdout(&["derive", "car_rwd", "--format", "rust"]);
     for f in ["f", "g", "kinematics_g", "pfaffian"] {
         assert!(
-            rust.contains(&format!("pub fn {f}(x: &[f64; 6], out: &mut [f64; ")),
+            rust.contains(&format!(
+                "pub fn car_rwd_{f}(x: &[f64; 6], out: &mut [f64; "
+            )),
             "{f}: {rust}"
         );
     }
     // xdot reads the state, the inputs v and ω, then the parameters l and φ_max.
     assert!(
-        rust.contains("pub fn xdot(x: &[f64; 8], out: &mut [f64; 4])"),
+        rust.contains("pub fn car_rwd_xdot(x: &[f64; 8], out: &mut [f64; 4])"),
         "{rust}"
     );
     assert!(rust.contains("/// - `x[4]`: v"), "{rust}");
     let c = stdout(&["derive", "car_rwd", "--format", "c", "--param", "l=2"]);
-    assert!(c.contains("void xdot(const double *x, double *out)"), "{c}");
+    assert!(
+        c.contains("void car_rwd_xdot(const double *x, double *out)"),
+        "{c}"
+    );
     assert_eq!(c.matches("#include <math.h>").count(), 1);
     // With l given, the functions no longer read it.
     assert!(!c.contains(": l\n"), "{c}");
@@ -138,4 +143,33 @@ fn constraints_without_g_derive_it() {
         d["G"],
         serde_json::json!([["cos(theta)", "0"], ["sin(theta)", "0"], ["0", "1"]])
     );
+}
+
+#[test]
+fn prefix_names_every_generated_function_and_a_bad_one_is_refused() {
+    let c = stdout(&["derive", "pendulum", "--format", "c", "--prefix", "arm_1"]);
+    for f in ["mass_matrix", "b", "dmass_dq", "xdot_cholesky"] {
+        assert!(
+            c.contains(&format!(" arm_1_{f}(const double *x")),
+            "{f}: {c}"
+        );
+    }
+    assert!(!c.contains("pendulum_"), "{c}");
+    let h = stdout(&[
+        "derive", "pendulum", "--format", "c-header", "--prefix", "arm_1",
+    ]);
+    assert!(h.contains("#ifndef KINODYN_arm_1_H"), "{h}");
+    assert!(
+        h.contains("int arm_1_xdot_cholesky(const double *x, const double *u, const double *p, double *out);"),
+        "{h}"
+    );
+    for bad in ["1arm", "arm_", "a__b", "a-b", "", "_a"] {
+        let (code, err) =
+            common::failure(&["derive", "pendulum", "--format", "rust", "--prefix", bad]);
+        assert_eq!(code, 2, "{bad:?}");
+        assert!(err.contains("--prefix"), "{bad:?}: {err}");
+    }
+    let (code, err) = common::failure(&["derive", "pendulum", "--prefix", "arm"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--prefix"), "{err}");
 }

@@ -80,7 +80,11 @@ fn generated_c_xdot_agrees_with_eval() {
         "m2=2",
         "--fold-parameters",
     ]);
-    assert!(folded.contains("int xdot_cholesky(const double *x, const double *u, double *out)"));
+    assert!(
+        folded.contains(
+            "int planar_2link_xdot_cholesky(const double *x, const double *u, double *out)"
+        )
+    );
     let unfolded = stdout(&["derive", "planar_2link", "--format", "c", "--param", "m2=2"]);
     // The parameters left symbolic, in file order: l1 l2 lc1 lc2 m1 I1 I2 g.
     assert!(
@@ -93,14 +97,14 @@ fn generated_c_xdot_agrees_with_eval() {
             &folded,
             "folded",
             (&x, &u, None),
-            "int s = xdot_cholesky(x, u, out);",
+            "int s = planar_2link_xdot_cholesky(x, u, out);",
             4,
         ),
         run_c(
             &unfolded,
             "inputs",
             (&x, &u, Some(&p)),
-            "int s = xdot_cholesky(x, u, p, out);",
+            "int s = planar_2link_xdot_cholesky(x, u, p, out);",
             4,
         ),
     ];
@@ -153,7 +157,7 @@ fn generated_rust_xdot_agrees_with_eval() {
         "--fold-parameters",
     ]);
     assert!(
-        folded.contains("kinodyn_trig::sin_cos2([q1, q2])"),
+        folded.contains("kinodyn_trig::sin_cos2([q1_, q2_])"),
         "{folded}"
     );
     let unfolded = stdout(&["derive", "planar_2link", "--format", "rust"]);
@@ -163,13 +167,13 @@ fn generated_rust_xdot_agrees_with_eval() {
         run_rust(
             &folded,
             "rust_folded",
-            &format!("xdot_cholesky(&{x:?}, &{u:?}, &mut out).unwrap();"),
+            &format!("planar_2link_xdot_cholesky(&{x:?}, &{u:?}, &mut out).unwrap();"),
             4,
         ),
         run_rust(
             &unfolded,
             "rust_inputs",
-            &format!("xdot_cholesky(&{x:?}, &{u:?}, &{p:?}, &mut out).unwrap();"),
+            &format!("planar_2link_xdot_cholesky(&{x:?}, &{u:?}, &{p:?}, &mut out).unwrap();"),
             4,
         ),
     ];
@@ -201,7 +205,9 @@ fn generated_kinematic_xdot_agrees_with_eval() {
     };
     let rust = code("rust", true);
     assert!(
-        rust.contains("pub fn xdot_kinematic(x: &[f64; 4], u: &[f64; 2], out: &mut [f64; 4]) {"),
+        rust.contains(
+            "pub fn car_rwd_xdot_kinematic(x: &[f64; 4], u: &[f64; 2], out: &mut [f64; 4]) {"
+        ),
         "{rust}"
     );
     let c = code("c", false);
@@ -210,27 +216,27 @@ fn generated_kinematic_xdot_agrees_with_eval() {
         run_rust(
             &rust,
             "kin_rust",
-            &format!("xdot_kinematic(&{x:?}, &{u:?}, &mut out);"),
+            &format!("car_rwd_xdot_kinematic(&{x:?}, &{u:?}, &mut out);"),
             4,
         ),
         run_rust(
             &code("rust", false),
             "kin_rust_p",
-            &format!("xdot_kinematic(&{x:?}, &{u:?}, &[0.6], &mut out);"),
+            &format!("car_rwd_xdot_kinematic(&{x:?}, &{u:?}, &[0.6], &mut out);"),
             4,
         ),
         run_c(
             &code("c", true),
             "kin_c",
             (&x, &u, None),
-            "int s = 0; xdot_kinematic(x, u, out);",
+            "int s = 0; car_rwd_xdot_kinematic(x, u, out);",
             4,
         ),
         run_c(
             &c,
             "kin_c_p",
             (&x, &u, Some(&[0.6])),
-            "int s = 0; xdot_kinematic(x, u, p, out);",
+            "int s = 0; car_rwd_xdot_kinematic(x, u, p, out);",
             4,
         ),
     ];

@@ -82,11 +82,11 @@ fn derive_gives_the_reduced_model_and_the_unreduced_pieces() {
     for (format, needle) in [
         (
             "rust",
-            "pub fn multipliers(x: &[f64; 9], out: &mut [f64; 1])",
+            "pub fn unicycle_dynamic_multipliers(x: &[f64; 9], out: &mut [f64; 1])",
         ),
         (
             "c",
-            "void constrained_mass_matrix(const double *x, double *out)",
+            "void unicycle_dynamic_constrained_mass_matrix(const double *x, double *out)",
         ),
         ("latex", r"\lambda"),
         ("text", "K(q) ="),

@@ -20,7 +20,7 @@ fn code(model: &Model, target: Target) -> String {
 fn rust_pairs_the_angles_and_carries_the_kernel() {
     let two = code(&Model::load("planar_2link").unwrap(), Target::Rust);
     assert_eq!(two.matches("kinodyn_trig::sin_cos2(").count(), 1, "{two}");
-    assert!(two.contains("let ([s_0, s_1], [c_0, c_1]) = kinodyn_trig::sin_cos2([q1, q2]);"));
+    assert!(two.contains("let ([s_0, s_1], [c_0, c_1]) = kinodyn_trig::sin_cos2([q1_, q2_]);"));
     assert!(!two.contains("f64::sin"), "{two}");
     // The kernel's text, line by line, inside the function.
     let body: Vec<&str> = two.lines().map(str::trim).collect();
@@ -45,7 +45,7 @@ fn c_calls_libm() {
     let two = code(&Model::load("planar_2link").unwrap(), Target::C);
     assert!(!two.contains("kinodyn_trig"), "{two}");
     assert!(
-        two.contains("= sin(q1);") && two.contains("= cos(q2);"),
+        two.contains("= sin(q1_);") && two.contains("= cos(q2_);"),
         "{two}"
     );
 }

@@ -1,21 +1,26 @@
-//! `kinodyn derive MODEL [--format text|latex|json|rust|c]`: the model's symbolic
-//! objects (see [`crate::report`] for the keys) as text laid out for a person, a LaTeX
-//! block, JSON (with `kind`, `state` and `inputs`; values are expression strings), or
-//! Rust or C functions. Parameters given with `--param` are substituted; the others
-//! stay symbols (in code, they are read from `x` after the state and inputs).
+//! `kinodyn derive MODEL [--format text|latex|json|rust|c|c-header]`: the model's
+//! symbolic objects (see [`crate::report`] for the keys) as text laid out for a
+//! person, a LaTeX block, JSON (with `kind`, `state` and `inputs`; values are
+//! expression strings), Rust or C functions, or the C header declaring those
+//! functions. Parameters given with `--param` are substituted; the others stay
+//! symbols (in code, they are read from `x` after the state and inputs).
 //!
 //! A dynamic model's f and g are printed factored, f = (q̇, −M⁻¹b), g = (0, M⁻¹B)
 //! (see [`crate::factored`]); `--explicit-inverse` writes M⁻¹ out (n ≤ 3). Its code
 //! adds the derivatives of M, b and B that ∂ẋ/∂x needs ([`crate::dynamic_code`]) and
 //! `xdot_cholesky`, ẋ by an unrolled Cholesky solve ([`crate::xdot_code`];
-//! `--fold-parameters` folds the parameter values in).
+//! `--fold-parameters` folds the parameter values in). Every generated function's
+//! name starts with the model's prefix (`--prefix`, else
+//! [`kinodyn::codegen::names::function_prefix`] of the model's name).
 
 use crate::args::ModelArgs;
 use crate::derivation::derive;
 use crate::factored;
+use crate::input::BadInput;
 use crate::report::{self, Language};
 use crate::xdot_code::xdot_code;
 use clap::{Args, ValueEnum};
+use kinodyn::codegen::names::function_prefix;
 
 /// How `derive` prints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -30,6 +35,15 @@ pub enum Format {
     Rust,
     /// One C function per object.
     C,
+    /// The C header declaring the functions of `--format c`.
+    CHeader,
+}
+
+impl Format {
+    /// Is this a format of generated code?
+    fn is_code(self) -> bool {
+        matches!(self, Format::Rust | Format::C | Format::CHeader)
+    }
 }
 
 /// Arguments of `kinodyn derive`.
@@ -50,36 +64,72 @@ pub struct DeriveArgs {
     /// dfdu) with M(q)^-1 written out symbolically, adj(M)/det(M) in normal form.
     #[arg(long)]
     explicit_inverse: bool,
-    /// With --format rust|c: fold every parameter value (default or --param) into the
-    /// generated xdot_cholesky function as a constant instead of reading `p`.
+    /// With --format rust|c|c-header: fold every parameter value (default or --param)
+    /// into the generated xdot_cholesky function as a constant instead of reading `p`.
     #[arg(long)]
     fold_parameters: bool,
+    /// With --format rust|c|c-header: the prefix of every generated function's name
+    /// (PREFIX_mass_matrix, ...): an ASCII letter, then letters, digits and single `_`s,
+    /// not ending in `_`. Default: the model's name, each run of other characters than
+    /// letters and digits replaced by `_`.
+    #[arg(long, value_name = "PREFIX")]
+    prefix: Option<String>,
+}
+
+/// Is `p` a prefix that `--prefix` accepts: an ASCII letter, then letters, digits and
+/// `_`, with no `__` and no final `_`? Then `{p}_{function}` is a function name of
+/// both languages ([`kinodyn_sym::print::is_function_name`]).
+fn valid_prefix(p: &str) -> bool {
+    let mut cs = p.chars();
+    cs.next().is_some_and(|c| c.is_ascii_alphabetic())
+        && cs.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && !p.contains("__")
+        && !p.ends_with('_')
 }
 
 /// Runs `kinodyn derive`.
 pub fn run(args: DeriveArgs) -> anyhow::Result<()> {
-    let loaded = args.model.load()?;
-    let mut d = derive(&loaded, args.jacobians)?;
     let format = if args.json { Format::Json } else { args.format };
-    let dynamic = factored::prepare(&mut d, &loaded, args.explicit_inverse, args.jacobians)?;
-    if args.fold_parameters && !matches!(format, Format::Rust | Format::C) {
-        anyhow::bail!(crate::input::BadInput(
-            "--fold-parameters: applies to --format rust|c only".to_string()
+    if args.fold_parameters && !format.is_code() {
+        anyhow::bail!(BadInput(
+            "--fold-parameters: applies to --format rust|c|c-header only".to_string()
         ));
     }
+    if let Some(p) = &args.prefix {
+        if !format.is_code() {
+            anyhow::bail!(BadInput(
+                "--prefix: applies to --format rust|c|c-header only".to_string()
+            ));
+        }
+        if !valid_prefix(p) {
+            anyhow::bail!(BadInput(format!(
+                "--prefix: `{p}` is not a prefix: an ASCII letter, then letters, digits and single `_`s, not ending in `_`"
+            )));
+        }
+    }
+    let loaded = args.model.load()?;
+    let mut d = derive(&loaded, args.jacobians)?;
+    let dynamic = factored::prepare(&mut d, &loaded, args.explicit_inverse, args.jacobians)?;
+    let prefix = args
+        .prefix
+        .clone()
+        .unwrap_or_else(|| function_prefix(loaded.model.name()));
+    let code = |lang: Language| -> anyhow::Result<String> {
+        let rust = lang == Language::Rust;
+        Ok(
+            report::code(&d.report, lang, &d.parameters, &d.accelerations, &prefix)?
+                + &dynamic.code(&d, rust, &prefix)?
+                + &xdot_code(&d, &loaded, rust, args.fold_parameters, &prefix)?,
+        )
+    };
     let out = match format {
         Format::Text => report::text(&d.report) + &dynamic.text(),
         Format::Latex => report::latex(&d.report) + &dynamic.latex(),
         Format::Json => format!("{}\n", dynamic.json(report::json(&d.report, true))),
-        Format::Rust => {
-            report::code(&d.report, Language::Rust, &d.parameters, &d.accelerations)?
-                + &dynamic.code(&d, true)?
-                + &xdot_code(&d, &loaded, true, args.fold_parameters)?
-        }
-        Format::C => {
-            report::code(&d.report, Language::C, &d.parameters, &d.accelerations)?
-                + &dynamic.code(&d, false)?
-                + &xdot_code(&d, &loaded, false, args.fold_parameters)?
+        Format::Rust => code(Language::Rust)?,
+        Format::C => report::c_file(&code(Language::C)?),
+        Format::CHeader => {
+            report::c_header(&d.report.model, d.report.kind, &prefix, &code(Language::C)?)
         }
     };
     crate::stdout::print(&out)

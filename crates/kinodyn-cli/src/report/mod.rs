@@ -12,7 +12,7 @@ mod json;
 mod latex;
 mod text;
 
-pub use code::{Language, code};
+pub use code::{Language, c_file, c_header, code};
 pub use json::json;
 pub use latex::latex;
 pub use text::text;

@@ -1,7 +1,9 @@
 //! Rust and C code printers: one straight-line function per set of outputs.
 //!
 //! The generated function reads its inputs from `x` (in the order given, each named in
-//! a comment) and writes the outputs, concatenated in order, to `out`. Subexpressions
+//! a comment) and writes the outputs, concatenated in order, to `out`. An input is
+//! bound to the local of [`local_name`] (its name and `_`: `let q1_ = x[0];`), so no
+//! name collides with a keyword, a C macro or the code's own names. Subexpressions
 //! shared in the DAG become temporaries (`let t0 = …;`, `const double t0 = …;`), see
 //! [`common_subexpressions`](super::common_subexpressions).
 //!
@@ -44,30 +46,270 @@ enum Lang {
     C,
 }
 
-const RUST_KEYWORDS: &[&str] = &[
-    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern",
-    "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut",
-    "pub", "ref", "return", "self", "Self", "static", "struct", "super", "trait", "true", "try",
-    "type", "unsafe", "use", "where", "while", "abstract", "become", "box", "do", "final", "macro",
-    "override", "priv", "typeof", "unsized", "virtual", "yield", "union", "f64",
+/// Rust's strict, reserved and weak keywords, the prelude's values and the names a
+/// generated function uses (`f64`, `std`, `core`, `main`).
+const RUST_RESERVED: &[&str] = &[
+    "as",
+    "async",
+    "await",
+    "break",
+    "const",
+    "continue",
+    "crate",
+    "dyn",
+    "else",
+    "enum",
+    "extern",
+    "false",
+    "fn",
+    "for",
+    "gen",
+    "if",
+    "impl",
+    "in",
+    "let",
+    "loop",
+    "match",
+    "mod",
+    "move",
+    "mut",
+    "pub",
+    "ref",
+    "return",
+    "self",
+    "Self",
+    "static",
+    "struct",
+    "super",
+    "trait",
+    "true",
+    "try",
+    "type",
+    "unsafe",
+    "use",
+    "where",
+    "while",
+    "abstract",
+    "become",
+    "box",
+    "do",
+    "final",
+    "macro",
+    "override",
+    "priv",
+    "typeof",
+    "unsized",
+    "virtual",
+    "yield",
+    "union",
+    "macro_rules",
+    "raw",
+    "safe",
+    "Some",
+    "None",
+    "Ok",
+    "Err",
+    "f64",
+    "std",
+    "core",
+    "alloc",
+    "main",
 ];
 
+/// C's keywords (C89 to C23, with the GNU `asm` and `typeof`), the functions and
+/// macros of `<math.h>`, the macros of `<stdlib.h>` and `<errno.h>`, and `main`; a
+/// function of these names would clash with their declarations (an `f` or `l` suffix
+/// is checked too, see [`c_reserved`]).
 const C_RESERVED: &[&str] = &[
-    "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else",
-    "enum", "extern", "float", "for", "goto", "if", "inline", "int", "long", "register",
-    "restrict", "return", "short", "signed", "sizeof", "static", "struct", "switch", "typedef",
-    "union", "unsigned", "void", "volatile", "while", "bool", "true", "false", "sin", "cos", "tan",
-    "exp", "log", "sqrt", "fabs", "atan2", "tanh", "asin", "acos", "pow", "copysign", "INFINITY",
-    "NAN", "main", "math",
+    "auto",
+    "break",
+    "case",
+    "char",
+    "const",
+    "continue",
+    "default",
+    "do",
+    "double",
+    "else",
+    "enum",
+    "extern",
+    "float",
+    "for",
+    "goto",
+    "if",
+    "inline",
+    "int",
+    "long",
+    "register",
+    "restrict",
+    "return",
+    "short",
+    "signed",
+    "sizeof",
+    "static",
+    "struct",
+    "switch",
+    "typedef",
+    "union",
+    "unsigned",
+    "void",
+    "volatile",
+    "while",
+    "bool",
+    "true",
+    "false",
+    "alignas",
+    "alignof",
+    "constexpr",
+    "nullptr",
+    "static_assert",
+    "thread_local",
+    "typeof",
+    "typeof_unqual",
+    "asm",
+    "fortran",
+    "acos",
+    "asin",
+    "atan",
+    "atan2",
+    "cos",
+    "sin",
+    "tan",
+    "acosh",
+    "asinh",
+    "atanh",
+    "cosh",
+    "sinh",
+    "tanh",
+    "exp",
+    "exp2",
+    "expm1",
+    "frexp",
+    "ilogb",
+    "ldexp",
+    "log",
+    "log10",
+    "log1p",
+    "log2",
+    "logb",
+    "modf",
+    "scalbn",
+    "scalbln",
+    "cbrt",
+    "fabs",
+    "hypot",
+    "pow",
+    "sqrt",
+    "erf",
+    "erfc",
+    "lgamma",
+    "tgamma",
+    "ceil",
+    "floor",
+    "nearbyint",
+    "rint",
+    "lrint",
+    "llrint",
+    "round",
+    "lround",
+    "llround",
+    "trunc",
+    "fmod",
+    "remainder",
+    "remquo",
+    "copysign",
+    "nan",
+    "nextafter",
+    "nexttoward",
+    "fdim",
+    "fmax",
+    "fmin",
+    "fma",
+    "j0",
+    "j1",
+    "jn",
+    "y0",
+    "y1",
+    "yn",
+    "gamma",
+    "drem",
+    "finite",
+    "significand",
+    "exp10",
+    "pow10",
+    "sincos",
+    "fpclassify",
+    "isfinite",
+    "isinf",
+    "isnan",
+    "isnormal",
+    "signbit",
+    "isgreater",
+    "isgreaterequal",
+    "isless",
+    "islessequal",
+    "islessgreater",
+    "isunordered",
+    "HUGE_VAL",
+    "HUGE_VALF",
+    "HUGE_VALL",
+    "INFINITY",
+    "NAN",
+    "FP_INFINITE",
+    "FP_NAN",
+    "FP_NORMAL",
+    "FP_SUBNORMAL",
+    "FP_ZERO",
+    "FP_ILOGB0",
+    "FP_ILOGBNAN",
+    "FP_FAST_FMA",
+    "FP_FAST_FMAF",
+    "FP_FAST_FMAL",
+    "MATH_ERRNO",
+    "MATH_ERREXCEPT",
+    "math_errhandling",
+    "M_E",
+    "M_LOG2E",
+    "M_LOG10E",
+    "M_LN2",
+    "M_LN10",
+    "M_PI",
+    "M_PI_2",
+    "M_PI_4",
+    "M_1_PI",
+    "M_2_PI",
+    "M_2_SQRTPI",
+    "M_SQRT2",
+    "M_SQRT1_2",
+    "EXIT_SUCCESS",
+    "EXIT_FAILURE",
+    "RAND_MAX",
+    "MB_CUR_MAX",
+    "NULL",
+    "EDOM",
+    "ERANGE",
+    "EILSEQ",
+    "errno",
+    "main",
+    "math",
 ];
 
 /// Largest integer power written out as a product.
 const MAX_PRODUCT_POWER: i64 = 4;
 
-fn is_identifier(s: &str) -> bool {
+/// Is `s` reserved in C: listed in [`C_RESERVED`], or a listed name with an `f` or
+/// `l` suffix (`sinf`, `powl`, `M_PIl`)?
+fn c_reserved(s: &str) -> bool {
+    C_RESERVED.contains(&s)
+        || s.strip_suffix(['f', 'l'])
+            .is_some_and(|b| C_RESERVED.contains(&b))
+}
+
+/// Is `s` an ASCII letter followed by ASCII letters, digits and `_` (the names a
+/// model file may declare)?
+fn is_plain_name(s: &str) -> bool {
     let mut cs = s.chars();
-    cs.next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+    cs.next().is_some_and(|c| c.is_ascii_alphabetic())
         && cs.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
@@ -77,13 +319,34 @@ fn is_temporary_name(s: &str) -> bool {
         .is_some_and(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()))
 }
 
+/// The local variable that generated code binds a symbol named `name` to: the name
+/// followed by `_` (`q1` is `q1_`, `fn` is `fn_`, `M_PI` is `M_PI_`), for a name of an
+/// ASCII letter followed by letters, digits and `_`; `None` for any other name, which
+/// the code reads from its array entry (`x[3]`) at every use.
+///
+/// The rule is the same in Rust and C, and injective (two names, two locals). No Rust
+/// or C keyword, no macro of the C library and no name of Rust's prelude ends with
+/// `_`, and neither does any name the generated code gives its own values (`t0`,
+/// `m_0_1`, `tol`, `x`, `out`, …), so a local never collides with one.
+///
+/// ```
+/// use kinodyn_sym::print::local_name;
+/// assert_eq!(local_name("theta").as_deref(), Some("theta_"));
+/// assert_eq!(local_name("None").as_deref(), Some("None_"));
+/// assert_eq!(local_name("sin#0"), None);
+/// ```
+pub fn local_name(name: &str) -> Option<String> {
+    is_plain_name(name).then(|| format!("{name}_"))
+}
+
 impl Lang {
+    /// Is `s` reserved as a function name (see [`is_function_name`])?
     fn reserved(self, s: &str) -> bool {
-        let list = match self {
-            Lang::Rust => RUST_KEYWORDS,
-            Lang::C => C_RESERVED,
+        let listed = match self {
+            Lang::Rust => RUST_RESERVED.contains(&s),
+            Lang::C => c_reserved(s),
         };
-        list.contains(&s) || s == "x" || s == "out" || is_temporary_name(s)
+        listed || ["x", "u", "p", "out"].contains(&s) || is_temporary_name(s)
     }
 }
 
@@ -352,7 +615,7 @@ fn build(
     inputs: &[Symbol],
     outputs: &[(&str, Vec<Expr>)],
 ) -> Result<Body, CodeError> {
-    if !is_identifier(name) || lang.reserved(name) {
+    if !is_function_name(lang == Lang::Rust, name) {
         return Err(CodeError::FunctionName(name.to_string()));
     }
     let mut index: FxHashMap<Symbol, usize> = FxHashMap::default();
@@ -405,16 +668,16 @@ fn build(
     };
     let mut bound_inputs = Vec::new();
     for (i, s) in inputs.iter().enumerate() {
-        let n = s.name();
-        let local = if lang.reserved(&n) {
-            format!("x[{i}]")
-        } else {
-            n.to_string()
+        let text = match local_name(&s.name()) {
+            Some(local) => {
+                if used.contains(s) {
+                    bound_inputs.push((local.clone(), i));
+                }
+                local
+            }
+            None => format!("x[{i}]"),
         };
-        if used.contains(s) && !lang.reserved(&n) {
-            bound_inputs.push((local.clone(), i));
-        }
-        writer.names.insert(Expr::symbol(*s).addr(), local);
+        writer.names.insert(Expr::symbol(*s).addr(), text);
     }
     let roots: Vec<Expr> = outputs
         .iter()
@@ -530,30 +793,43 @@ pub fn statements(
     })
 }
 
-/// Is `name` usable as a local variable in generated Rust (`rust = true`) or C: an
-/// identifier that is not a keyword, a math function, `x`, `out` or a temporary's name?
-pub fn is_local_name(rust: bool, name: &str) -> bool {
+/// Is `name` usable as the name of a generated Rust (`rust = true`) or C function: an
+/// ASCII letter followed by letters, digits and `_`, without `__` (reserved in C++),
+/// and none of the language's keywords, the names of its standard library that the
+/// code could meet (Rust's `Some`, `f64`; C's `<math.h>` functions and macros such as
+/// `M_PI` and `HUGE_VAL`, `<stdlib.h>`'s macros), the arguments `x`, `u`, `p`, `out`,
+/// or a temporary's name (`t0`).
+///
+/// ```
+/// use kinodyn_sym::print::is_function_name;
+/// assert!(is_function_name(false, "planar_2link_mass_matrix"));
+/// assert!(!is_function_name(false, "M_PI") && !is_function_name(false, "sinf"));
+/// assert!(!is_function_name(true, "Some") && !is_function_name(true, "fn"));
+/// ```
+pub fn is_function_name(rust: bool, name: &str) -> bool {
     let lang = if rust { Lang::Rust } else { Lang::C };
-    is_identifier(name) && !lang.reserved(name)
+    is_plain_name(name) && !name.contains("__") && !lang.reserved(name)
 }
 
 /// A Rust function `pub fn name(x: &[f64; N], out: &mut [f64; K])` computing `outputs`.
 ///
 /// `inputs` gives the order of `x`; `outputs` are named blocks of expressions, written
 /// to `out` one after the other (a matrix row-major, say). The doc comment of the
-/// generated function names every entry of `x` and every block of `out`. Shared
-/// subexpressions become `let t0 = …;` temporaries.
+/// generated function names every entry of `x` and every block of `out` (its text
+/// escaped by [`rust_comment`](super::rust_comment)). Each input is bound to the local
+/// of [`local_name`] (`let q_ = x[0];`); shared subexpressions become `let t0 = …;`
+/// temporaries.
 ///
-/// Errors: an output symbol missing from `inputs`, an input given twice, or a name that
-/// is not a Rust identifier.
+/// Errors: an output symbol missing from `inputs`, an input given twice, or a function
+/// name that [`is_function_name`] refuses (a keyword, `Some`, `f64`, …).
 ///
 /// ```
 /// use kinodyn_sym::{parse, Symbol, print::rust_function};
 /// let e = parse("m*cos(q)^2 + cos(q)").unwrap();
 /// let code = rust_function("energy", &[Symbol::new("q"), Symbol::new("m")], &[("E", vec![e])]).unwrap();
 /// assert!(code.contains("pub fn energy(x: &[f64; 2], out: &mut [f64; 1]) {"));
-/// assert!(code.contains("let t0 = f64::cos(q);"));
-/// assert!(code.contains("out[0] = m * t0 * t0 + t0;"));
+/// assert!(code.contains("let t0 = f64::cos(q_);"));
+/// assert!(code.contains("out[0] = m_ * t0 * t0 + t0;"));
 /// ```
 pub fn rust_function(
     name: &str,
@@ -608,6 +884,7 @@ pub fn rust_function(
 /// The same layout as [`rust_function`]: `x` has one entry per input, in order, and
 /// `out` the blocks of `outputs` one after the other; a comment names them all. Shared
 /// subexpressions become `const double t0 = …;` temporaries. Link with `-lm`.
+/// Inputs are bound as in Rust ([`local_name`]: `const double M_PI_ = x[0];`).
 ///
 /// Errors: as for [`rust_function`], with C's reserved words and math.h names.
 ///
@@ -616,7 +893,7 @@ pub fn rust_function(
 /// let e = parse("abs(v)*sqrt(v^2 + 1)").unwrap();
 /// let code = c_function("f", &[Symbol::new("v")], &[("y", vec![e])]).unwrap();
 /// assert!(code.contains("void f(const double *x, double *out)"));
-/// assert!(code.contains("out[0] = sqrt(1.0 + v * v) * fabs(v);"));
+/// assert!(code.contains("out[0] = sqrt(1.0 + v_ * v_) * fabs(v_);"));
 /// ```
 pub fn c_function(
     name: &str,
@@ -689,45 +966,51 @@ mod tests {
     fn numbers_and_powers() {
         assert_eq!(
             rust(&["u"], &["u/2 + 1/3"]),
-            ["let u = x[0];", "out[0] = 0.3333333333333333 + 0.5 * u;"].map(String::from)
+            ["let u_ = x[0];", "out[0] = 0.3333333333333333 + 0.5 * u_;"].map(String::from)
         );
         assert_eq!(
             rust(&["u"], &["u^3 - u^-2"])[1],
-            "out[0] = u * u * u - 1.0 / (u * u);"
+            "out[0] = u_ * u_ * u_ - 1.0 / (u_ * u_);"
         );
-        assert_eq!(rust(&["u"], &["u^7"])[1], "out[0] = f64::powi(u, 7);");
+        assert_eq!(rust(&["u"], &["u^7"])[1], "out[0] = f64::powi(u_, 7);");
         assert_eq!(
             rust(&["u"], &["u^(1/3)"])[1],
-            "out[0] = f64::powf(u, 0.3333333333333333);"
+            "out[0] = f64::powf(u_, 0.3333333333333333);"
         );
         assert_eq!(
             rust(&["u"], &["u^(-1/2)"])[1],
-            "out[0] = 1.0 / f64::sqrt(u);"
+            "out[0] = 1.0 / f64::sqrt(u_);"
         );
-        assert_eq!(rust(&["u", "w"], &["u^w"])[2], "out[0] = f64::powf(u, w);");
-        assert_eq!(c(&["u"], &["u^7"])[1], "out[0] = pow(u, 7.0);");
+        assert_eq!(
+            rust(&["u", "w"], &["u^w"])[2],
+            "out[0] = f64::powf(u_, w_);"
+        );
+        assert_eq!(c(&["u"], &["u^7"])[1], "out[0] = pow(u_, 7.0);");
         assert_eq!(
             rust(&["r"], &["pi*r^2"])[1],
-            "out[0] = std::f64::consts::PI * r * r;"
+            "out[0] = std::f64::consts::PI * r_ * r_;"
         );
-        assert_eq!(c(&["r"], &["pi*r"])[1], "out[0] = 3.141592653589793 * r;");
+        assert_eq!(c(&["r"], &["pi*r"])[1], "out[0] = 3.141592653589793 * r_;");
     }
 
     #[test]
     fn signs_and_parentheses() {
-        assert_eq!(rust(&["a", "b"], &["-a*b"])[2], "out[0] = -a * b;");
+        assert_eq!(rust(&["a", "b"], &["-a*b"])[2], "out[0] = -a_ * b_;");
         assert_eq!(
             rust(&["a", "b", "c"], &["c - (a + b)"])[3],
-            "out[0] = c - (a + b);"
+            "out[0] = c_ - (a_ + b_);"
         );
         assert_eq!(
             rust(&["a", "b", "c"], &["-(a + b)*c"])[3],
-            "out[0] = -c * (a + b);"
+            "out[0] = -c_ * (a_ + b_);"
         );
-        assert_eq!(rust(&["a", "b"], &["-2*a/b"])[2], "out[0] = -2.0 * a / b;");
+        assert_eq!(
+            rust(&["a", "b"], &["-2*a/b"])[2],
+            "out[0] = -2.0 * a_ / b_;"
+        );
         assert_eq!(
             rust(&["a", "b"], &["a/(a + b)"])[2],
-            "out[0] = a / (a + b);"
+            "out[0] = a_ / (a_ + b_);"
         );
         assert_eq!(rust(&["a"], &["-3"]), ["let _ = x;", "out[0] = -3.0;"]);
     }
@@ -737,9 +1020,9 @@ mod tests {
         assert_eq!(
             rust(&["a", "b"], &["(a + b)^2"]),
             [
-                "let a = x[0];",
-                "let b = x[1];",
-                "let t0 = a + b;",
+                "let a_ = x[0];",
+                "let b_ = x[1];",
+                "let t0 = a_ + b_;",
                 "out[0] = t0 * t0;"
             ]
             .map(String::from)
@@ -755,12 +1038,12 @@ mod tests {
         assert_eq!(
             lines,
             [
-                "let q1 = x[0];",
-                "let q2 = x[1];",
-                "let l = x[2];",
-                "let t0 = q1 + q2;",
+                "let q1_ = x[0];",
+                "let q2_ = x[1];",
+                "let l_ = x[2];",
+                "let t0 = q1_ + q2_;",
                 "let t1 = f64::sin(t0);",
-                "out[0] = l * t1;",
+                "out[0] = l_ * t1;",
                 "out[1] = t1 * f64::cos(t0);"
             ]
             .map(String::from)
@@ -769,29 +1052,29 @@ mod tests {
             &["q1", "q2", "l"],
             &["l*sin(q1 + q2)", "cos(q1 + q2)*sin(q1 + q2)"],
         );
-        assert_eq!(lines[3], "const double t0 = q1 + q2;");
+        assert_eq!(lines[3], "const double t0 = q1_ + q2_;");
         assert_eq!(lines[6], "out[1] = t1 * cos(t0);");
     }
 
     #[test]
     fn every_function() {
         let cases = [
-            ("sin(u)", "f64::sin(u)", "sin(u)"),
-            ("cos(u)", "f64::cos(u)", "cos(u)"),
-            ("tan(u)", "f64::tan(u)", "tan(u)"),
-            ("exp(u)", "f64::exp(u)", "exp(u)"),
-            ("ln(u)", "f64::ln(u)", "log(u)"),
-            ("sqrt(u)", "f64::sqrt(u)", "sqrt(u)"),
-            ("abs(u)", "f64::abs(u)", "fabs(u)"),
+            ("sin(u)", "f64::sin(u_)", "sin(u_)"),
+            ("cos(u)", "f64::cos(u_)", "cos(u_)"),
+            ("tan(u)", "f64::tan(u_)", "tan(u_)"),
+            ("exp(u)", "f64::exp(u_)", "exp(u_)"),
+            ("ln(u)", "f64::ln(u_)", "log(u_)"),
+            ("sqrt(u)", "f64::sqrt(u_)", "sqrt(u_)"),
+            ("abs(u)", "f64::abs(u_)", "fabs(u_)"),
             (
                 "sign(u)",
-                "if u > 0.0 { 1.0 } else if u < 0.0 { -1.0 } else { u }",
-                "(u > 0.0 ? 1.0 : (u < 0.0 ? -1.0 : u))",
+                "if u_ > 0.0 { 1.0 } else if u_ < 0.0 { -1.0 } else { u_ }",
+                "(u_ > 0.0 ? 1.0 : (u_ < 0.0 ? -1.0 : u_))",
             ),
-            ("atan2(u, w)", "f64::atan2(u, w)", "atan2(u, w)"),
-            ("tanh(u)", "f64::tanh(u)", "tanh(u)"),
-            ("asin(u)", "f64::asin(u)", "asin(u)"),
-            ("acos(u)", "f64::acos(u)", "acos(u)"),
+            ("atan2(u, w)", "f64::atan2(u_, w_)", "atan2(u_, w_)"),
+            ("tanh(u)", "f64::tanh(u_)", "tanh(u_)"),
+            ("asin(u)", "f64::asin(u_)", "asin(u_)"),
+            ("acos(u)", "f64::acos(u_)", "acos(u_)"),
         ];
         for (src, r, cc) in cases {
             let last = |v: Vec<String>| v.last().cloned().expect("a line");
@@ -808,17 +1091,48 @@ mod tests {
         }
         assert_eq!(
             rust(&["u"], &["2*sign(u)"])[1],
-            "out[0] = 2.0 * (if u > 0.0 { 1.0 } else if u < 0.0 { -1.0 } else { u });"
+            "out[0] = 2.0 * (if u_ > 0.0 { 1.0 } else if u_ < 0.0 { -1.0 } else { u_ });"
         );
-        assert_eq!(rust(&["u", "w"], &["sign(u + w)"])[2], "let t0 = u + w;");
+        assert_eq!(rust(&["u", "w"], &["sign(u + w)"])[2], "let t0 = u_ + w_;");
     }
 
     #[test]
-    fn reserved_names_are_read_from_x() {
-        let lines = rust(&["type", "t0", "x"], &["type + t0*x"]);
-        assert_eq!(lines, ["out[0] = x[0] + x[1] * x[2];"].map(String::from));
-        let lines = c(&["sin", "double"], &["sin*double"]);
-        assert_eq!(lines, ["out[0] = x[1] * x[0];"].map(String::from));
+    fn rust_keyword_parameter_names_become_locals_with_a_trailing_underscore() {
+        let lines = rust(&["type", "t0", "x", "Some"], &["type + t0*x*Some"]);
+        assert_eq!(
+            lines,
+            [
+                "let type_ = x[0];",
+                "let t0_ = x[1];",
+                "let x_ = x[2];",
+                "let Some_ = x[3];",
+                "out[0] = type_ + Some_ * t0_ * x_;"
+            ]
+            .map(String::from)
+        );
+    }
+
+    #[test]
+    fn c_reserved_macro_parameter_names_become_locals_with_a_trailing_underscore() {
+        let lines = c(&["M_PI", "double", "asm"], &["M_PI*double + asm"]);
+        assert_eq!(
+            lines,
+            [
+                "const double M_PI_ = x[0];",
+                "const double double_ = x[1];",
+                "const double asm_ = x[2];",
+                "out[0] = asm_ + M_PI_ * double_;"
+            ]
+            .map(String::from)
+        );
+    }
+
+    #[test]
+    fn a_name_that_is_no_identifier_is_read_from_its_entry() {
+        let outs = vec![("y", vec![Expr::symbol(Symbol::new("a b")) * p("c")])];
+        let code = c_function("f", &syms(&["a b", "c"]), &outs).expect("generates");
+        assert!(code.contains("out[0] = x[0] * c_;"), "{code}");
+        assert!(code.contains(" * - `x[0]`: a b\n"), "{code}");
     }
 
     #[test]
@@ -853,15 +1167,30 @@ mod tests {
             c_function("f", &syms(&["a", "b", "a"]), &outs),
             Err(CodeError::DuplicateInput("a".into()))
         );
-        for bad in ["", "1f", "fn", "a-b", "x"] {
+        for bad in [
+            "", "1f", "fn", "a-b", "x", "Some", "None", "Ok", "Err", "_f", "a__b", "typeof",
+        ] {
             assert_eq!(
                 rust_function(bad, &syms(&["a", "b"]), &outs),
                 Err(CodeError::FunctionName(bad.into()))
             );
         }
-        assert_eq!(
-            c_function("sqrt", &syms(&["a", "b"]), &outs),
-            Err(CodeError::FunctionName("sqrt".into()))
-        );
+        for bad in [
+            "sqrt",
+            "sinf",
+            "M_PI",
+            "M_PIl",
+            "HUGE_VAL",
+            "asm",
+            "typeof",
+            "EXIT_FAILURE",
+            "_F",
+            "__f",
+        ] {
+            assert_eq!(
+                c_function(bad, &syms(&["a", "b"]), &outs),
+                Err(CodeError::FunctionName(bad.into()))
+            );
+        }
     }
 }

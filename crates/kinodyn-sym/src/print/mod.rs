@@ -7,7 +7,9 @@ pub mod latex;
 mod signed;
 pub mod text;
 
-pub use code::{CodeError, Statements, c_function, is_local_name, rust_function, statements};
+pub use code::{
+    CodeError, Statements, c_function, is_function_name, local_name, rust_function, statements,
+};
 pub use comment::{c_comment, latex_comment, latex_mathrm, rust_comment};
 pub use cse::common_subexpressions;
 pub use latex::{latex, latex_matrix, latex_symbol, write_latex, write_latex_symbol};

@@ -1,8 +1,8 @@
 //! The right-hand sides the simulation benchmarks share, as a Rust user writes
 //! them: the unicycle and the 2-link arm by hand (`two_link.rs`), and both
 //! through the code kinodyn generates (`kinodyn derive planar_2link --format rust
-//! --fold-parameters`' `xdot_cholesky`, kept in `generated/planar_2link.rs`, and
-//! `kinodyn derive unicycle --format rust`'s `xdot_kinematic`, kept in
+//! --fold-parameters`' `planar_2link_xdot_cholesky`, kept as `xdot` in `generated/planar_2link.rs`, and
+//! `kinodyn derive unicycle --format rust`'s `unicycle_xdot_kinematic`, kept in
 //! `generated/unicycle.rs`).
 //!
 //! The `…_states_only` systems record t, x and u only, as SciPy's `solve_ivp`

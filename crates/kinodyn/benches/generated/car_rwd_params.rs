@@ -13,15 +13,15 @@
 #[allow(non_snake_case, unused_parens, unused_variables, clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal, clippy::too_many_lines, clippy::neg_multiply, clippy::precedence)]
 #[rustfmt::skip]
 pub fn xdot(x: &[f64; 4], u: &[f64; 2], p: &[f64; 2], out: &mut [f64; 4]) {
-    let theta = x[2];
-    let phi = x[3];
-    let l = p[0];
-    let (s_0, c_0) = kinodyn_trig::sin_cos(theta);
+    let theta_ = x[2];
+    let phi_ = x[3];
+    let l_ = p[0];
+    let (s_0, c_0) = kinodyn_trig::sin_cos(theta_);
     let g_0_0 = c_0;
     out[0] = g_0_0 * u[0];
     let g_1_0 = s_0;
     out[1] = g_1_0 * u[0];
-    let g_2_0 = f64::tan(phi) / l;
+    let g_2_0 = f64::tan(phi_) / l_;
     out[2] = g_2_0 * u[0];
     out[3] = u[1];
     // sin_cos, sin_cos2 (two angles in two lanes): kinodyn_sym::trig_kernel

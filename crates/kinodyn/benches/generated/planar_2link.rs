@@ -17,19 +17,19 @@
 #[allow(non_snake_case, unused_parens, unused_variables, clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal, clippy::too_many_lines, clippy::neg_multiply, clippy::precedence)]
 #[rustfmt::skip]
 pub fn xdot(x: &[f64; 4], u: &[f64; 2], out: &mut [f64; 4]) -> Result<(), usize> {
-    let q1 = x[0];
-    let q2 = x[1];
-    let q1_dot = x[2];
-    let q2_dot = x[3];
-    let ([s_0, s_1], [c_0, c_1]) = kinodyn_trig::sin_cos2([q1, q2]);
+    let q1_ = x[0];
+    let q2_ = x[1];
+    let q1_dot_ = x[2];
+    let q2_dot_ = x[3];
+    let ([s_0, s_1], [c_0, c_1]) = kinodyn_trig::sin_cos2([q1_, q2_]);
     let s_2 = s_1 * c_0 + c_1 * s_0;
     let t0 = 4.905 * s_2;
     let m_0_0 = 1.6666666666666667 + c_1;
     let m_0_1 = 0.3333333333333333 + 0.5 * c_1;
     let m_1_1 = 0.3333333333333333;
-    let b_0 = -q1_dot * q2_dot * s_1 - 0.5 * s_1 * q2_dot * q2_dot + t0 + 14.715 * s_0;
+    let b_0 = -q1_dot_ * q2_dot_ * s_1 - 0.5 * s_1 * q2_dot_ * q2_dot_ + t0 + 14.715 * s_0;
     let f_0 = -b_0 + u[0];
-    let b_1 = 0.5 * s_1 * q1_dot * q1_dot + t0;
+    let b_1 = 0.5 * s_1 * q1_dot_ * q1_dot_ + t0;
     let f_1 = -b_1 + u[1];
     let tol = f64::max(f64::abs(m_0_0), f64::abs(m_1_1)) * 2.0 * 2.220446049250313e-16;
     let d_0 = m_0_0;

@@ -12,8 +12,8 @@
 #[allow(non_snake_case, unused_parens, unused_variables, clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal, clippy::too_many_lines, clippy::neg_multiply, clippy::precedence)]
 #[rustfmt::skip]
 pub fn xdot(x: &[f64; 3], u: &[f64; 2], out: &mut [f64; 3]) {
-    let theta = x[2];
-    let (s_0, c_0) = kinodyn_trig::sin_cos(theta);
+    let theta_ = x[2];
+    let (s_0, c_0) = kinodyn_trig::sin_cos(theta_);
     let g_0_0 = c_0;
     out[0] = g_0_0 * u[0];
     let g_1_0 = s_0;

@@ -42,7 +42,7 @@ pub struct Kinematics<'a> {
 /// let values = model.parameter_bindings();
 /// let code = kinematic_xdot_function(&kin, Target::Rust, &Parameters::Folded(&values), "xdot").unwrap();
 /// assert!(code.contains("pub fn xdot(x: &[f64; 3], u: &[f64; 2], out: &mut [f64; 3]) {"));
-/// assert!(code.contains("kinodyn_trig::sin_cos(theta)"));
+/// assert!(code.contains("kinodyn_trig::sin_cos(theta_)"));
 /// ```
 pub fn kinematic_xdot_function(
     kin: &Kinematics<'_>,
@@ -51,7 +51,7 @@ pub fn kinematic_xdot_function(
     name: &str,
 ) -> Result<String, CodegenError> {
     let rust = target.is_rust();
-    if !kinodyn_sym::print::is_local_name(rust, name) {
+    if !kinodyn_sym::print::is_function_name(rust, name) {
         return Err(kinodyn_sym::print::CodeError::FunctionName(name.to_string()).into());
     }
     let (n, m) = (kin.q.len(), kin.v.len());
@@ -65,8 +65,8 @@ pub fn kinematic_xdot_function(
         Parameters::Folded(values) => (fold(&exprs, values)?, &[]),
         Parameters::Inputs(p) => (exprs, p),
     };
-    let x_names = input_names(rust, "x", kin.q);
-    let p_names = input_names(rust, "p", param_syms);
+    let x_names = input_names("x", kin.q);
+    let p_names = input_names("p", param_syms);
     let names: Vec<&InputName> = x_names.iter().chain(&p_names).collect();
     let (mut body, values) = prelude(rust, &names, &exprs, name)?;
     for i in 0..n {

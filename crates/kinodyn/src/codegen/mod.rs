@@ -16,7 +16,8 @@
 //! - [`xdot_function`]: the text of the function, for [`Target::Rust`] or [`Target::C`].
 //! - [`kinematic_xdot_function`]: ẋ = G(q)v of a kinematic model, the same way
 //!   (no solve).
-//! - [`names`]: how inputs are named in the text.
+//! - [`names`]: how inputs are named in the text (`q1_`), and the prefix of a
+//!   model's functions.
 //! - [`cholesky`]: the unrolled factorisation and substitutions.
 //! - [`trig`]: one `sin_cos` per angle, sums of angles by the addition formulas.
 //!

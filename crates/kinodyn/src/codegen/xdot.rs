@@ -30,7 +30,7 @@ pub fn xdot_function(
         return Err(CodegenError::NotDynamic(eom.kind.as_str()));
     }
     let rust = target.is_rust();
-    if !kinodyn_sym::print::is_local_name(rust, name) {
+    if !kinodyn_sym::print::is_function_name(rust, name) {
         return Err(kinodyn_sym::print::CodeError::FunctionName(name.to_string()).into());
     }
     let (n, m) = (eom.q.len(), eom.inputs.len());
@@ -47,8 +47,8 @@ pub fn xdot_function(
     };
     let mut state = eom.q.clone();
     state.extend_from_slice(&eom.qdot);
-    let x_names = input_names(rust, "x", &state);
-    let p_names = input_names(rust, "p", param_syms);
+    let x_names = input_names("x", &state);
+    let p_names = input_names("p", param_syms);
     let names: Vec<&InputName> = x_names.iter().chain(&p_names).collect();
     let (mut body, values) = prelude(rust, &names, &exprs, "xdot")?;
     let bind = |body: &mut Vec<String>, local: &str, value: &str| bind(rust, body, local, value);
