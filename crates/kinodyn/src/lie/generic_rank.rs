@@ -10,12 +10,15 @@
 //!   every argument well away from 0 on most draws), with the parameters at the
 //!   model's values. The same input always gives the same points, hence the same
 //!   result. Points where any value is not finite are skipped.
-//! - **Numerical rank.** Each vector is scaled to unit largest entry, then Gaussian
-//!   elimination with complete pivoting counts the pivots larger than
-//!   [`RANK_TOLERANCE`] × max(rows, columns). With entries of order one, generic
-//!   ranks are decided with a wide margin; a field that vanishes identically but
-//!   evaluates to rounding noise (say 1e-16) is scaled too, so it is zeroed first
-//!   when its largest entry is below [`ZERO_TOLERANCE`].
+//! - **Numerical rank.** Each vector is scaled to unit largest entry, then the
+//!   singular value decomposition (nalgebra's SVD) counts the singular values
+//!   σᵢ > [`RANK_TOLERANCE`] · max(rows, columns) · σ₁. With entries of order one,
+//!   σ₁ ≥ 1, and generic ranks are decided with a wide margin: rounding puts the
+//!   singular values of a dependent set near 10⁻¹⁶ · σ₁, far below the tolerance,
+//!   and the smallest singular value is the distance to the nearest matrix of lower
+//!   rank, so the count is the rank of every matrix within that distance. A field that
+//!   vanishes identically but evaluates to rounding noise (say 1e-16) is scaled too,
+//!   so it is zeroed first when its largest entry is below [`ZERO_TOLERANCE`].
 //!
 //! Limits: a rank decided at random points is right with probability one for analytic
 //! fields, not with certainty; a distribution whose rank drops on a set that the draws
@@ -88,50 +91,35 @@ pub fn evaluate_field(
         .collect()
 }
 
-/// The numerical rank of the vectors `columns` (each of one length n), by Gaussian
-/// elimination with complete pivoting after scaling each vector to unit largest entry.
+/// The numerical rank of the vectors `columns` (each of one length n): the number of
+/// singular values above [`RANK_TOLERANCE`] · max(rows, columns) · σ₁, after scaling
+/// each vector to unit largest entry.
+///
+/// ```
+/// use kinodyn::lie::generic_rank::numeric_rank;
+/// let dependent = [vec![1.0, 2.0, 3.0], vec![2.0, 4.0, 6.0 + 1e-15], vec![0.0, 1.0, 0.0]];
+/// assert_eq!(numeric_rank(&dependent), 2);
+/// ```
 pub fn numeric_rank(columns: &[Vec<f64>]) -> usize {
-    let mut m: Vec<Vec<f64>> = columns
+    let scaled: Vec<Vec<f64>> = columns
         .iter()
         .filter_map(|c| {
             let big = c.iter().fold(0.0f64, |a, x| a.max(x.abs()));
             (big > ZERO_TOLERANCE).then(|| c.iter().map(|x| x / big).collect())
         })
         .collect();
-    let rows = m.len();
-    if rows == 0 {
+    let Some(n) = scaled.first().map(Vec::len) else {
+        return 0;
+    };
+    let r = scaled.len();
+    if n == 0 {
         return 0;
     }
-    let cols = m[0].len();
-    let tol = RANK_TOLERANCE * rows.max(cols) as f64;
-    let mut rank = 0;
-    for r in 0..rows.min(cols) {
-        let (mut pi, mut pj, mut best) = (r, 0, 0.0);
-        for (i, row) in m.iter().enumerate().skip(r) {
-            for (j, x) in row.iter().enumerate() {
-                if x.abs() > best {
-                    (pi, pj, best) = (i, j, x.abs());
-                }
-            }
-        }
-        if best <= tol {
-            break;
-        }
-        m.swap(r, pi);
-        let pivot_row = m[r].clone();
-        for row in m.iter_mut().skip(r + 1) {
-            let f = row[pj] / pivot_row[pj];
-            for (x, p) in row.iter_mut().zip(&pivot_row) {
-                *x -= f * p;
-            }
-            row[pj] = 0.0;
-        }
-        for x in m[r].iter_mut() {
-            *x = 0.0;
-        }
-        rank += 1;
-    }
-    rank
+    let m = nalgebra::DMatrix::from_fn(n, r, |i, j| scaled[j][i]);
+    let sigma = m.singular_values();
+    let largest = sigma.iter().fold(0.0f64, |a, s| a.max(*s));
+    let tol = RANK_TOLERANCE * r.max(n) as f64 * largest;
+    sigma.iter().filter(|s| **s > tol).count()
 }
 
 /// The rank at each point of the vectors whose values are `values[field][point]`;
@@ -181,6 +169,32 @@ mod tests {
         );
         // Scaling per vector: a tiny but exact vector still counts.
         assert_eq!(numeric_rank(&[vec![1e-6, 0.0], vec![0.0, 1e3]]), 2);
+    }
+
+    #[test]
+    fn products_of_random_factors_have_the_rank_of_their_inner_size() {
+        // n × r times r × m has rank r for random factors: every r from 0 to min(n, m).
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for (n, m) in [(3, 3), (5, 2), (4, 7), (8, 8)] {
+            for r in 0..=n.min(m) {
+                let a: Vec<Vec<f64>> = (0..n).map(|_| (0..r).map(|_| next()).collect()).collect();
+                let b: Vec<Vec<f64>> = (0..r).map(|_| (0..m).map(|_| next()).collect()).collect();
+                let columns: Vec<Vec<f64>> = (0..m)
+                    .map(|j| {
+                        (0..n)
+                            .map(|i| (0..r).map(|k| a[i][k] * b[k][j]).sum())
+                            .collect()
+                    })
+                    .collect();
+                assert_eq!(numeric_rank(&columns), r, "{n} x {m} of rank {r}");
+            }
+        }
     }
 
     #[test]
