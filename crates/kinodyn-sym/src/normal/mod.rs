@@ -6,7 +6,7 @@
 //! ([`trig`]). Products of trigonometric monomials are expanded by the product-to-sum
 //! rules, so sin²x + cos²x = 1, sin(a + b) = sin a cos b + cos a sin b and
 //! 2 sin x cos x = sin 2x hold by construction, and the n-link chain's mass matrix stays
-//! small. See `NORMAL_FORM.md` in the repository docs for the design.
+//! small. See docs/normal-form.md for the design.
 //!
 //! ```
 //! use kinodyn_sym::{normal, equivalent, parse};
