@@ -256,9 +256,15 @@ fn json_has_the_contract_keys_and_text_one_line_per_segment() {
             "reached",
             "phi",
             "error",
-            "simulation"
+            "simulation",
+            "status",
+            "tolerance",
+            "vehicle"
         ]
     );
+    assert_eq!(j["status"], "reached");
+    assert_eq!(j["tolerance"], 1e-6);
+    assert_eq!(j["vehicle"]["structure"], "car_rear_drive");
     assert_eq!(j["simulation"]["method"], "dopri5");
     assert_eq!(j["simulation"]["status"], "finished");
     let n = j["segments"].as_array().unwrap().len();

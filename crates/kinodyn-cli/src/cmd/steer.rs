@@ -2,18 +2,29 @@
 //! [--out FILE.csv] [--json]`: an open-loop plan from one pose to another, made by a planner of
 //! [`kinodyn::plan`] and run through the model's own simulation (q̇ = G(q)v from its
 //! file, Dormand–Prince 5(4) at rtol = atol = 10⁻¹², segment by segment) to report the
-//! pose it reaches.
+//! pose it reaches and whether that is the goal.
 //!
-//! - `unicycle`: rotate-drive-rotate (default) or sinusoids;
-//! - `car_rwd`: Reeds–Shepp (default), Dubins or sinusoids; `car_fwd`: Reeds–Shepp
-//!   (default) or Dubins. The car starts and ends with the wheel straight, φ = 0; its
-//!   wheelbase and largest steering angle are the model's parameters `l` and `phi_max`.
+//! The vehicle is decided by the structure of the model's G(q), never by its name
+//! ([`kinodyn::plan::vehicle_match`]): a unicycle, a rear-wheel-drive car or a
+//! front-wheel-drive car under any naming and order of the coordinates and a constant
+//! invertible change of inputs w = T v. The planners run in the canonical (x, y, θ, φ)
+//! and (v, ω); the plan printed is in the model's inputs, v = T⁻¹w.
+//!
+//! - unicycle: rotate-drive-rotate (default) or sinusoids;
+//! - rear-wheel-drive car: Reeds–Shepp (default), Dubins or sinusoids; front-wheel
+//!   drive: Reeds–Shepp (default) or Dubins. The car starts and ends with the wheel
+//!   straight, φ = 0; its wheelbase is the matched ℓ at the parameters' values, its
+//!   largest steering angle `--phi-max` or else the parameter named after the steering
+//!   coordinate with `_max` (`phi_max` for a coordinate `phi`).
 //!
 //! The JSON keys: `method`, for car paths `word` and `length`, `segments`, `goal`,
 //! `reached` (x, y, θ wrapped to (−π, π] at the end of the simulated plan), for cars
 //! `phi` (the steering angle there), `error` = max(|Δx|, |Δy|, |wrap(Δθ)|),
-//! `simulation` (`method`, `rtol`, `atol`, `status`, `samples`), and with `--plot`
-//! `plot` (`file`, `pictures`).
+//! `simulation` (`method`, `rtol`, `atol`, `status`, `samples`), with `--plot`
+//! `plot` (`file`, `pictures`); then `status` (`reached` when `error` ≤ `tolerance`,
+//! else `missed`, exit code 1), `tolerance`, and `vehicle` (`structure`,
+//! `coordinates`: the model's coordinate playing x, y, theta, phi; `input_map`: T;
+//! for a car `wheelbase`).
 
 use crate::args::{ModelArgs, numbers};
 use crate::cmd::show::input_names;
@@ -24,7 +35,7 @@ use clap::{Args, ValueEnum};
 use kinodyn::model::{Model, ModelKind};
 use kinodyn::plan::{
     self, CarDrive, CarLimits, CurvaturePath, Plan, PlanError, Pose, SegmentInputs,
-    SinusoidOptions, UnicycleBounds,
+    SinusoidOptions, UnicycleBounds, VehicleFrame, VehicleMatch, VehicleStructure,
 };
 use kinodyn_sym::Symbol;
 use serde_json::{Value, json};
@@ -75,6 +86,14 @@ pub struct SteerArgs {
     /// default 1).
     #[arg(long = "omega-max", value_name = "OMEGA", allow_hyphen_values = true)]
     omega_max: Option<String>,
+    /// The car's largest steering angle phi_max (rad, in (0, pi/2); default the
+    /// model's parameter named after its steering coordinate with `_max`).
+    #[arg(long = "phi-max", value_name = "PHI", allow_hyphen_values = true)]
+    phi_max: Option<String>,
+    /// The largest error = max(|dx|, |dy|, |wrap(dtheta)|) of the simulated end that
+    /// counts as the goal reached (default 1e-6); a larger one exits with code 1.
+    #[arg(long, value_name = "TOL", allow_hyphen_values = true)]
+    tolerance: Option<String>,
     /// Draw the simulated plan (path with the vehicle, configuration space, states
     /// and inputs over time) into this SVG file.
     #[arg(long, value_name = "FILE.svg")]
@@ -87,11 +106,17 @@ pub struct SteerArgs {
     json: bool,
 }
 
-/// The vehicles `steer` knows, identified by the model's name.
-#[derive(Debug, Clone, Copy)]
-enum Vehicle {
-    Unicycle,
-    Car(CarDrive),
+/// What `steer` plans for, as its refusals say.
+const SUPPORTED: &str = "steer plans for kinematic models whose q̇ = G(q)v is, under any \
+naming and order of the coordinates and a constant invertible change of the inputs, the \
+unicycle (x, y, θ): G = [[cos θ, 0], [sin θ, 0], [0, 1]]; the rear-wheel-drive car \
+(x, y, θ, φ): G = [[cos θ, 0], [sin θ, 0], [tan φ / l, 0], [0, 1]]; or the \
+front-wheel-drive car: G = [[cos θ cos φ, 0], [sin θ cos φ, 0], [sin φ / l, 0], [0, 1]]";
+
+/// The largest |coordinate| of a pose at which the doubles are spaced by at most a
+/// quarter of `tolerance`: farther goals cannot be reached within it.
+fn representable(tolerance: f64) -> f64 {
+    tolerance / 4.0 / f64::EPSILON
 }
 
 /// A plan with what the report says about it.
@@ -99,19 +124,25 @@ struct Steered {
     method: Method,
     plan: Plan,
     path: Option<CurvaturePath>,
-    start: Vec<f64>,
 }
 
 /// Runs `kinodyn steer`.
 pub fn run(args: SteerArgs) -> anyhow::Result<()> {
     let loaded = args.model.load()?;
     let m = &loaded.model;
-    let vehicle = vehicle(m, &args.model.model)?;
+    let found = vehicle(m, &args.model.model)?;
+    let frame = found.bind(&m.parameter_values()).map_err(|e| {
+        BadInput(format!(
+            "MODEL `{}` is a {} at other parameter values: {e} (set them with --param)",
+            args.model.model,
+            found.structure.name()
+        ))
+    })?;
     let pose_names = ["x".to_string(), "y".to_string(), "theta".to_string()];
     let from = pose(&numbers("from", &args.from, &pose_names)?);
     let to = pose(&numbers("to", &args.to, &pose_names)?);
-    let bound = |flag: &str, given: &Option<String>| -> Result<f64, BadInput> {
-        let Some(s) = given else { return Ok(1.0) };
+    let positive = |flag: &str, given: &Option<String>, default: f64| -> Result<f64, BadInput> {
+        let Some(s) = given else { return Ok(default) };
         let v = numbers(flag, s, &[flag.replace('-', "_")])?[0];
         if v > 0.0 {
             Ok(v)
@@ -119,55 +150,67 @@ pub fn run(args: SteerArgs) -> anyhow::Result<()> {
             Err(BadInput(format!("--{flag} {s}: must be > 0")))
         }
     };
-    let v_max = bound("v-max", &args.v_max)?;
-    let omega_max = bound("omega-max", &args.omega_max)?;
+    let v_max = positive("v-max", &args.v_max, 1.0)?;
+    let omega_max = positive("omega-max", &args.omega_max, 1.0)?;
+    let tolerance = positive("tolerance", &args.tolerance, 1e-6)?;
+    for (flag, p) in [("from", &from), ("to", &to)] {
+        let far = p[0].abs().max(p[1].abs());
+        if far > representable(tolerance) {
+            return Err(BadInput(format!(
+                "--{flag}: at |x|, |y| = {far:e} m doubles are {:e} m apart, too coarse for \
+                 the tolerance {tolerance:e}; poses within {:e} m of the origin can be reached",
+                far * f64::EPSILON,
+                representable(tolerance)
+            ))
+            .into());
+        }
+    }
 
-    let steered = match vehicle {
-        Vehicle::Unicycle => steer_unicycle(args.method, &from, &to, v_max, omega_max)?,
-        Vehicle::Car(drive) => {
-            let params = m.parameter_values();
-            let param = |name: &str| {
-                params.get(&Symbol::new(name)).copied().ok_or_else(|| {
-                    BadInput(format!(
-                        "MODEL `{}`: the car needs the parameter `{name}`",
-                        args.model.model
-                    ))
-                })
-            };
-            let mut limits = CarLimits::new(param("l")?, param("phi_max")?);
+    let steered = match frame.structure {
+        VehicleStructure::Unicycle => steer_unicycle(args.method, &from, &to, v_max, omega_max)?,
+        VehicleStructure::Car(drive) => {
+            let wheelbase = frame.wheelbase.expect("a matched car has a wheelbase");
+            let mut limits = CarLimits::new(wheelbase, phi_max(m, &frame, &args.phi_max)?);
             limits.v_max = v_max;
             limits.omega_max = omega_max;
             steer_car(args.method, drive, &limits, &from, &to)?
         }
     };
-    let sim = steer_sim::simulate(m, &steered.plan, &steered.start)?;
+    let model_plan = frame.model_plan(&steered.plan);
+    let sim = steer_sim::simulate(m, &model_plan, &frame.model_state(&from, 0.0))?;
     let (_, reached) = sim
         .trajectory
         .last()
         .ok_or_else(|| anyhow::anyhow!("simulating the plan: no samples"))?;
+    let (end, phi) = frame.pose(reached);
     // θ is an angle coordinate: reported wrapped to (−π, π].
-    let reached_pose = [reached[0], reached[1], plan::wrap_angle(reached[2])];
+    let reached_pose = [end[0], end[1], plan::wrap_angle(end[2])];
     let error = plan::pose_error(&reached_pose, &to);
-    let phi = reached.get(3).copied();
+    let status = if error <= tolerance {
+        "reached"
+    } else {
+        "missed"
+    };
     if let Some(file) = &args.out {
         std::fs::write(file, sim.trajectory.to_csv(&sim.states, &sim.inputs))
             .map_err(|e| anyhow::anyhow!("--out {file}: cannot write: {e}"))?;
     }
     let drawing = match &args.plot {
         Some(file) => {
-            let wheelbase = match vehicle {
-                Vehicle::Car(_) => m.parameter_values().get(&Symbol::new("l")).copied(),
-                Vehicle::Unicycle => None,
-            };
             let mut title = format!("{}, {}", m.name(), steered.method.name());
             if let Some(p) = &steered.path {
                 title += &format!(": {}", p.word(true));
             }
-            Some(steer_sim::plot(file, m, &sim, &to, wheelbase, title)?)
+            Some(steer_sim::plot(file, m, &sim, &to, title)?)
         }
         None => None,
     };
 
+    let names: Vec<String> = frame
+        .coordinates
+        .iter()
+        .map(|&i| m.coordinates()[i].name.clone())
+        .collect();
     if args.json {
         let mut o = serde_json::Map::new();
         o.insert("method".into(), Value::from(steered.method.name()));
@@ -177,7 +220,7 @@ pub fn run(args: SteerArgs) -> anyhow::Result<()> {
         }
         o.insert(
             "segments".into(),
-            serde_json::to_value(&steered.plan.segments)?,
+            serde_json::to_value(&model_plan.segments)?,
         );
         o.insert("goal".into(), json!(to));
         o.insert("reached".into(), json!(reached_pose));
@@ -198,41 +241,84 @@ pub fn run(args: SteerArgs) -> anyhow::Result<()> {
         if let (Some(file), Some(d)) = (&args.plot, &drawing) {
             o.insert("plot".into(), json!({"file": file, "pictures": d.pictures}));
         }
-        crate::stdout::println(&Value::Object(o).to_string())
+        o.insert("status".into(), Value::from(status));
+        o.insert("tolerance".into(), json!(tolerance));
+        let mut v = json!({
+            "structure": frame.structure.key(),
+            "coordinates": frame.structure.coordinate_names().iter().zip(&names)
+                .map(|(c, n)| (c.to_string(), Value::from(n.as_str())))
+                .collect::<serde_json::Map<_, _>>(),
+            "input_map": frame.input_map,
+        });
+        if let Some(l) = frame.wheelbase {
+            v["wheelbase"] = json!(l);
+        }
+        o.insert("vehicle".into(), v);
+        crate::stdout::println(&Value::Object(o).to_string())?;
     } else {
-        let inputs = input_names(m);
-        let mut out = text(m.name(), &steered, &inputs, &reached_pose, phi, error);
+        let report = Report {
+            model: m.name(),
+            structure: frame.structure,
+            steered: &steered,
+            plan: &model_plan,
+            inputs: &input_names(m),
+            coordinates: &names,
+        };
+        let mut out = report.text(&reached_pose, phi, error, status, tolerance);
         if let (Some(file), Some(d)) = (&args.plot, &drawing) {
             out.push_str(&crate::cmd::plot::summary(file, &d.pictures));
             out.push('\n');
         }
-        crate::stdout::print(&out)
+        crate::stdout::print(&out)?;
     }
+    if status == "missed" {
+        anyhow::bail!(
+            "the simulated plan ends {error:e} from the goal, more than the tolerance \
+             {tolerance:e}: status `missed`"
+        );
+    }
+    Ok(())
 }
 
-/// The vehicle MODEL is, or the reason it cannot be steered (a [`BadInput`] naming
-/// MODEL).
-fn vehicle(m: &Model, model_arg: &str) -> Result<Vehicle, BadInput> {
+/// The vehicle MODEL's G(q) is, or the reason it cannot be steered (a [`BadInput`]
+/// naming MODEL and what steer supports).
+fn vehicle(m: &Model, model_arg: &str) -> Result<VehicleMatch, BadInput> {
     if m.kind() != ModelKind::Kinematic {
         return Err(BadInput(format!(
-            "MODEL `{model_arg}` is a {} model; steer plans for the kinematic models \
-             unicycle, car_rwd and car_fwd",
+            "MODEL `{model_arg}` is a {} model; {SUPPORTED}",
             m.kind().as_str()
         )));
     }
-    match m.name() {
-        "unicycle" => Ok(Vehicle::Unicycle),
-        "car_rwd" => Ok(Vehicle::Car(CarDrive::Rear)),
-        "car_fwd" => Ok(Vehicle::Car(CarDrive::Front)),
-        "differential_drive" => Err(BadInput(format!(
-            "MODEL `{model_arg}`: steer does not plan in wheel speeds; steer `unicycle` \
-             (v = r (omega_r + omega_l) / 2, omega = r (omega_r - omega_l) / b)"
-        ))),
-        other => Err(BadInput(format!(
-            "MODEL `{model_arg}` (`{other}`) has no planner; steer plans for unicycle, \
-             car_rwd and car_fwd"
-        ))),
+    if m.kinematics_g().is_none() {
+        return Err(BadInput(format!(
+            "MODEL `{model_arg}` gives no [kinematics] G; {SUPPORTED}"
+        )));
     }
+    VehicleMatch::of_kinematics(m).ok_or_else(|| {
+        BadInput(format!(
+            "MODEL `{model_arg}`: its G(q) is none of the vehicles steer plans for; {SUPPORTED}"
+        ))
+    })
+}
+
+/// The car's largest steering angle: `--phi-max`, or the model's parameter named
+/// after the steering coordinate with `_max`.
+fn phi_max(m: &Model, frame: &VehicleFrame, given: &Option<String>) -> Result<f64, BadInput> {
+    if let Some(s) = given {
+        return Ok(numbers("phi-max", s, &["phi_max".to_string()])?[0]);
+    }
+    let steering = &m.coordinates()[frame.coordinates[3]].name;
+    let name = format!("{steering}_max");
+    m.parameter_values()
+        .get(&Symbol::new(&name))
+        .copied()
+        .ok_or_else(|| {
+            BadInput(format!(
+                "MODEL `{}`: the car's largest steering angle: no parameter `{name}` (its \
+                 steering coordinate `{steering}` with `_max`); give --phi-max",
+                m.name()
+            ))
+        })
 }
 
 /// The first three numbers as a pose.
@@ -285,7 +371,6 @@ fn steer_unicycle(
         method,
         plan,
         path: None,
-        start: from.to_vec(),
     })
 }
 
@@ -306,7 +391,8 @@ fn steer_car(
     let err = |e| plan_error(method, e);
     limits.validate().map_err(|e| {
         BadInput(format!(
-            "the car's limits (--param l, phi_max; --v-max, --omega-max): {e}"
+            "the car's limits (its wheelbase and largest steering angle from --param or \
+             --phi-max; --v-max, --omega-max): {e}"
         ))
     })?;
     let rho = limits.turning_radius();
@@ -328,66 +414,86 @@ fn steer_car(
         }
         _ => return Err(not_offered(method, vehicle, offered)),
     };
-    Ok(Steered {
-        method,
-        plan,
-        path,
-        start: vec![from[0], from[1], from[2], 0.0],
-    })
+    Ok(Steered { method, plan, path })
 }
 
-/// The plan for a person: a header, one line per segment, then the pose reached and
-/// the error.
-fn text(
-    model: &str,
-    s: &Steered,
-    inputs: &[String],
-    reached: &Pose,
-    phi: Option<f64>,
-    error: f64,
-) -> String {
-    let mut out = format!(
-        "{model}, {}: {} segments, {} s",
-        s.method.name(),
-        s.plan.segments.len(),
-        s.plan.duration().text()
-    );
-    if let Some(p) = &s.path {
-        out += &format!(", path {} of length {} m", p.word(true), p.length().text());
-    }
-    out.push('\n');
-    let name = |i: usize| {
-        inputs
-            .get(i)
-            .cloned()
-            .unwrap_or_else(|| format!("u{}", i + 1))
-    };
-    for (k, seg) in s.plan.segments.iter().enumerate() {
-        let values: Vec<String> = match &seg.inputs {
-            SegmentInputs::Constant(u) => u.iter().map(Element::text).collect(),
-            SegmentInputs::Expressions(u) => u.clone(),
-        };
-        let shown: Vec<String> = values
-            .iter()
-            .enumerate()
-            .map(|(i, v)| format!("{} = {v}", name(i)))
-            .collect();
-        out += &format!(
-            "{:>3}. {}  for {} s\n",
-            k + 1,
-            shown.join(", "),
-            seg.duration.text()
+/// What the text report shows.
+struct Report<'a> {
+    /// The model's name.
+    model: &'a str,
+    /// The vehicle its G is.
+    structure: VehicleStructure,
+    /// The plan in the canonical inputs, with its method and path.
+    steered: &'a Steered,
+    /// The plan in the model's inputs.
+    plan: &'a Plan,
+    /// The model's input names.
+    inputs: &'a [String],
+    /// The model's coordinates playing x, y, θ (and φ).
+    coordinates: &'a [String],
+}
+
+impl Report<'_> {
+    /// The plan for a person: a header, one line per segment, then the pose reached
+    /// and the error with the status.
+    fn text(
+        &self,
+        reached: &Pose,
+        phi: Option<f64>,
+        error: f64,
+        status: &str,
+        tolerance: f64,
+    ) -> String {
+        let s = self.steered;
+        let mut out = format!(
+            "{} ({}), {}: {} segments, {} s",
+            self.model,
+            self.structure.name(),
+            s.method.name(),
+            self.plan.segments.len(),
+            self.plan.duration().text()
         );
+        if let Some(p) = &s.path {
+            out += &format!(", path {} of length {} m", p.word(true), p.length().text());
+        }
+        out.push('\n');
+        let name = |i: usize| {
+            self.inputs
+                .get(i)
+                .cloned()
+                .unwrap_or_else(|| format!("u{}", i + 1))
+        };
+        for (k, seg) in self.plan.segments.iter().enumerate() {
+            let values: Vec<String> = match &seg.inputs {
+                SegmentInputs::Constant(u) => u.iter().map(Element::text).collect(),
+                SegmentInputs::Expressions(u) => u.clone(),
+            };
+            let shown: Vec<String> = values
+                .iter()
+                .enumerate()
+                .map(|(i, v)| format!("{} = {v}", name(i)))
+                .collect();
+            out += &format!(
+                "{:>3}. {}  for {} s\n",
+                k + 1,
+                shown.join(", "),
+                seg.duration.text()
+            );
+        }
+        let c = self.coordinates;
+        out += &format!(
+            "reached: {} = {}, {} = {}, {} = {}",
+            c[0],
+            reached[0].text(),
+            c[1],
+            reached[1].text(),
+            c[2],
+            reached[2].text()
+        );
+        if let (Some(phi), Some(name)) = (phi, c.get(3)) {
+            out += &format!(", {name} = {}", phi.text());
+        }
+        out += &format!("\nerror:   {error:e}, {status} (tolerance {tolerance:e})\n");
+        out
     }
-    out += &format!(
-        "reached: x = {}, y = {}, theta = {}",
-        reached[0].text(),
-        reached[1].text(),
-        reached[2].text()
-    );
-    if let Some(phi) = phi {
-        out += &format!(", phi = {}", phi.text());
-    }
-    out += &format!("\nerror:   {error:e}\n");
-    out
 }

@@ -4,7 +4,7 @@
 use kinodyn::compiled::KinematicSystem;
 use kinodyn::model::Model;
 use kinodyn::plan::{Plan, PlanSimulation, Pose, simulate_plan};
-use kinodyn::plot::{self, Data, Drawing, TrajectoryOptions, Vehicle};
+use kinodyn::plot::{self, Data, Drawing, TrajectoryOptions};
 use kinodyn::sim::{System, Trajectory};
 
 /// A simulated plan with the names of its states and inputs.
@@ -42,14 +42,13 @@ pub fn simulate(model: &Model, plan: &Plan, start: &[f64]) -> anyhow::Result<Sim
 }
 
 /// The pictures of the simulated plan written to `file`: the path with the vehicle
-/// (a car to scale of wheelbase `wheelbase`, or an arrow), the configuration space,
-/// the states and inputs over time.
+/// the model's G matches ([`plot::model_trajectory_options`]: a car to scale of its
+/// wheelbase, or an arrow), the configuration space, the states and inputs over time.
 pub fn plot(
     file: &str,
     model: &Model,
     sim: &Simulated,
     goal: &Pose,
-    wheelbase: Option<f64>,
     title: String,
 ) -> anyhow::Result<Drawing> {
     let data = crate::plot_units::with_model_units(
@@ -57,10 +56,9 @@ pub fn plot(
         model,
     );
     let opts = TrajectoryOptions {
-        vehicle: Some(wheelbase.map_or(Vehicle::Arrow, |wheelbase| Vehicle::Car { wheelbase })),
         goal: Some(*goal),
         title: Some(title),
-        ..Default::default()
+        ..plot::model_trajectory_options(model)
     };
     let drawing =
         plot::trajectory_svg(&data, &opts).map_err(|e| anyhow::anyhow!("drawing the plan: {e}"))?;

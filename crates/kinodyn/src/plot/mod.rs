@@ -18,6 +18,9 @@
 //! - [`trajectory_svg`]: the pictures that fit the data, in one document: path and
 //!   configuration space side by side where the data has x, y and θ, the time
 //!   series of every column under them.
+//! - [`model_trajectory_options`] ([`model_vehicle`](mod@model_vehicle)): which
+//!   columns of a model's trajectory are x, y, θ and φ, and the vehicle drawn, from
+//!   the structure of the model's G(q).
 //!
 //! ```
 //! use kinodyn::compiled::KinematicSystem;
@@ -43,11 +46,13 @@ mod axes;
 pub mod configuration;
 mod data;
 pub mod labels;
+pub mod model_vehicle;
 pub mod path;
 mod svg;
 pub mod time_series;
 
 pub use data::{CsvError, Data};
+pub use model_vehicle::model_trajectory_options;
 pub use path::{PathOptions, Vehicle};
 
 use serde::Serialize;
@@ -117,6 +122,14 @@ pub struct TrajectoryOptions {
     pub goal: Option<[f64; 3]>,
     /// A title over the whole figure.
     pub title: Option<String>,
+    /// The steering-angle column (rad) for a car's front wheels on the path; default
+    /// `phi` where the data has it.
+    pub phi: Option<String>,
+    /// Draw only the columns given: where `xy`, `config` or `phi` is `None`, leave the
+    /// picture (or the wheels' angle) out instead of looking for the columns named
+    /// `x`, `y`, `theta` and `phi` (default false: a CSV file's columns are taken by
+    /// those names).
+    pub given_columns_only: bool,
 }
 
 /// One picture of a [`Drawing`]: its kind and the columns it shows.
@@ -144,12 +157,13 @@ pub struct Drawing {
 /// Fails if a column named in `opts` is not in the data.
 pub fn trajectory_svg(data: &Data, opts: &TrajectoryOptions) -> Result<Drawing, PlotError> {
     let has = |n: &str| data.index(n).is_some();
+    let by_name = !opts.given_columns_only;
     let xy = opts
         .xy
         .clone()
-        .or_else(|| (has("x") && has("y")).then(|| ["x".to_string(), "y".to_string()]));
+        .or_else(|| (by_name && has("x") && has("y")).then(|| ["x".to_string(), "y".to_string()]));
     let config = opts.config.clone().or_else(|| {
-        (has("x") && has("y") && has("theta"))
+        (by_name && has("x") && has("y") && has("theta"))
             .then(|| ["x".to_string(), "y".to_string(), "theta".to_string()])
     });
     let series = opts.series.clone().unwrap_or_else(|| {
@@ -165,11 +179,14 @@ pub fn trajectory_svg(data: &Data, opts: &TrajectoryOptions) -> Result<Drawing, 
         let heading = config
             .as_ref()
             .map(|c| c[2].clone())
-            .or_else(|| has("theta").then(|| "theta".to_string()));
+            .or_else(|| (by_name && has("theta")).then(|| "theta".to_string()));
         let p = PathOptions {
             x: x.clone(),
             y: y.clone(),
-            phi: has("phi").then(|| "phi".to_string()),
+            phi: opts
+                .phi
+                .clone()
+                .or_else(|| (by_name && has("phi")).then(|| "phi".to_string())),
             theta: heading,
             vehicle: opts.vehicle.unwrap_or(Vehicle::Arrow),
             goal: opts.goal,
