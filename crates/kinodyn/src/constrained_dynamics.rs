@@ -224,7 +224,7 @@ impl ConstrainedDynamics {
     }
 
     /// λ(q, v, u) = (AᵀK⁻¹A)⁻¹[−Ȧᵀq̇ − AᵀK⁻¹(Su − n)] at q̇ = Gv (k entries,
-    /// generalised forces per unit of aᵢ), by exact symbolic inverses
+    /// generalised forces per unit of aᵢ), solved fraction-free with no inverse
     /// ([`crate::nonholonomic_reduction::multipliers`]).
     pub fn multipliers(&self) -> Result<Vec<Expr>, ReductionError> {
         multipliers(&self.system)

@@ -17,8 +17,11 @@
 //!
 //! λ = (AᵀK⁻¹A)⁻¹ [−Ȧᵀq̇ − AᵀK⁻¹(Su + f_ext − n)],  (Ȧᵀq̇)ᵢ = q̇ᵀ(∂aᵢ/∂q)q̇,
 //!
-//! again with q̇ = Gv: λ(q, v, u), k entries ([`multipliers`]). K⁻¹ and
-//! (AᵀK⁻¹A)⁻¹ are exact symbolic inverses, fine for the small k and n of vehicles.
+//! again with q̇ = Gv: λ(q, v, u), k entries ([`multipliers`]). No inverse is formed:
+//! λ is the λ block of the saddle-point system [K, −A; Aᵀ, 0], solved fraction-free
+//! ([`crate::constraints::bareiss`]), whose only denominator is the saddle matrix's
+//! determinant det K · det(AᵀK⁻¹A). M⁻¹ of the control form and B⁻¹ are solved the
+//! same way.
 //!
 //! With det(GᵀS) ≠ 0 (all feasible directions actuated, [`input_condition`]) any
 //! pseudo-acceleration a = v̇ is produced by u = B⁻¹(Ma + b)
@@ -26,10 +29,13 @@
 //! form ẋ = (G(q)v, 0) + (0, Iₘ)a with x = (q, v): the dynamic extension of the
 //! kinematic model q̇ = G(q)v ([`dynamic_extension`]).
 
-use crate::constraints::gaussian_elimination::{inverse, mat_mul, to_exprs, to_frac, transpose};
+use crate::constraints::bareiss;
+use crate::constraints::gaussian_elimination::to_frac;
 use crate::lie::generic_rank::{SamplePoints, generic_rank};
 use crate::lie::linearization::ControlSystem;
-use kinodyn_sym::{Expr, Symbol, UnboundSymbol, diff, normal, subs};
+use kinodyn_sym::normal::Frac;
+use kinodyn_sym::normal::convert::{from_expr, to_expr};
+use kinodyn_sym::{Expr, Rational, Symbol, UnboundSymbol, diff, normal, subs};
 use rustc_hash::FxHashMap;
 
 /// The constrained Euler-Lagrange system to reduce. Sizes: n coordinates, k
@@ -256,39 +262,55 @@ pub fn reduce(sys: &ConstrainedSystem) -> Result<ReducedModel, ReductionError> {
     })
 }
 
-/// λ(q, v, u) = (AᵀK⁻¹A)⁻¹ [−Ȧᵀq̇ − AᵀK⁻¹(Su + f_ext − n)] with q̇ = Gv, k entries
-/// (the constraint forces Aλ are in the units of the generalised forces).
-/// Fails when K or AᵀK⁻¹A is singular (dependent constraint rows).
+/// λ(q, v, u), k entries (the constraint forces Aλ are in the units of the
+/// generalised forces): the λ block of the saddle-point system
+///
+/// ⎡ K   −A ⎤ ⎡ q̈ ⎤   ⎡ Su + f_ext − n ⎤
+/// ⎣ Aᵀ   0 ⎦ ⎣ λ  ⎦ = ⎣     −Ȧᵀq̇      ⎦,  (Ȧᵀq̇)ᵢ = q̇ᵀ(∂aᵢ/∂q)q̇, q̇ = Gv,
+///
+/// which is λ = (AᵀK⁻¹A)⁻¹[−Ȧᵀq̇ − AᵀK⁻¹(Su + f_ext − n)], solved fraction-free
+/// ([`crate::constraints::bareiss`]) with no inverse of K or AᵀK⁻¹A: the only
+/// denominator is the determinant det K · det(AᵀK⁻¹A) of the saddle matrix, so λ is
+/// singular only where the constraints are dependent or K is singular.
+/// Fails when that determinant is identically 0.
 pub fn multipliers(sys: &ConstrainedSystem) -> Result<Vec<Expr>, ReductionError> {
     sys.check_sizes()?;
-    let k_inv = inverse(&to_frac(&sys.k)).ok_or(ReductionError::Singular("K(q)"))?;
-    let a_t = to_frac(&sys.a); // k × n
-    let a_mat = transpose(&a_t); // n × k
-    let w = mat_mul(&mat_mul(&a_t, &k_inv), &a_mat);
-    let w_inv = inverse(&w).ok_or(ReductionError::Singular("A^T K^-1 A"))?;
+    let (n, k) = (sys.q.len(), sys.a.len());
+    let map = sys.qdot_to_gv();
     let u: Vec<Expr> = sys.inputs.iter().map(|s| Expr::symbol(*s)).collect();
-    let su = times(&sys.s, &u);
-    let forces: Vec<Expr> = su
+    let qd: Vec<Expr> = sys.qdot.iter().map(|s| Expr::symbol(*s)).collect();
+    let mut rhs: Vec<Vec<Frac>> = times(&sys.s, &u)
         .iter()
         .zip(&sys.f_ext)
         .zip(&sys.n)
-        .map(|((a, b), c)| a + b - c)
+        .map(|((su, f), ni)| vec![from_expr(&subs(&(su + f - ni), &map))])
         .collect();
-    let kinv_f = times(&to_exprs(&k_inv), &forces);
-    let qd: Vec<Expr> = sys.qdot.iter().map(|s| Expr::symbol(*s)).collect();
-    let rhs: Vec<Expr> = sys
-        .a
+    rhs.extend(sys.a.iter().map(|ai| {
+        let c = Expr::add_all(ai.iter().zip(&qd).map(|(x, y)| x * y));
+        let adot_qdot = Expr::add_all(sys.q.iter().zip(&qd).map(|(ql, v)| diff(&c, *ql) * v));
+        vec![from_expr(&subs(&-adot_qdot, &map))]
+    }));
+    let k_frac = to_frac(&sys.k);
+    let a_t = to_frac(&sys.a); // k × n
+    let zero = Frac::constant(Rational::ZERO);
+    let mut saddle: Vec<Vec<Frac>> = k_frac
         .iter()
-        .map(|ai| {
-            let c = Expr::add_all(ai.iter().zip(&qd).map(|(x, y)| x * y));
-            let adot_qdot = Expr::add_all(sys.q.iter().zip(&qd).map(|(ql, v)| diff(&c, *ql) * v));
-            let a_kinv_f = Expr::add_all(ai.iter().zip(&kinv_f).map(|(x, y)| x * y));
-            -(adot_qdot + a_kinv_f)
+        .enumerate()
+        .map(|(i, row)| {
+            let mut r = row.clone();
+            r.extend(a_t.iter().map(|aj| aj[i].neg()));
+            r
         })
         .collect();
-    let map = sys.qdot_to_gv();
-    let lambda = times(&to_exprs(&w_inv), &rhs);
-    Ok(lambda.iter().map(|l| normal(&subs(l, &map))).collect())
+    saddle.extend(a_t.iter().map(|aj| {
+        let mut r = aj.clone();
+        r.extend((0..k).map(|_| zero.clone()));
+        r
+    }));
+    let s = bareiss::solve(&saddle, &rhs).ok_or(ReductionError::Singular(
+        "the saddle matrix [K, -A; A^T, 0] (K singular or dependent constraint rows)",
+    ))?;
+    Ok((0..k).map(|i| to_expr(&s.solution(n + i, 0))).collect())
 }
 
 /// Whether all feasible directions are actuated: B = GᵀS has full rank.
@@ -329,15 +351,15 @@ pub fn input_for_pseudo_acceleration(
     let m = reduced.v.len();
     check("pseudo-accelerations", a.len(), m)?;
     check("inputs u (B must be square)", reduced.inputs.len(), m)?;
-    let b_inv =
-        inverse(&to_frac(&reduced.input_matrix)).ok_or(ReductionError::Singular("B(q) = G^T S"))?;
     let av: Vec<Expr> = a.iter().map(|s| Expr::symbol(*s)).collect();
-    let rhs: Vec<Expr> = times(&reduced.mass_matrix, &av)
+    let rhs: Vec<Vec<Frac>> = times(&reduced.mass_matrix, &av)
         .into_iter()
         .zip(&reduced.bias)
-        .map(|(x, b)| x + b)
+        .map(|(x, b)| vec![from_expr(&(x + b))])
         .collect();
-    Ok(times(&to_exprs(&b_inv), &rhs).iter().map(normal).collect())
+    let s = bareiss::solve(&to_frac(&reduced.input_matrix), &rhs)
+        .ok_or(ReductionError::Singular("B(q) = G^T S"))?;
+    Ok((0..m).map(|i| to_expr(&s.solution(i, 0))).collect())
 }
 
 /// The names of the pseudo-accelerations: `<v>_dot` for each pseudo-velocity.
@@ -361,33 +383,31 @@ pub fn dynamic_extension(g: &[Vec<Expr>], q: &[Symbol], v: &[Symbol]) -> Control
 }
 
 /// The control form of the reduced model with the inputs u: x = (q, v),
-/// ẋ = (G v, −M⁻¹b) + (0, M⁻¹B) u. Fails when M is singular.
+/// ẋ = (G v, −M⁻¹b) + (0, M⁻¹B) u, with M⁻¹[b | B] solved fraction-free
+/// ([`crate::constraints::bareiss`]): its only denominator is det M. Fails when M is
+/// singular.
 pub fn control_form(reduced: &ReducedModel) -> Result<ControlSystem, ReductionError> {
     let (n, m) = (reduced.q.len(), reduced.v.len());
-    let m_inv = to_exprs(
-        &inverse(&to_frac(&reduced.mass_matrix))
-            .ok_or(ReductionError::Singular("M(q) = G^T K G"))?,
-    );
+    let p = reduced.inputs.len();
+    let rhs: Vec<Vec<Frac>> = reduced
+        .bias
+        .iter()
+        .zip(&reduced.input_matrix)
+        .map(|(b, br)| {
+            std::iter::once(from_expr(&-b))
+                .chain(br.iter().map(from_expr))
+                .collect()
+        })
+        .collect();
+    let s = bareiss::solve(&to_frac(&reduced.mass_matrix), &rhs)
+        .ok_or(ReductionError::Singular("M(q) = G^T K G"))?;
     let mut f: Vec<Expr> = g_times_v(&reduced.g, &reduced.v)
         .iter()
         .map(normal)
         .collect();
-    f.extend(times(&m_inv, &reduced.bias).iter().map(|e| normal(&-e)));
-    let p = reduced.inputs.len();
+    f.extend((0..m).map(|i| to_expr(&s.solution(i, 0))));
     let mut g: Vec<Vec<Expr>> = vec![vec![Expr::zero(); p]; n];
-    for row in &m_inv {
-        g.push(
-            (0..p)
-                .map(|j| {
-                    normal(&Expr::add_all(
-                        row.iter()
-                            .zip(&reduced.input_matrix)
-                            .map(|(x, br)| x * &br[j]),
-                    ))
-                })
-                .collect(),
-        );
-    }
+    g.extend((0..m).map(|i| (0..p).map(|j| to_expr(&s.solution(i, j + 1))).collect()));
     let mut state = reduced.q.clone();
     state.extend_from_slice(&reduced.v);
     debug_assert_eq!(f.len(), n + m);

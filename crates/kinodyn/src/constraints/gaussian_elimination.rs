@@ -6,8 +6,10 @@
 //! in N and D), so that the quotients stay small and a pivot is never an expression
 //! that merely looks nonzero: zero is decided exactly in normal form.
 //!
-//! Used for the null space of A(q)ᵀ (the feasible directions G(q)), and for the small
-//! solves and inverses of the nonholonomic reduction (K⁻¹, (AᵀK⁻¹A)⁻¹, B⁻¹).
+//! Used for the null space of A(q)ᵀ (the feasible directions G(q)). Solves with a
+//! matrix of mechanics (λ, M⁻¹b, B⁻¹) go through the fraction-free
+//! [`super::bareiss`] instead: [`inverse`] here divides by every pivot and its
+//! quotients grow without bound beyond a few rows.
 //! A pivot is nonzero as a function; it may vanish on a singular set, where the
 //! results (which divide by it) do not hold.
 

@@ -7,8 +7,11 @@
 //!   factor, or nonholonomic.
 //! - [`frobenius`]: for the set, how many constraints are holonomic, from the
 //!   dimension of the involutive closure of span G.
-//! - [`gaussian_elimination`]: the exact linear algebra underneath.
+//! - [`gaussian_elimination`]: the exact linear algebra underneath (null spaces).
+//! - [`bareiss`]: fraction-free solves A X = B (multipliers, M⁻¹b, B⁻¹), whose only
+//!   denominator is det A.
 
+pub mod bareiss;
 pub mod feasible_directions;
 pub mod frobenius;
 pub mod gaussian_elimination;
