@@ -290,6 +290,37 @@ G = [["cos(theta)", 0], ["sin(theta)", 0], [0, "1 + x^2"]]
 }
 
 #[test]
+fn a_unicycle_given_by_its_constraint_alone_is_steered() {
+    // G is derived from A(q)ᵀ = (cos h, 0, −sin h) in (b, a, h): the rover's rolling
+    // constraint with its coordinates renamed.
+    let file = fixture(
+        "rolling",
+        r#"
+format = 1
+name = "rolling"
+[coordinates]
+b = {}
+h = { kind = "angle" }
+a = {}
+[constraints]
+pfaffian = [["cos(h)", 0, "-sin(h)"]]
+"#,
+    );
+    let j = json(&[
+        "steer",
+        file.to_str().unwrap(),
+        "--from",
+        "0,0,0",
+        "--to",
+        "1,2,1.5",
+    ]);
+    assert_eq!(j["vehicle"]["structure"], "unicycle");
+    assert_eq!(j["vehicle"]["coordinates"]["x"], "a");
+    assert_eq!(j["status"], "reached");
+    assert!(j["error"].as_f64().unwrap() < 1e-6);
+}
+
+#[test]
 fn a_model_of_no_vehicle_structure_is_refused_naming_what_is_supported() {
     // A point in the plane with a spin: q̇ = (v, ω, 0).
     let file = fixture(

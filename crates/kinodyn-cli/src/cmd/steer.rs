@@ -289,10 +289,8 @@ fn vehicle(m: &Model, model_arg: &str) -> Result<VehicleMatch, BadInput> {
             m.kind().as_str()
         )));
     }
-    if m.kinematics_g().is_none() {
-        return Err(BadInput(format!(
-            "MODEL `{model_arg}` gives no [kinematics] G; {SUPPORTED}"
-        )));
+    if let Err(e) = kinodyn::derive::kinematics(m) {
+        return Err(BadInput(format!("MODEL `{model_arg}`: {e}; {SUPPORTED}")));
     }
     VehicleMatch::of_kinematics(m).ok_or_else(|| {
         BadInput(format!(

@@ -147,10 +147,11 @@ pub struct VehicleMatch {
 }
 
 impl VehicleMatch {
-    /// The vehicle whose G(q) is the model's `[kinematics] G`, if it is one.
+    /// The vehicle whose G(q) is the model's ([`crate::derive::kinematics`]: the
+    /// file's `[kinematics] G`, or G derived from its constraints), if it is one.
     pub fn of_kinematics(model: &Model) -> Option<VehicleMatch> {
-        let g = model.kinematics_g()?;
-        match_vehicle(g, &model.coordinate_symbols(), &parameter_symbols(model))
+        let k = crate::derive::kinematics(model).ok()?;
+        match_vehicle(&k.g, &model.coordinate_symbols(), &parameter_symbols(model))
     }
 
     /// The vehicle whose G(q) is the model's input matrix B(q) (a dynamic model's
