@@ -5,7 +5,8 @@
 //!
 //! - 0 on success;
 //! - 2 on bad user input (a malformed expression, an unknown flag, a missing argument,
-//!   a bad model file), as clap does for usage errors; a model file's mistake is shown
+//!   a bad model file, an input over a resource bound of [`bounds`]), as clap does
+//!   for usage errors; a model file's mistake is shown
 //!   with miette's graphical report: the file, line and column, and the line with the
 //!   mistake underlined and labelled;
 //! - 1 on any other failure.
@@ -90,7 +91,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     bounds::set(cli.bounds.clone());
-    match run(cli) {
+    // A size limit hit where no library call checked for it still ends the command
+    // as bad input, never with a result computed past the limit.
+    let result = kinodyn_sym::checked(|| run(cli)).unwrap_or_else(|e| Err(e.into()));
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
             if let Some(e) = err.downcast_ref::<kinodyn::model::ModelError>() {
@@ -98,7 +102,7 @@ fn main() -> ExitCode {
                 return ExitCode::from(2);
             }
             eprintln!("error: {err:#}");
-            if err.downcast_ref::<input::BadInput>().is_some() {
+            if err.downcast_ref::<input::BadInput>().is_some() || bounds::is_size_limit(&err) {
                 ExitCode::from(2)
             } else {
                 ExitCode::FAILURE

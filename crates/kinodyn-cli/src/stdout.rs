@@ -2,13 +2,18 @@
 //!
 //! Every command prints through [`print`], so that a reader that has gone (a closed
 //! pipe, `kinodyn models | head -1`) ends the output quietly instead of making the
-//! program panic, as `println!` would.
+//! program panic, as `println!` would. Nothing is printed once a size limit of the
+//! normal form has been hit (a result past the limit is not a result): the command
+//! then ends with that limit's error.
 
 use std::io::Write;
 
 /// Prints `text` on stdout as it is; a closed pipe ends the output quietly, any
 /// other write failure is an error.
 pub fn print(text: &str) -> anyhow::Result<()> {
+    if kinodyn_sym::limits::tripped() {
+        anyhow::bail!("nothing printed: a size limit of the normal form was hit");
+    }
     let mut stdout = std::io::stdout().lock();
     match stdout
         .write_all(text.as_bytes())

@@ -21,6 +21,7 @@ pub mod diff;
 pub mod eval;
 pub mod expr;
 pub mod func;
+pub mod limits;
 pub mod normal;
 
 pub mod parse;
@@ -38,6 +39,7 @@ pub use compile::{Tape, compile};
 pub use diff::{diff, jacobian};
 pub use eval::{Bindings, UnboundSymbol, eval};
 pub use expr::{Expr, Func, Node};
+pub use limits::{Limits, SizeLimit, checked, try_normal};
 pub use normal::{equivalent, normal};
 
 pub use parse::{ParseError, parse};

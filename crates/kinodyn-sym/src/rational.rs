@@ -100,6 +100,34 @@ impl Rational {
         }
     }
 
+    /// From a big rational already in lowest terms (as num-rational's arithmetic
+    /// leaves it), demoting when it fits.
+    fn from_reduced(r: BigRational) -> Rational {
+        if let (Some(n), Some(d)) = (r.numer().to_i64(), r.denom().to_i64()) {
+            Rational::Small(n, d)
+        } else {
+            Rational::Big(Arc::new(r))
+        }
+    }
+
+    /// The integer `n`, demoted when it fits.
+    fn from_integer(n: BigInt) -> Rational {
+        match n.to_i64() {
+            Some(n) => Rational::Small(n, 1),
+            None => Rational::Big(Arc::new(BigRational::new_raw(n, BigInt::one()))),
+        }
+    }
+
+    /// The value as a big integer, if it is an integer (borrowed when big).
+    fn as_integer(&self) -> Option<std::borrow::Cow<'_, BigInt>> {
+        match self {
+            Rational::Small(n, 1) => Some(std::borrow::Cow::Owned(BigInt::from(*n))),
+            Rational::Small(..) => None,
+            Rational::Big(b) if b.is_integer() => Some(std::borrow::Cow::Borrowed(b.numer())),
+            Rational::Big(_) => None,
+        }
+    }
+
     /// As a big rational.
     pub fn to_big(&self) -> BigRational {
         match self {
@@ -291,7 +319,12 @@ macro_rules! small_or_big {
             (Rational::Small(an, ad), Rational::Small(bn, bd)) => {
                 $small(*an as i128, *ad as i128, *bn as i128, *bd as i128)
             }
-            (a, b) => Rational::from_big($big(a.to_big(), b.to_big())),
+            (a, b) => match (a.as_integer(), b.as_integer()) {
+                // Integers (the coefficients of expanded powers): no gcd to take.
+                (Some(x), Some(y)) => Rational::from_integer($big(&*x, &*y)),
+                // num-rational reduces its results: demote without reducing again.
+                _ => Rational::from_reduced($big(a.to_big(), b.to_big())),
+            },
         }
     };
 }
@@ -321,7 +354,7 @@ fn mul_small(an: i128, ad: i128, bn: i128, bd: i128) -> Rational {
 impl std::ops::Add for &Rational {
     type Output = Rational;
     fn add(self, o: &Rational) -> Rational {
-        small_or_big!(self, o, add_small, |a: BigRational, b| a + b)
+        small_or_big!(self, o, add_small, |a, b| a + b)
     }
 }
 impl std::ops::Sub for &Rational {
@@ -333,7 +366,7 @@ impl std::ops::Sub for &Rational {
 impl std::ops::Mul for &Rational {
     type Output = Rational;
     fn mul(self, o: &Rational) -> Rational {
-        small_or_big!(self, o, mul_small, |a: BigRational, b| a * b)
+        small_or_big!(self, o, mul_small, |a, b| a * b)
     }
 }
 impl std::ops::Div for &Rational {

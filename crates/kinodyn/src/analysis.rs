@@ -121,6 +121,10 @@ pub enum AnalysisError {
     /// An expression has a symbol without a value.
     #[error(transparent)]
     Unbound(#[from] UnboundSymbol),
+    /// A normal form of the analysis went over the symbolic engine's size limits
+    /// ([`kinodyn_sym::limits`]).
+    #[error(transparent)]
+    SizeLimit(#[from] kinodyn_sym::SizeLimit),
     /// A dynamic model needs its control form (from the mechanics) to analyse drift.
     #[error(
         "a dynamic model is analysed through its control form x_dot = f(x) + g(x) u; pass it to analyze_with"
@@ -170,6 +174,15 @@ pub fn analyze(model: &Model, at: Option<&[(Symbol, f64)]>) -> Result<Analysis, 
 /// (from the Euler-Lagrange mechanics: x = (q, q̇)). It replaces the
 /// pseudo-acceleration form of a nonholonomic dynamic model when given.
 pub fn analyze_with(
+    model: &Model,
+    control: Option<&ControlSystem>,
+    at: Option<&[(Symbol, f64)]>,
+) -> Result<Analysis, AnalysisError> {
+    kinodyn_sym::checked(|| analyze_unchecked(model, control, at))?
+}
+
+/// [`analyze_with`] without its check of the size limits.
+fn analyze_unchecked(
     model: &Model,
     control: Option<&ControlSystem>,
     at: Option<&[(Symbol, f64)]>,

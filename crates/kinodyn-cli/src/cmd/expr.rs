@@ -1,6 +1,10 @@
 //! `kinodyn expr`: one expression of the model-file language, simplified,
 //! differentiated, printed as LaTeX or evaluated.
 //!
+//! `simplify` and `diff` bring the result to normal form under the size limits
+//! (`--max-terms`, `--max-degree`, `--max-products`): one too large to expand is bad
+//! input (exit 2), its message naming the subexpression that hit the limit.
+//!
 //! Each operation prints its result alone on the last line of stdout: an expression,
 //! or a number for `eval`. With `--json` it prints one JSON object instead, with the
 //! keys `input` (EXPR as given), `bindings` (name to value), `result` and, for `diff`,
@@ -70,7 +74,7 @@ pub fn run(args: ExprArgs) -> anyhow::Result<()> {
     match args.op {
         Op::Simplify(a) => {
             let (e, bs) = read(&a.expr, &a.bindings)?;
-            let r = normal(&substitute(&e, &bs));
+            let r = kinodyn_sym::checked(|| normal(&substitute(&e, &bs)))?;
             emit(
                 a.json,
                 &a.expr,
@@ -83,7 +87,7 @@ pub fn run(args: ExprArgs) -> anyhow::Result<()> {
         Op::Diff(a) => {
             let (e, bs) = read(&a.expr, &a.bindings)?;
             let x: Symbol = input::symbol(&a.var)?;
-            let r = normal(&substitute(&diff(&e, x), &bs));
+            let r = kinodyn_sym::checked(|| normal(&substitute(&diff(&e, x), &bs)))?;
             let text = r.to_string();
             emit(
                 a.json,

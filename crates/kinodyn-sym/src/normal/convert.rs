@@ -20,6 +20,7 @@ use super::output::ExprBuilder;
 use super::poly::{Poly, Term};
 use super::trig::{Freq, TrigId};
 use crate::expr::{Expr, Func, Node};
+use crate::limits;
 use crate::rational::Rational;
 use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
@@ -47,16 +48,45 @@ pub fn from_expr(e: &Expr) -> Frac {
 fn atom(e: Expr) -> Frac {
     match e.node() {
         Node::Num(r) => Frac::constant(r.clone()),
-        _ => Frac::poly(Poly::generator(generator::id_of(Gen::Atom(e)))),
+        _ => Frac::poly(atom_poly(e)),
+    }
+}
+
+/// The polynomial that is the one generator `e`, an atom (a constant stays a constant).
+pub(super) fn atom_poly(e: Expr) -> Poly {
+    match e.node() {
+        Node::Num(r) => Poly::constant(r.clone()),
+        _ => Poly::generator(generator::id_of(Gen::Atom(e))),
     }
 }
 
 /// Converts `e` (memoised) and returns the index of its normal form in the arena.
+///
+/// Once a size limit has been hit inside [`limits::checked`](crate::limits::checked),
+/// whose result is then discarded, every further node becomes an atom at once, so that
+/// the rest of the work is quick. The innermost node whose conversion hit the limit is
+/// named in the record.
 fn convert(e: &Expr, memo: &mut Memo) -> usize {
     if let Some(&i) = memo.index.get(&e.addr()) {
         return i;
     }
-    let f = match e.node() {
+    if limits::tripped() {
+        memo.arena.push(atom(e.clone()));
+        memo.index.insert(e.addr(), memo.arena.len() - 1);
+        return memo.arena.len() - 1;
+    }
+    let f = convert_node(e, memo);
+    if limits::tripped() {
+        limits::name_expr(e);
+    }
+    memo.arena.push(f);
+    memo.index.insert(e.addr(), memo.arena.len() - 1);
+    memo.arena.len() - 1
+}
+
+/// The normal form of the node `e`, its operands converted through the memo.
+fn convert_node(e: &Expr, memo: &mut Memo) -> Frac {
+    match e.node() {
         Node::Num(r) => Frac::constant(r.clone()),
         Node::Pi => Frac::poly(Poly::generator(generator::pi_id())),
         Node::Sym(s) => Frac::poly(Poly::generator(generator::sym_id(*s))),
@@ -92,10 +122,7 @@ fn convert(e: &Expr, memo: &mut Memo) -> usize {
         },
         Node::Pow(b, x) => power(b, x, memo),
         Node::Call(f, args) => call(*f, args, memo),
-    };
-    memo.arena.push(f);
-    memo.index.insert(e.addr(), memo.arena.len() - 1);
-    memo.arena.len() - 1
+    }
 }
 
 fn power(b: &Expr, x: &Expr, memo: &mut Memo) -> Frac {
@@ -104,6 +131,8 @@ fn power(b: &Expr, x: &Expr, memo: &mut Memo) -> Frac {
     match x.as_num() {
         Some(r) if r.is_integer() => match r.to_i64().and_then(|n| base.powi(n)) {
             Some(f) => f,
+            // Refused by a size limit inside `checked`: discarded, so not normalised.
+            None if limits::tripped() => atom(Expr::pow(b.clone(), x.clone())),
             None => atom(Expr::pow(to_expr(base), x.clone())),
         },
         Some(r) => match r.to_small() {

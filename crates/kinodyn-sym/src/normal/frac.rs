@@ -133,14 +133,15 @@ impl Frac {
         Some(Frac::new(self.den.clone(), self.num.clone()))
     }
 
-    /// self^n for an integer n, or `None` for 0^(negative).
+    /// self^n for an integer n, or `None` for 0^(negative), for |n| ≥ 2³², and when
+    /// the expansion would break a size limit ([`crate::limits`], the limit recorded).
     pub fn powi(&self, n: i64) -> Option<Frac> {
         let base = if n < 0 { self.recip()? } else { self.clone() };
         let e = u32::try_from(n.unsigned_abs()).ok()?;
         let f = if base.is_poly() {
-            Frac::poly(base.num.powu(e))
+            Frac::poly(base.num.try_powu(e)?)
         } else {
-            Frac::new(base.num.powu(e), base.den.powu(e))
+            Frac::new(base.num.try_powu(e)?, base.den.try_powu(e)?)
         };
         Some(f.reduce_roots())
     }
@@ -183,7 +184,11 @@ fn reduce_poly(p: &Poly) -> Frac {
                 Some((q, radicand)) if e >= q => {
                     let a = super::convert::from_expr(&radicand);
                     let k = i64::from(e / q);
-                    factor = factor.mul(&a.powi(k).expect("a positive power"));
+                    // a^k, k ≥ 1; past a size limit, the atom (a)^k of the same value.
+                    let ak = a
+                        .powi(k)
+                        .unwrap_or_else(|| Frac::poly(super::convert::atom_poly(radicand.powi(k))));
+                    factor = factor.mul(&ak);
                     if e % q > 0 {
                         mono.push((g, e % q));
                     }

@@ -71,6 +71,13 @@ impl MonoId {
             .map_or(0, |&(_, e)| e)
     }
 
+    /// The total degree Σ eᵢ (saturating).
+    pub fn total_degree(self) -> u32 {
+        self.factors()
+            .iter()
+            .fold(0u32, |d, &(_, e)| d.saturating_add(e))
+    }
+
     /// The exponent-wise minimum gcd(x^a, x^b) = x^min(a,b).
     pub fn gcd(self, other: MonoId) -> MonoId {
         if self.is_one() || other.is_one() || self == other {
@@ -163,7 +170,8 @@ fn merge(a: &[(u32, u32)], b: &[(u32, u32)]) -> Mono {
             out.push(b[j]);
             j += 1;
         } else {
-            out.push((a[i].0, a[i].1 + b[j].1));
+            // Saturating: exponents that large are refused before (Limits::max_degree).
+            out.push((a[i].0, a[i].1.saturating_add(b[j].1)));
             i += 1;
             j += 1;
         }

@@ -7,8 +7,11 @@
 //! (the leading term that normalises a denominator), the structural order of
 //! [`Term::structural_cmp`] is used instead.
 
+use super::convert::poly_to_expr;
 use super::monomial::MonoId;
 use super::trig::{self, TrigId};
+use crate::expr::Expr;
+use crate::limits;
 use crate::rational::Rational;
 use std::cmp::Ordering;
 
@@ -104,6 +107,8 @@ impl Poly {
                 out.push(t);
             }
         }
+        // The terms are in memory already: the limit is recorded, the sum kept.
+        let _ = limits::check_terms(out.len());
         Poly { terms: out }
     }
 
@@ -191,18 +196,57 @@ impl Poly {
         Poly { terms: out }
     }
 
+    /// The total degree: the highest Σ eᵢ of a term's monomial (0 for a constant).
+    pub fn total_degree(&self) -> u32 {
+        self.terms
+            .iter()
+            .map(|t| t.mono.total_degree())
+            .max()
+            .unwrap_or(0)
+    }
+
     /// self · other: monomials multiply, trigonometric parts by the product-to-sum
     /// rules; the products are collected by key, sorted and merged.
+    ///
+    /// Past a size limit ([`crate::limits`]) the product is left unexpanded: one atom
+    /// (A)·(B) of the two polynomials, with the same value, and the limit is recorded.
     pub fn mul(&self, other: &Poly) -> Poly {
+        match self.try_mul(other) {
+            Some(p) => p,
+            None => Poly::unexpanded(|| Expr::mul_all([poly_to_expr(self), poly_to_expr(other)])),
+        }
+    }
+
+    /// The polynomial that is the single atom `e()` (a product or power left
+    /// unexpanded). Inside a [`limits::checked`] scope that has hit its limit the result
+    /// is discarded, so the atom is a placeholder and `e` is not built.
+    fn unexpanded(e: impl FnOnce() -> Expr) -> Poly {
+        if limits::tripped() {
+            return super::convert::atom_poly(limits::placeholder());
+        }
+        super::convert::atom_poly(e())
+    }
+
+    /// self · other, or `None` (the limit recorded) when the product would break a
+    /// size limit: too many term products or too high a degree (checked before any
+    /// allocation), or too many terms in the result (checked as it is collected).
+    pub fn try_mul(&self, other: &Poly) -> Option<Poly> {
         if self.is_zero() || other.is_zero() {
-            return Poly::zero();
+            return Some(Poly::zero());
         }
         if let Some(c) = self.as_constant() {
-            return other.scale(&c);
+            return Some(other.scale(&c));
         }
         if let Some(c) = other.as_constant() {
-            return self.scale(&c);
+            return Some(self.scale(&c));
         }
+        limits::check_product(
+            self.terms.len(),
+            other.terms.len(),
+            self.total_degree(),
+            other.total_degree(),
+        )
+        .ok()?;
         let (short, long) = if self.terms.len() <= other.terms.len() {
             (self, other)
         } else {
@@ -210,31 +254,54 @@ impl Poly {
         };
         if let [t] = short.terms.as_slice() {
             if t.trig.is_one() {
-                return long.mul_monomial(&t.coef, t.mono);
+                return Some(long.mul_monomial(&t.coef, t.mono));
             }
         }
-        let mut acc: Vec<(u64, Rational)> =
-            Vec::with_capacity(2 * self.terms.len() * other.terms.len());
+        // The products of a block of A's runs are collected, sorted and merged into the
+        // result, a block at a time, so that the scratch stays within CHUNK entries
+        // whatever |A|·|B| is.
+        const CHUNK: usize = 1 << 20;
+        let runs_a = mono_runs(&self.terms);
         let runs_b = mono_runs(&other.terms);
-        trig::with_products(|product| {
-            for run_a in mono_runs(&self.terms) {
-                for run_b in &runs_b {
-                    // Terms are sorted by monomial first: one monomial product per run.
-                    let mono = run_a[0].mono * run_b[0].mono;
-                    for a in run_a {
-                        for b in *run_b {
-                            let c = &a.coef * &b.coef;
-                            for (h, t) in product(a.trig, b.trig) {
-                                acc.push((key(mono, t), c.mul_halves(i64::from(h))));
+        let per_a_term = 2 * other.terms.len();
+        let mut result = Poly::zero();
+        let mut acc: Vec<(u64, Rational)> =
+            Vec::with_capacity((per_a_term * self.terms.len()).min(CHUNK + per_a_term));
+        let mut runs = runs_a.iter().peekable();
+        while runs.peek().is_some() {
+            acc.clear();
+            trig::with_products(|product| {
+                while let Some(run_a) = runs.next_if(|_| acc.len() < CHUNK) {
+                    for run_b in &runs_b {
+                        // Terms are sorted by monomial first: one monomial product per run.
+                        let mono = run_a[0].mono * run_b[0].mono;
+                        for a in *run_a {
+                            for b in *run_b {
+                                let c = &a.coef * &b.coef;
+                                for (h, t) in product(a.trig, b.trig) {
+                                    acc.push((key(mono, t), c.mul_halves(i64::from(h))));
+                                }
                             }
                         }
                     }
                 }
-            }
-        });
+            });
+            let block = Poly::collect(&mut acc);
+            result = if result.is_zero() {
+                block
+            } else {
+                result.add_scaled(&block, 1)
+            };
+            limits::check_terms(result.terms.len()).ok()?;
+        }
+        Some(result)
+    }
+
+    /// The sum of (key, coefficient) pairs, sorted and merged; drains `acc`.
+    fn collect(acc: &mut Vec<(u64, Rational)>) -> Poly {
         acc.sort_unstable_by_key(|e| e.0);
         let mut terms: Vec<Term> = Vec::with_capacity(acc.len());
-        let mut it = acc.into_iter().peekable();
+        let mut it = acc.drain(..).peekable();
         while let Some((k, mut c)) = it.next() {
             while let Some((_, d)) = it.next_if(|e| e.0 == k) {
                 c += &d;
@@ -264,20 +331,38 @@ impl Poly {
         Poly::from_terms(terms)
     }
 
-    /// self^n, n ≥ 0, by repeated squaring.
-    pub fn powu(&self, mut n: u32) -> Poly {
+    /// self^n, n ≥ 0, by repeated squaring; past a size limit, the atom (self)^n
+    /// (see [`Poly::mul`]).
+    pub fn powu(&self, n: u32) -> Poly {
+        self.try_powu(n).unwrap_or_else(|| {
+            Poly::unexpanded(|| Expr::pow(poly_to_expr(self), Expr::int(i64::from(n))))
+        })
+    }
+
+    /// self^n, n ≥ 0, by repeated squaring, or `None` (the limit recorded) when a
+    /// size limit would be broken: the degree n · deg(self) is checked first, then
+    /// each product as [`Poly::try_mul`] does.
+    pub fn try_powu(&self, mut n: u32) -> Option<Poly> {
+        if self.as_constant().is_none() {
+            let degree = u64::from(self.total_degree()) * u64::from(n);
+            let limit = limits::current().max_degree;
+            if degree > u64::from(limit) {
+                limits::hit(limits::LimitKind::Degree, degree, u64::from(limit));
+                return None;
+            }
+        }
         let mut base = self.clone();
         let mut acc = Poly::constant(Rational::ONE);
         while n > 0 {
             if n & 1 == 1 {
-                acc = acc.mul(&base);
+                acc = acc.try_mul(&base)?;
             }
             n >>= 1;
             if n > 0 {
-                base = base.mul(&base);
+                base = base.try_mul(&base)?;
             }
         }
-        acc
+        Some(acc)
     }
 
     /// The monomial dividing every term (the gcd of the monomials), exponent-wise.

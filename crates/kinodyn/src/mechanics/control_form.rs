@@ -59,8 +59,13 @@ pub fn control_form(eom: &EquationsOfMotion) -> ControlForm {
 }
 
 impl ControlForm {
-    /// f and g with M⁻¹ written out ([`explicit_inverse`]); n ≤ 3 only.
+    /// f and g with M⁻¹ written out ([`explicit_inverse`]); n ≤ 3 only. Fails as
+    /// [`explicit_inverse`] does, and with [`MechanicsError::SizeLimit`].
     pub fn explicit(&self) -> Result<ExplicitControlForm, MechanicsError> {
+        kinodyn_sym::checked(|| self.explicit_unchecked())?
+    }
+
+    fn explicit_unchecked(&self) -> Result<ExplicitControlForm, MechanicsError> {
         let inv = inverse_frac(&self.mass_matrix)?;
         let n = inv.len();
         let m = self.inputs.len();
@@ -95,8 +100,9 @@ impl ControlForm {
 
 /// M⁻¹ = adj(M)/det M in normal form, for n ≤ 3.
 ///
-/// Fails for n > 3 ([`MechanicsError::InverseTooLarge`]) and when det M is
-/// identically 0 ([`MechanicsError::SingularMatrix`]).
+/// Fails for n > 3 ([`MechanicsError::InverseTooLarge`]), when det M is
+/// identically 0 ([`MechanicsError::SingularMatrix`]) and when a normal form would go
+/// over the size limits ([`MechanicsError::SizeLimit`]).
 ///
 /// ```
 /// use kinodyn::mechanics::explicit_inverse;
@@ -106,10 +112,12 @@ impl ControlForm {
 /// assert!(equivalent(&inv[0][1], &p("-c/(a*d - c^2)")));
 /// ```
 pub fn explicit_inverse(m: &[Vec<Expr>]) -> Result<Vec<Vec<Expr>>, MechanicsError> {
-    Ok(inverse_frac(m)?
-        .iter()
-        .map(|r| r.iter().map(to_expr).collect())
-        .collect())
+    kinodyn_sym::checked(|| {
+        Ok(inverse_frac(m)?
+            .iter()
+            .map(|r| r.iter().map(to_expr).collect())
+            .collect())
+    })?
 }
 
 fn inverse_frac(m: &[Vec<Expr>]) -> Result<Vec<Vec<Frac>>, MechanicsError> {

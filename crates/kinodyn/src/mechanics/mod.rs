@@ -80,6 +80,10 @@ pub enum MechanicsError {
     /// A symbol has no value and is not an input of the evaluator.
     #[error("cannot compile: {0}")]
     Compile(#[from] kinodyn_sym::compile::CompileError),
+    /// A normal form of the derivation went over the symbolic engine's size limits
+    /// ([`kinodyn_sym::limits`]; each can be raised).
+    #[error(transparent)]
+    SizeLimit(#[from] kinodyn_sym::SizeLimit),
 }
 
 /// M(q)q̈ + b(q, q̇) = B(q)u with its pieces, all in normal form.
@@ -121,8 +125,15 @@ pub struct EquationsOfMotion {
 /// The Euler-Lagrange equations of a dynamic or nonholonomic dynamic model.
 ///
 /// Fails with [`MechanicsError::NoDynamics`] for a kinematic model (or its dynamic
-/// extension, which has no Euler-Lagrange dynamics).
+/// extension, which has no Euler-Lagrange dynamics), and with
+/// [`MechanicsError::SizeLimit`] when a normal form of the derivation would go over the
+/// size limits in force ([`kinodyn_sym::limits`]).
 pub fn equations_of_motion(model: &Model) -> Result<EquationsOfMotion, MechanicsError> {
+    kinodyn_sym::checked(|| derive_equations_of_motion(model))?
+}
+
+/// [`equations_of_motion`] without its check of the size limits.
+fn derive_equations_of_motion(model: &Model) -> Result<EquationsOfMotion, MechanicsError> {
     if matches!(
         model.kind(),
         ModelKind::Kinematic | ModelKind::DynamicExtension

@@ -1,0 +1,125 @@
+//! The normal form's size limits: inputs whose expansion is too large are refused
+//! quickly with a typed error naming the expression, never an abort; inputs whose
+//! expansion is small are computed, quickly.
+
+use kinodyn_sym::limits::{LimitKind, Limits, checked, try_normal, with_limits};
+use kinodyn_sym::{Expr, Symbol, diff, eval, normal, parse};
+use std::time::{Duration, Instant};
+
+fn alphabet_sum() -> String {
+    ('a'..='z').map(String::from).collect::<Vec<_>>().join("+")
+}
+
+#[test]
+fn alphabet_sum_to_the_eighth_is_a_size_error_within_a_second() {
+    let e = parse(&format!("({})^8", alphabet_sum())).unwrap();
+    let t = Instant::now();
+    let err = try_normal(&e, &Limits::default()).unwrap_err();
+    assert!(t.elapsed() < Duration::from_secs(1), "{:?}", t.elapsed());
+    // (a + … + z)⁴ has C(29, 4) = 23,751 terms; its square takes 23,751² products.
+    assert_eq!(err.kind, LimitKind::Products);
+    assert_eq!(err.needed, 23_751 * 23_751);
+    let text = err.to_string();
+    assert!(text.contains("(a + b + c"), "{text}");
+    assert!(text.contains(")^8"), "{text}");
+    assert!(text.contains("--max-products"), "{text}");
+}
+
+#[test]
+fn a_product_refused_outside_a_scope_keeps_its_value() {
+    // Without `checked`, normal() does not fail: the product stays unexpanded, equal
+    // in value to the input.
+    let e = parse(&format!("({})^8 + x", alphabet_sum())).unwrap();
+    let n = normal(&e);
+    let at: Vec<(String, f64)> = ('a'..='z')
+        .map(|c| (c.to_string(), 0.01 * f64::from(c as u8 - b'a')))
+        .chain([("x".to_string(), 0.5)])
+        .collect();
+    let at: Vec<(&str, f64)> = at.iter().map(|(s, v)| (s.as_str(), *v)).collect();
+    let (a, b) = (eval(&e, &at[..]).unwrap(), eval(&n, &at[..]).unwrap());
+    assert!((a - b).abs() <= 1e-12 * a.abs(), "{a} vs {b}");
+}
+
+#[test]
+fn one_plus_x_to_the_800_is_expanded_quickly() {
+    let e = parse("(1+x)^800").unwrap();
+    let t = Instant::now();
+    let n = try_normal(&e, &Limits::default()).unwrap();
+    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+    let Some(kinodyn_sym::Node::Add(terms)) = Some(n.node().clone()) else {
+        panic!("a sum")
+    };
+    assert_eq!(terms.len(), 801);
+    // The value at x = 1/1000 against (1.001)^800 in floating point.
+    let v = eval(&n, &[("x", 1e-3)]).unwrap();
+    assert!((v - 1.001f64.powi(800)).abs() < 1e-10 * v, "{v}");
+}
+
+#[test]
+fn a_power_over_the_degree_limit_is_refused_before_expanding() {
+    let t = Instant::now();
+    let err = try_normal(&parse("(1+x)^100000").unwrap(), &Limits::default()).unwrap_err();
+    assert!(t.elapsed() < Duration::from_secs(1), "{:?}", t.elapsed());
+    assert_eq!(err.kind, LimitKind::Degree);
+    assert_eq!(err.needed, 100_000);
+    // Raised, the same power of a monomial is fine.
+    let l = Limits {
+        max_degree: 200_000,
+        ..Limits::default()
+    };
+    assert!(try_normal(&parse("x^100000*x^100000").unwrap(), &l).is_ok());
+    // Exponents whose sum overflows 32 bits are refused, not wrapped.
+    let wide = Limits {
+        max_degree: u32::MAX,
+        ..Limits::default()
+    };
+    let e = parse("(x^3000000000 + 1)*(x^3000000000 + 2)").unwrap();
+    let err = try_normal(&e, &wide).unwrap_err();
+    assert_eq!((err.kind, err.needed), (LimitKind::Degree, 6_000_000_000));
+}
+
+/// d/dx of sin nested `depth` times: Π cos(sinᵏ x), k < depth.
+fn nested_sine_derivative(depth: usize) -> Expr {
+    let mut e = Expr::symbol(Symbol::new("x"));
+    for _ in 0..depth {
+        e = e.sin();
+    }
+    diff(&e, Symbol::new("x"))
+}
+
+#[test]
+fn forty_nested_sines_differentiated_are_refused_quickly() {
+    // cos(sinᵏ x) for even k ≥ 2 is a Fourier monomial of the atom sinᵏ⁻¹ x (odd k
+    // gives an atom): the product of the 20 monomials expands, by the product-to-sum
+    // rules, into 2¹⁹ terms, over the 100,000-term limit.
+    let d = nested_sine_derivative(40);
+    let t = Instant::now();
+    let err = try_normal(&d, &Limits::default()).unwrap_err();
+    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+    assert_eq!(err.kind, LimitKind::Terms);
+    assert_eq!(err.needed, 1 << 17, "the first product over the limit");
+    assert!(err.to_string().contains("cos(sin("), "{err}");
+}
+
+#[test]
+fn sixteen_nested_sines_differentiated_are_computed() {
+    let d = nested_sine_derivative(16);
+    let n = try_normal(&d, &Limits::default()).unwrap();
+    let (v, w) = (
+        eval(&n, &[("x", 0.3)]).unwrap(),
+        eval(&d, &[("x", 0.3)]).unwrap(),
+    );
+    assert!((v - w).abs() < 1e-12, "{v} vs {w}");
+}
+
+#[test]
+fn the_thread_limits_apply_inside_with_limits_only() {
+    let tiny = Limits {
+        max_terms: 3,
+        ..Limits::default()
+    };
+    let e = parse("(a+b)^3").unwrap();
+    let err = with_limits(tiny, || checked(|| normal(&e))).unwrap_err();
+    assert_eq!((err.kind, err.needed, err.limit), (LimitKind::Terms, 4, 3));
+    assert!(checked(|| normal(&e)).is_ok());
+}
