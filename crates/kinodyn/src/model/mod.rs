@@ -45,6 +45,10 @@
 //!   x = (q, v), inputs the pseudo-accelerations `<v>_dot` ([`ModelKind::DynamicExtension`]).
 //!   It needs `kinematics.G` and no dynamics. See docs/model-format.md.
 //! - **Built-in names** win over files in [`Model::load`].
+//! - **Bounds.** A model file is read up to [`DEFAULT_MAX_FILE_BYTES`] (or the bound
+//!   given to [`Model::load_bounded`]); every expression is brought to normal form once
+//!   when it is read, and one over the size limits of [`kinodyn_sym::limits`] is an
+//!   [`ErrorKind::TooLarge`] at its key, so that no derivation starts on it.
 //!
 //! Nothing is derived here: Euler-Lagrange and the constraint analyses work on top.
 //!
