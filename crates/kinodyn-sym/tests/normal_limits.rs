@@ -46,7 +46,7 @@ fn one_plus_x_to_the_800_is_expanded_quickly() {
     let t = Instant::now();
     let n = try_normal(&e, &Limits::default()).unwrap();
     assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
-    let Some(kinodyn_sym::Node::Add(terms)) = Some(n.node().clone()) else {
+    let kinodyn_sym::Node::Add(terms) = n.node() else {
         panic!("a sum")
     };
     assert_eq!(terms.len(), 801);
