@@ -21,6 +21,10 @@
 //!   failing stage's status if the last attempt failed in a stage.
 //! - The run stops at each input breakpoint and restarts there (a new first
 //!   stage).
+//! - Before each step the budget is checked: once accepted and rejected steps
+//!   reach `max_steps`, the run ends with `step_budget`; once a sample cannot be
+//!   recorded (non-finite, or over `max_samples`) it ends with the recorder's
+//!   status.
 
 use super::Options;
 use super::record::Recorder;
@@ -210,6 +214,9 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
         let mut rejected = false;
         let mut failure: Option<Status> = None;
         while t < b {
+            if rec.steps() >= opts.budget.max_steps {
+                return rec.finish(t, &x, Status::StepBudget, rhs);
+            }
             let last = t + 1.01 * h >= b;
             if last {
                 h = b - t;
@@ -261,6 +268,9 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                     rec.step_or_event(watch.as_mut(), reached, dp.solution(), dense, rhs)
                 {
                     return rec.finish(te, &xe, Status::Event, rhs);
+                }
+                if let Some(st) = rec.stopped() {
+                    return rec.finish(t, &x, st, rhs);
                 }
                 dp.take_solution(&mut x);
                 t = t_new;

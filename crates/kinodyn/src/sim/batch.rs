@@ -2,18 +2,26 @@
 //! ranges (`NAME=LO..HI`), reproducible from a seed, on all cores.
 //!
 //! The draws are made in order from one [`Xoshiro256StarStar`] generator seeded
-//! with the seed, before any run starts: draw i (and so run i) depends only on
+//! with the seed, as the runs are taken: draw i (and so run i) depends only on
 //! the seed and i, whatever the number of threads. For each run, the varied names
 //! in the order given take one uniform value each in [LO, HI). A name that is a
 //! state sets that component of x₀; any other name is a parameter handed to the
 //! system's constructor.
+//!
+//! [`run_each`] streams: it hands each run to a consumer in run order as soon as
+//! the runs before it are done, and keeps at most two runs per thread alive, so
+//! that its memory does not grow with the number of runs; only the [`Summary`]
+//! is accumulated. [`run`] collects every run, for small batches.
+
+mod ordered;
 
 use super::xoshiro::Xoshiro256StarStar;
 use super::{Input, Options, SimError, Status, System, Trajectory, simulate};
+use ordered::ordered_map;
 use serde::Serialize;
 use std::collections::BTreeMap;
+use std::ops::ControlFlow;
 use std::str::FromStr;
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A range to draw a state component or parameter from: `NAME=LO..HI`.
@@ -151,49 +159,75 @@ pub struct BatchResult {
     pub summary: Summary,
 }
 
+/// The N draws of `spec` around the nominal state, in run order, made as they
+/// are taken (an iterator over [`Draw`]s; [`draws`] collects them).
+pub struct Draws {
+    x0: Vec<f64>,
+    vary: Vec<(Vary, Option<usize>)>,
+    rng: Xoshiro256StarStar,
+    left: usize,
+}
+
+impl Draws {
+    /// The draws of `spec` around `nominal`; names not among the states must be
+    /// among the parameters.
+    pub fn new(spec: &BatchSpec, nominal: &Nominal) -> Result<Draws, BatchError> {
+        let vary = spec
+            .vary
+            .iter()
+            .map(|v| {
+                if let Some(i) = nominal.states.iter().position(|s| *s == v.name) {
+                    Ok((v.clone(), Some(i)))
+                } else if nominal.params.contains(&v.name) {
+                    Ok((v.clone(), None))
+                } else {
+                    Err(BatchError::UnknownName(v.name.clone()))
+                }
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Draws {
+            x0: nominal.x0.clone(),
+            vary,
+            rng: Xoshiro256StarStar::seed_from_u64(spec.seed),
+            left: spec.runs,
+        })
+    }
+}
+
+impl Iterator for Draws {
+    type Item = Draw;
+
+    fn next(&mut self) -> Option<Draw> {
+        self.left = self.left.checked_sub(1)?;
+        let mut d = Draw {
+            x0: self.x0.clone(),
+            params: Vec::new(),
+        };
+        for (v, state) in &self.vary {
+            let value = self.rng.uniform(v.lo, v.hi);
+            match state {
+                Some(i) => d.x0[*i] = value,
+                None => d.params.push((v.name.clone(), value)),
+            }
+        }
+        Some(d)
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        (self.left, Some(self.left))
+    }
+}
+
 /// The N draws of `spec` around the nominal state; names not among the states
 /// must be among the parameters.
 pub fn draws(spec: &BatchSpec, nominal: &Nominal) -> Result<Vec<Draw>, BatchError> {
-    let (states, x0, params) = (&nominal.states, &nominal.x0, &nominal.params);
-    enum Target {
-        State(usize),
-        Param,
-    }
-    let targets = spec
-        .vary
-        .iter()
-        .map(|v| {
-            if let Some(i) = states.iter().position(|s| *s == v.name) {
-                Ok(Target::State(i))
-            } else if params.contains(&v.name) {
-                Ok(Target::Param)
-            } else {
-                Err(BatchError::UnknownName(v.name.clone()))
-            }
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut rng = Xoshiro256StarStar::seed_from_u64(spec.seed);
-    Ok((0..spec.runs)
-        .map(|_| {
-            let mut d = Draw {
-                x0: x0.to_vec(),
-                params: Vec::new(),
-            };
-            for (v, target) in spec.vary.iter().zip(&targets) {
-                let value = rng.uniform(v.lo, v.hi);
-                match target {
-                    Target::State(i) => d.x0[*i] = value,
-                    Target::Param => d.params.push((v.name.clone(), value)),
-                }
-            }
-            d
-        })
-        .collect())
+    Ok(Draws::new(spec, nominal)?.collect())
 }
 
-/// Runs the batch: N simulations with `opts` and a clone of `input` each, the
-/// system of run i built by `make(params of draw i)`, spread over the available
-/// cores. `progress(done, N)` is called after each run (from worker threads).
+/// Runs the batch and collects every run: N simulations with `opts` and a clone
+/// of `input` each, the system of run i built by `make(params of draw i)`,
+/// spread over the available cores. `progress(done, N)` is called after each
+/// run (from worker threads). Its memory grows with N; [`run_each`] streams.
 pub fn run<S, F>(
     spec: &BatchSpec,
     nominal: &Nominal,
@@ -206,46 +240,20 @@ where
     S: System,
     F: Fn(&[(String, f64)]) -> S + Sync,
 {
-    let draws = draws(spec, nominal)?;
-    let n_runs = draws.len();
-    let slots: Mutex<Vec<Option<Trajectory>>> = Mutex::new(vec![None; n_runs]);
-    let error: Mutex<Option<SimError>> = Mutex::new(None);
-    let (next, done) = (AtomicUsize::new(0), AtomicUsize::new(0));
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(n_runs.max(1));
-    std::thread::scope(|scope| {
-        for _ in 0..threads {
-            scope.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= n_runs {
-                        break;
-                    }
-                    let sys = make(&draws[i].params);
-                    let mut inp = input.clone();
-                    match simulate(&sys, &mut inp, &draws[i].x0, opts) {
-                        Ok(tr) => lock(&slots)[i] = Some(tr),
-                        Err(e) => {
-                            lock(&error).get_or_insert(e);
-                            next.store(n_runs, Ordering::Relaxed);
-                        }
-                    }
-                    progress(done.fetch_add(1, Ordering::Relaxed) + 1, n_runs);
-                }
-            });
-        }
-    });
-    if let Some(e) = error.into_inner().unwrap_or_else(|p| p.into_inner()) {
-        return Err(e.into());
-    }
-    let runs: Vec<Trajectory> = slots
-        .into_inner()
-        .unwrap_or_else(|p| p.into_inner())
-        .into_iter()
-        .map(|t| t.expect("every run stores its trajectory"))
-        .collect();
-    let summary = summarize(&runs, nominal.x0.len());
+    let (mut draws, mut runs) = (Vec::new(), Vec::new());
+    let summary = run_each(
+        spec,
+        nominal,
+        opts,
+        input,
+        make,
+        progress,
+        &mut |_, d, tr| {
+            draws.push(d.clone());
+            runs.push(tr.clone());
+            ControlFlow::Continue(())
+        },
+    )?;
     Ok(BatchResult {
         draws,
         runs,
@@ -253,33 +261,103 @@ where
     })
 }
 
-fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
-    m.lock().unwrap_or_else(|p| p.into_inner())
+/// Runs the batch as [`run`] does, handing each run with its draw to `sink` in
+/// run order (from one thread at a time) instead of keeping it: at most two runs
+/// per thread are alive at once, whatever N. Returns the summary of the runs
+/// handed on; `sink` returning `Break` stops the batch after the run it was
+/// given (the summary then counts fewer than N runs).
+pub fn run_each<S, F>(
+    spec: &BatchSpec,
+    nominal: &Nominal,
+    opts: &Options,
+    input: &Input,
+    make: F,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    sink: &mut (dyn FnMut(usize, &Draw, &Trajectory) -> ControlFlow<()> + Send),
+) -> Result<Summary, BatchError>
+where
+    S: System,
+    F: Fn(&[(String, f64)]) -> S + Sync,
+{
+    let draws = Draws::new(spec, nominal)?;
+    let n_runs = spec.runs;
+    let done = AtomicUsize::new(0);
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(n_runs.max(1));
+    let mut tally = Tally::new(nominal.x0.len());
+    ordered_map(
+        draws,
+        threads,
+        2 * threads,
+        |_, d: &Draw| {
+            let sys = make(&d.params);
+            let mut inp = input.clone();
+            let traj = simulate(&sys, &mut inp, &d.x0, opts)?;
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, n_runs);
+            Ok::<_, SimError>(traj)
+        },
+        |i, d, traj| {
+            tally.add(&traj);
+            sink(i, &d, &traj)
+        },
+    )?;
+    Ok(tally.summary())
 }
 
 /// The summary of runs with n states each.
 pub fn summarize(runs: &[Trajectory], n: usize) -> Summary {
-    let mut status = BTreeMap::new();
-    let mut lo = vec![f64::INFINITY; n];
-    let mut hi = vec![f64::NEG_INFINITY; n];
-    let mut sum = vec![0.0; n];
-    let mut count = 0usize;
+    let mut tally = Tally::new(n);
     for r in runs {
-        *status.entry(r.status).or_insert(0) += 1;
+        tally.add(r);
+    }
+    tally.summary()
+}
+
+/// The sums a [`Summary`] is made of, run by run.
+struct Tally {
+    runs: usize,
+    status: BTreeMap<Status, usize>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    sum: Vec<f64>,
+    /// Runs with a last state.
+    count: usize,
+}
+
+impl Tally {
+    fn new(n: usize) -> Tally {
+        Tally {
+            runs: 0,
+            status: BTreeMap::new(),
+            lo: vec![f64::INFINITY; n],
+            hi: vec![f64::NEG_INFINITY; n],
+            sum: vec![0.0; n],
+            count: 0,
+        }
+    }
+
+    fn add(&mut self, r: &Trajectory) {
+        self.runs += 1;
+        *self.status.entry(r.status).or_insert(0) += 1;
         if let Some((_, x)) = r.last() {
-            count += 1;
-            for i in 0..n {
-                lo[i] = lo[i].min(x[i]);
-                hi[i] = hi[i].max(x[i]);
-                sum[i] += x[i];
+            self.count += 1;
+            for (i, &v) in x.iter().enumerate().take(self.sum.len()) {
+                self.lo[i] = self.lo[i].min(v);
+                self.hi[i] = self.hi[i].max(v);
+                self.sum[i] += v;
             }
         }
     }
-    Summary {
-        runs: runs.len(),
-        status,
-        final_min: lo,
-        final_max: hi,
-        final_mean: sum.iter().map(|s| s / count.max(1) as f64).collect(),
+
+    fn summary(self) -> Summary {
+        let count = self.count.max(1) as f64;
+        Summary {
+            runs: self.runs,
+            status: self.status,
+            final_min: self.lo,
+            final_max: self.hi,
+            final_mean: self.sum.iter().map(|s| s / count).collect(),
+        }
     }
 }

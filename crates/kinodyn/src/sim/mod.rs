@@ -8,6 +8,9 @@
 //! - [`simulate`] returns a [`Trajectory`] whose [`Status`] tells how the run
 //!   ended; failures (step underflow, non-finite values, a singular mass matrix)
 //!   end the run with the trajectory so far, never a panic.
+//! - Every run has a [`Budget`] of steps and samples: a run that would exceed it
+//!   ends with `step_budget` or `sample_budget`, so that its time and memory are
+//!   bounded whatever the system.
 //! - [`batch`]: many runs from sampled initial states or parameters, on all cores.
 //!
 //! ```
@@ -83,7 +86,51 @@ pub enum Output {
     Every(f64),
 }
 
-/// What a simulation does: the time span, method, output and an optional event.
+/// The most work one run may do: steps taken and samples recorded.
+///
+/// A run that would exceed either ends with the status
+/// [`StepBudget`](Status::StepBudget) or [`SampleBudget`](Status::SampleBudget)
+/// and the trajectory so far, so that no input (a stiff system, a tiny output
+/// spacing) can make a run take unbounded time or memory. The defaults allow
+/// 10⁷ of each: a few seconds of work for a compiled model, and at most
+/// 10⁷ · (1 + n + m + 2) · 8 bytes of samples.
+///
+/// ```
+/// use kinodyn::sim::{Budget, FnSystem, Input, Method, Options, Status, simulate};
+/// // ẋ = 1 at the step 0.01 to t = 1 takes 100 steps; a budget of 10 ends it at t = 0.1
+/// let sys = FnSystem::new(1, 0, |_t, _x: &[f64], _u: &[f64], dx: &mut [f64]| dx[0] = 1.0);
+/// let opts = Options::new(0.0, 1.0, Method::Rk4 { dt: 0.01 })
+///     .with_budget(Budget { max_steps: 10, ..Budget::default() });
+/// let traj = simulate(&sys, &mut Input::constant(&[]), &[0.0], &opts).unwrap();
+/// assert_eq!(traj.status, Status::StepBudget);
+/// assert_eq!(traj.stats.accepted_steps, 10);
+/// assert!((traj.last().unwrap().0 - 0.1).abs() < 1e-12);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// The most steps, accepted and rejected together (≥ 1).
+    pub max_steps: u64,
+    /// The most samples recorded, the initial one included (≥ 1).
+    pub max_samples: usize,
+}
+
+impl Budget {
+    /// The default of both bounds, 10⁷.
+    pub const DEFAULT_LIMIT: usize = 10_000_000;
+}
+
+impl Default for Budget {
+    /// 10⁷ steps and 10⁷ samples.
+    fn default() -> Self {
+        Budget {
+            max_steps: Budget::DEFAULT_LIMIT as u64,
+            max_samples: Budget::DEFAULT_LIMIT,
+        }
+    }
+}
+
+/// What a simulation does: the time span, method, output, an optional event and
+/// the budget.
 #[derive(Clone, Debug)]
 pub struct Options {
     /// Initial time t₀ (s).
@@ -96,10 +143,13 @@ pub struct Options {
     pub output: Output,
     /// Stop where this condition crosses zero.
     pub event: Option<Event>,
+    /// The most steps and samples of the run.
+    pub budget: Budget,
 }
 
 impl Options {
-    /// From t0 to tf with `method`, samples at the steps, no event.
+    /// From t0 to tf with `method`, samples at the steps, no event, the default
+    /// [`Budget`].
     pub fn new(t0: f64, tf: f64, method: Method) -> Self {
         Options {
             t0,
@@ -107,7 +157,14 @@ impl Options {
             method,
             output: Output::Steps,
             event: None,
+            budget: Budget::default(),
         }
+    }
+
+    /// These options with the budget `budget`.
+    pub fn with_budget(mut self, budget: Budget) -> Self {
+        self.budget = budget;
+        self
     }
 
     /// These options with the output `output`.
@@ -205,6 +262,12 @@ fn check(opts: &Options) -> Result<(), SimError> {
         if !(d.is_finite() && d > 0.0) {
             return bad("dt", "the output spacing must be positive");
         }
+    }
+    if opts.budget.max_steps == 0 {
+        return bad("max-steps", "the step budget must be at least 1");
+    }
+    if opts.budget.max_samples == 0 {
+        return bad("max-samples", "the sample budget must be at least 1");
     }
     Ok(())
 }

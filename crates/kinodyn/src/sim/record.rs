@@ -1,8 +1,15 @@
 //! Output sampling: at accepted steps, or on a grid t₀ + k·Δ through the
 //! integrator's dense output.
+//!
+//! The recorder also ends runs: a sample with a value that is NaN or infinite
+//! (state, input, energy, constraint residual) is not recorded and ends the run
+//! with `non_finite` (except the initial sample, which is kept, so that the run
+//! shows what it started from); a sample beyond the budget's `max_samples` ends
+//! it with `sample_budget`. The integrators ask [`Recorder::stopped`] after
+//! each step.
 
 use super::event::Watch;
-use super::rhs::{Rhs, check_finite};
+use super::rhs::{Rhs, all_finite, check_finite};
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
 use super::{Method, Options, Output};
@@ -18,7 +25,10 @@ fn expected_samples(opts: &Options) -> usize {
         (Output::Steps, _) => 1022.0,
     };
     // `as` saturates (∞ to usize::MAX, NaN to 0)
-    (rows.ceil() as usize).saturating_add(2).min(1 << 20)
+    (rows.ceil() as usize)
+        .saturating_add(2)
+        .min(1 << 20)
+        .min(opts.budget.max_samples)
 }
 
 /// The samples of a run as they are produced.
@@ -30,17 +40,20 @@ pub(crate) struct Recorder {
     /// Index k of the next grid time t₀ + k·Δ.
     next: u64,
     x: Vec<f64>,
+    /// The most samples to record.
+    max_samples: usize,
+    /// Why the run must end, once a sample could not be recorded.
+    stop: Option<Status>,
 }
 
 impl Recorder {
     /// A recorder with the initial sample (t0, x0).
     pub(crate) fn new<S: System + ?Sized>(
-        output: Output,
-        t0: f64,
-        tf: f64,
+        opts: &Options,
         x0: &[f64],
         rhs: &mut Rhs<'_, S>,
     ) -> Self {
+        let (output, t0, tf) = (opts.output, opts.t0, opts.tf);
         let sys = rhs.sys;
         let mut r = Recorder {
             traj: Trajectory::empty(
@@ -55,27 +68,37 @@ impl Recorder {
             tf,
             next: 1,
             x: vec![0.0; x0.len()],
+            max_samples: opts.budget.max_samples,
+            stop: None,
         };
-        r.push(t0, x0, rhs);
+        r.record(t0, x0, rhs);
+        let tr = &r.traj;
+        let diagnostics = [&tr.energy, &tr.constraint_residual];
+        let finite = all_finite(x0)
+            && tr.u.last().is_some_and(all_finite)
+            && diagnostics.into_iter().flatten().all(|d| all_finite(d));
+        if !finite {
+            r.stop = Some(Status::NonFinite);
+        }
         r
     }
 
     /// The start of a run of `opts` from (t₀, x₀): the recorder with the first
     /// sample, the watch of the event if there is one, and whether the method
     /// must provide dense output (samples between steps or an event to locate).
-    /// `Err` with the finished trajectory if x₀ is not finite.
+    /// `Err` with the finished trajectory if the initial sample is not finite.
     pub(crate) fn start<'e, S: System + ?Sized>(
         opts: &'e Options,
         x0: &[f64],
         rhs: &mut Rhs<'_, S>,
     ) -> Result<(Self, Option<Watch<'e>>, bool), Box<Trajectory>> {
-        let mut rec = Recorder::new(opts.output, opts.t0, opts.tf, x0, rhs);
+        let mut rec = Recorder::new(opts, x0, rhs);
         rec.traj
             .reserve(expected_samples(opts), x0.len(), rhs.n_inputs());
-        let watch = opts.event.as_ref().map(|e| Watch::new(e, opts.t0, x0));
-        if let Some(st) = check_finite(x0) {
+        if let Some(st) = check_finite(x0).or(rec.stop) {
             return Err(Box::new(rec.finish(opts.t0, x0, st, rhs)));
         }
+        let watch = opts.event.as_ref().map(|e| Watch::new(e, opts.t0, x0));
         let dense_needed = rec.needs_dense() || watch.is_some();
         Ok((rec, watch, dense_needed))
     }
@@ -108,9 +131,16 @@ impl Recorder {
         self.spacing.is_some()
     }
 
-    /// Appends the sample (t, x, u(t, x), diagnostics).
+    /// Why the run must end, if a sample could not be recorded
+    /// (`non_finite`, `sample_budget`).
     #[inline(always)]
-    pub(crate) fn push<S: System + ?Sized>(&mut self, t: f64, x: &[f64], rhs: &mut Rhs<'_, S>) {
+    pub(crate) fn stopped(&self) -> Option<Status> {
+        self.stop
+    }
+
+    /// Appends the sample (t, x, u(t, x), diagnostics) as it is.
+    #[inline(always)]
+    fn record<S: System + ?Sized>(&mut self, t: f64, x: &[f64], rhs: &mut Rhs<'_, S>) {
         let tr = &mut self.traj;
         tr.t.push(t);
         tr.x.push(x);
@@ -120,6 +150,45 @@ impl Recorder {
         }
         if let Some(r) = tr.constraint_residual.as_mut() {
             r.push(rhs.sys.constraint_residual(x).unwrap_or(f64::NAN));
+        }
+    }
+
+    /// Appends the sample (t, x, u(t, x), diagnostics) if the budget has room
+    /// and its values are finite; otherwise records nothing and sets the status
+    /// that ends the run.
+    #[inline(always)]
+    pub(crate) fn push<S: System + ?Sized>(&mut self, t: f64, x: &[f64], rhs: &mut Rhs<'_, S>) {
+        if self.stop.is_some() {
+            return;
+        }
+        if self.traj.t.len() >= self.max_samples {
+            self.stop = Some(Status::SampleBudget);
+            return;
+        }
+        let sys = rhs.sys;
+        let energy = match self.traj.energy {
+            Some(_) => sys.energy(x).unwrap_or(f64::NAN),
+            None => 0.0,
+        };
+        let residual = match self.traj.constraint_residual {
+            Some(_) => sys.constraint_residual(x).unwrap_or(f64::NAN),
+            None => 0.0,
+        };
+        let u = rhs.input_at(t, x);
+        let finite = t.is_finite() && all_finite(x) && all_finite(u);
+        if !(finite && all_finite(&[energy, residual])) {
+            self.stop = Some(Status::NonFinite);
+            return;
+        }
+        let tr = &mut self.traj;
+        tr.t.push(t);
+        tr.x.push(x);
+        tr.u.push(u);
+        if let Some(e) = tr.energy.as_mut() {
+            e.push(energy);
+        }
+        if let Some(r) = tr.constraint_residual.as_mut() {
+            r.push(residual);
         }
     }
 
@@ -140,7 +209,7 @@ impl Recorder {
         let close = 1e-9 * d;
         loop {
             let s = self.t0 + self.next as f64 * d;
-            if s > t_new + close || s > self.tf - close {
+            if s > t_new + close || s > self.tf - close || self.stop.is_some() {
                 break;
             }
             self.next += 1;
@@ -156,7 +225,9 @@ impl Recorder {
     }
 
     /// The trajectory, ending with the sample (t, x) (added unless it is the
-    /// last one already), with its status.
+    /// last one already), with its status; or, where a sample could not be
+    /// recorded, ending with the last sample recorded and the status that
+    /// stopped it.
     pub(crate) fn finish<S: System + ?Sized>(
         mut self,
         t: f64,
@@ -167,7 +238,7 @@ impl Recorder {
         if self.traj.t.last() != Some(&t) {
             self.push(t, x, rhs);
         }
-        self.traj.status = status;
+        self.traj.status = self.stop.unwrap_or(status);
         self.traj.stats.rhs_evaluations = rhs.evals;
         self.traj
     }
@@ -180,5 +251,12 @@ impl Recorder {
     /// Counts a rejected step.
     pub(crate) fn rejected(&mut self) {
         self.traj.stats.rejected_steps += 1;
+    }
+
+    /// The steps taken so far, accepted and rejected.
+    #[inline(always)]
+    pub(crate) fn steps(&self) -> u64 {
+        let st = &self.traj.stats;
+        (st.accepted_steps + st.rejected_steps) as u64
     }
 }

@@ -6,7 +6,8 @@
 //! t₀ + k·h; a step that would cross an input breakpoint or t_f is split there.
 //! Between steps (output spacing, events) the state is the cubic Hermite
 //! interpolant of the step's ends and slopes (one more evaluation per step, made
-//! only where needed).
+//! only where needed). The run ends with `step_budget` once it has taken the
+//! budget's `max_steps` steps.
 
 use super::Options;
 use super::record::Recorder;
@@ -127,6 +128,9 @@ pub(crate) fn run<S: System + ?Sized>(
     let mut k: u64 = 0;
     let mut bp = breakpoints.iter().copied().peekable();
     while t < tf {
+        if rec.steps() >= opts.budget.max_steps {
+            return rec.finish(t, &x, Status::StepBudget, rhs);
+        }
         let grid = t0 + (k + 1) as f64 * dt;
         let grid = if grid > tf - 1e-9 * dt { tf } else { grid };
         while bp.peek().is_some_and(|&b| b <= t) {
@@ -162,6 +166,9 @@ pub(crate) fn run<S: System + ?Sized>(
         let dense = |s: f64, out: &mut [f64]| herm.eval(s, out);
         if let Some((te, xe)) = rec.step_or_event(watch.as_mut(), (t, target), &x_new, dense, rhs) {
             return rec.finish(te, &xe, Status::Event, rhs);
+        }
+        if let Some(st) = rec.stopped() {
+            return rec.finish(t, &x, st, rhs);
         }
         t = target;
         std::mem::swap(&mut x, &mut x_new);

@@ -3,7 +3,8 @@
 
 use super::samples::Samples;
 use serde::Serialize;
-use std::fmt::Write;
+use std::fmt::Write as _;
+use std::io::{self, Write};
 
 /// How a simulation ended (the `status` of the JSON output).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -16,10 +17,19 @@ pub enum Status {
     /// The adaptive step fell below 10⁻¹⁴·max(|t|, |t_f − t₀|) (a finite-time
     /// blow-up or a discontinuity the method cannot step over).
     StepUnderflow,
-    /// A state, or the right-hand side, became NaN or infinite.
+    /// A state, the right-hand side, or a recorded value (the input, the energy,
+    /// the constraint residual) became NaN or infinite; the last sample is the
+    /// last one whose values are all finite.
     NonFinite,
     /// The system reported a singular mass matrix.
     SingularMassMatrix,
+    /// The run took the most steps (accepted and rejected) its
+    /// [`Budget`](super::Budget) allows before reaching t_f; the last sample is
+    /// the state reached.
+    StepBudget,
+    /// The run recorded the most samples its [`Budget`](super::Budget) allows
+    /// before reaching t_f; the last sample is the last one within the budget.
+    SampleBudget,
 }
 
 impl Status {
@@ -31,6 +41,8 @@ impl Status {
             Status::StepUnderflow => "step_underflow",
             Status::NonFinite => "non_finite",
             Status::SingularMassMatrix => "singular_mass_matrix",
+            Status::StepBudget => "step_budget",
+            Status::SampleBudget => "sample_budget",
         }
     }
 
@@ -150,13 +162,45 @@ impl Trajectory {
     }
 
     /// The CSV text: a header `t,STATE...,INPUT...[,energy][,constraint_residual]`
-    /// and one row per sample, numbers in Rust's shortest round-trip form.
+    /// and one row per sample, numbers in Rust's shortest round-trip form
+    /// ([`write_csv`](Trajectory::write_csv) into a string).
     ///
     /// # Panics
     /// If the numbers of names differ from n or m, or the columns (`t`, `x`,
     /// `u` and the diagnostics present) have different lengths (programmer
     /// misuse).
     pub fn to_csv<S: AsRef<str>, T: AsRef<str>>(&self, states: &[S], inputs: &[T]) -> String {
+        let mut out = Vec::new();
+        self.write_csv(&mut out, states, inputs)
+            .expect("writing to memory does not fail");
+        String::from_utf8(out).expect("the CSV text is UTF-8")
+    }
+
+    /// Writes the CSV text of [`to_csv`](Trajectory::to_csv) to `w` row by row,
+    /// without building it in memory.
+    ///
+    /// # Errors
+    /// The writer's.
+    ///
+    /// # Panics
+    /// As [`to_csv`](Trajectory::to_csv).
+    pub fn write_csv<W: Write + ?Sized, S: AsRef<str>, T: AsRef<str>>(
+        &self,
+        w: &mut W,
+        states: &[S],
+        inputs: &[T],
+    ) -> io::Result<()> {
+        writeln!(w, "{}", self.csv_header(states, inputs))?;
+        self.write_csv_rows(w, "")
+    }
+
+    /// The CSV header row (no line break): `t`, the state names, the input
+    /// names, then `energy` and `constraint_residual` where recorded.
+    ///
+    /// # Panics
+    /// If there are samples and the numbers of names differ from n or m
+    /// (programmer misuse).
+    pub fn csv_header<S: AsRef<str>, T: AsRef<str>>(&self, states: &[S], inputs: &[T]) -> String {
         if let (Some(x), Some(u)) = (self.x.first(), self.u.first()) {
             assert_eq!(x.len(), states.len(), "to_csv: state names");
             assert_eq!(u.len(), inputs.len(), "to_csv: input names");
@@ -170,28 +214,60 @@ impl Trajectory {
         if self.constraint_residual.is_some() {
             header.push("constraint_residual");
         }
-        let mut out = header.join(",");
-        out.push('\n');
-        for k in 0..self.t.len() {
-            let mut row: Vec<f64> = vec![self.t[k]];
-            row.extend(&self.x[k]);
-            row.extend(&self.u[k]);
-            row.extend(self.energy.as_ref().map(|e| e[k]));
-            row.extend(self.constraint_residual.as_ref().map(|r| r[k]));
-            for (i, v) in row.iter().enumerate() {
-                if i > 0 {
-                    out.push(',');
-                }
-                let _ = write!(out, "{v}");
+        header.join(",")
+    }
+
+    /// Writes the CSV rows (no header), each preceded by `prefix` (`""`, or a
+    /// batch's `"7,"`), one row of numbers per sample.
+    ///
+    /// # Errors
+    /// The writer's.
+    ///
+    /// # Panics
+    /// If the columns have different lengths (programmer misuse).
+    pub fn write_csv_rows<W: Write + ?Sized>(&self, w: &mut W, prefix: &str) -> io::Result<()> {
+        let rows = self.t.len();
+        assert!(
+            self.x.len() == rows
+                && self.u.len() == rows
+                && self.energy.as_ref().is_none_or(|e| e.len() == rows)
+                && self
+                    .constraint_residual
+                    .as_ref()
+                    .is_none_or(|r| r.len() == rows),
+            "to_csv: columns of equal length"
+        );
+        let mut line = String::new();
+        for k in 0..rows {
+            line.clear();
+            line.push_str(prefix);
+            let _ = write!(line, "{}", self.t[k]);
+            let diagnostics = [&self.energy, &self.constraint_residual];
+            let values = self.x[k]
+                .iter()
+                .chain(&self.u[k])
+                .chain(diagnostics.into_iter().flatten().map(|d| &d[k]));
+            for v in values {
+                let _ = write!(line, ",{v}");
             }
-            out.push('\n');
+            line.push('\n');
+            w.write_all(line.as_bytes())?;
         }
-        out
+        Ok(())
     }
 
     /// The JSON text: keys `t`, `x`, `u`, `status`, `energy` and
     /// `constraint_residual` where present, and `stats`.
     pub fn to_json(&self) -> String {
         serde_json::to_string(self).expect("a trajectory serialises")
+    }
+
+    /// Writes the JSON text of [`to_json`](Trajectory::to_json) to `w` as it is
+    /// produced, without building it in memory.
+    ///
+    /// # Errors
+    /// The writer's.
+    pub fn write_json<W: Write>(&self, w: W) -> io::Result<()> {
+        serde_json::to_writer(w, self).map_err(io::Error::from)
     }
 }
