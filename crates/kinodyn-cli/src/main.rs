@@ -25,6 +25,7 @@ mod dynamic;
 mod dynamic_code;
 mod extension;
 mod factored;
+mod files;
 mod input;
 mod kinematic;
 mod plot_units;

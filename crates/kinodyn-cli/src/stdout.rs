@@ -26,6 +26,20 @@ pub fn print(text: &str) -> anyhow::Result<()> {
     }
 }
 
+/// Writes on stdout through `write`, buffered; a closed pipe ends the output
+/// quietly, any other write failure is an error. For output too large to build
+/// in memory first (a trajectory's JSON).
+pub fn print_with(write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> anyhow::Result<()> {
+    let stdout = std::io::stdout().lock();
+    let mut w = std::io::BufWriter::with_capacity(1 << 16, stdout);
+    match write(&mut w).and_then(|()| w.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(anyhow::anyhow!("writing to stdout: {e}"))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// Prints `text` and a line break.
 pub fn println(text: &str) -> anyhow::Result<()> {
     print(&format!("{text}\n"))

@@ -7,12 +7,18 @@
 //! `--wheelbase L` the vehicle on the path is a car of wheelbase L (m) instead of an
 //! arrow. `--json` prints what was drawn: `file`, `input`, `samples`, and
 //! `pictures` (each `{"kind": …, "columns": […]}`).
+//!
+//! FILE.csv is read up to `--max-input-bytes`; a value that is not finite is bad
+//! input naming the line and column. `-o` may not be FILE.csv itself, and is
+//! checked to be writable before the file is read.
 
 use crate::args::split_list;
+use crate::files::{DEFAULT_MAX_INPUT_BYTES, Paths, read_limited, write_bytes};
 use crate::input::BadInput;
 use clap::Args;
 use kinodyn::plot::{self, Data, PlotError, TrajectoryOptions, Vehicle};
 use serde_json::json;
+use std::path::Path;
 
 /// Arguments of `kinodyn plot`.
 #[derive(Debug, Args)]
@@ -35,6 +41,9 @@ pub struct PlotArgs {
     /// The SVG file to write.
     #[arg(short = 'o', long = "out", value_name = "FILE.svg")]
     out: String,
+    /// The largest FILE.csv read, in bytes.
+    #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAX_INPUT_BYTES)]
+    max_input_bytes: u64,
     /// Print one JSON object instead of plain text.
     #[arg(long)]
     json: bool,
@@ -73,8 +82,13 @@ fn columns(
 
 /// Runs `kinodyn plot`.
 pub fn run(args: PlotArgs) -> anyhow::Result<()> {
-    let text = std::fs::read_to_string(&args.file)
-        .map_err(|e| BadInput(format!("{}: cannot read: {e}", args.file)))?;
+    let (input, out) = (Path::new(&args.file), Path::new(&args.out));
+    Paths::new()
+        .input("FILE.csv", input)
+        .output("-o", out)
+        .check()?;
+    let text = read_limited(input, args.max_input_bytes)
+        .map_err(|e| BadInput(format!("{}: {e}", args.file)))?;
     let data = Data::from_csv(&text).map_err(|e| {
         BadInput(format!(
             "{}:{}: field {}: {}",
@@ -108,8 +122,7 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
     let drawing = plot::trajectory_svg(&data, &opts).map_err(|e| match e {
         PlotError::UnknownColumn { role, .. } => BadInput(format!("--{role}: {e}")),
     })?;
-    std::fs::write(&args.out, &drawing.svg)
-        .map_err(|e| anyhow::anyhow!("-o {}: cannot write: {e}", args.out))?;
+    write_bytes("-o", out, drawing.svg.as_bytes())?;
     if args.json {
         crate::stdout::println(
             &json!({

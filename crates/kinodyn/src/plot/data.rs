@@ -88,11 +88,13 @@ impl Data {
     }
 
     /// The columns of a CSV text: a header row of names, then rows of numbers (Rust's
-    /// float syntax, `NaN` and `inf` included). Blank lines, a leading byte-order mark
-    /// and CRLF line ends are skipped.
+    /// float syntax). Blank lines, a leading byte-order mark and CRLF line ends are
+    /// skipped.
     ///
     /// Fails on an empty text, an empty or repeated name, a row with another number
-    /// of fields than the header, or a field that is not a number.
+    /// of fields than the header, or a field that is not a finite number: a
+    /// trajectory file with `NaN` or `inf` is refused where the value stands
+    /// (`Data::new` takes such values, and the pictures break their curves there).
     pub fn from_csv(text: &str) -> Result<Data, CsvError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
@@ -142,6 +144,18 @@ impl Data {
                     field: i + 1,
                     message: format!("`{}` is not a number (column `{}`)", f.trim(), names[i]),
                 })?;
+                if !v.is_finite() {
+                    return Err(CsvError {
+                        line,
+                        field: i + 1,
+                        message: format!(
+                            "`{}` is not a finite number (column `{}`); no point can be drawn \
+                             for it",
+                            f.trim(),
+                            names[i]
+                        ),
+                    });
+                }
                 columns[i].push(v);
             }
         }
@@ -206,6 +220,12 @@ mod tests {
         assert_eq!((e.line, e.field), (1, 2));
         assert!(Data::from_csv("\n\n").is_err());
         assert!(Data::from_csv("0,1\n").is_err());
+        // values that are not finite cannot be drawn: refused where they stand
+        for bad in ["inf", "NaN", "-inf"] {
+            let e = Data::from_csv(&format!("t,x\n0,1\n0.5,{bad}\n")).unwrap_err();
+            assert_eq!((e.line, e.field), (3, 2), "{bad}");
+            assert!(e.message.contains("column `x`"), "{}", e.message);
+        }
         // a byte-order mark and CRLF line ends (as spreadsheets save) are not data
         let d = Data::from_csv("\u{feff}t,x\r\n0,1\r\n0.5,2\r\n").unwrap();
         assert_eq!(d.column("t").unwrap(), [0.0, 0.5]);

@@ -11,17 +11,25 @@
 //! - On stdout, the summary: runs per status, and over the runs the min, mean and
 //!   max of the final state and of the energy drift.
 //!
+//! The runs are streamed: each is written to `--out` as soon as the runs before it
+//! are, and only the summary is kept, so that the memory of a batch is that of a
+//! few runs whatever N ([`kinodyn::sim::batch::run_each`]).
+//!
 //! The batch exits with code 1 when any run ended in a failure status.
 
 use super::Setup;
-use super::output::{self, OutFormat, energy_drift};
+use super::output::{self, Names, OutFormat, RunJson, energy_drift};
 use super::progress::Progress;
+use crate::files::AtomicFile;
 use crate::input::BadInput;
 use crate::report::Element;
 use kinodyn::model::Model;
-use kinodyn::sim::batch::{self, BatchError, BatchResult, BatchSpec, Nominal, Vary};
+use kinodyn::sim::Trajectory;
+use kinodyn::sim::batch::{self, BatchError, BatchSpec, Draw, Nominal, Summary, Vary};
 use serde_json::{Map, Value, json};
-use std::fmt::Write;
+use std::fmt::Write as _;
+use std::io::{self, Write};
+use std::ops::ControlFlow;
 use std::path::Path;
 use std::sync::Mutex;
 
@@ -50,9 +58,7 @@ pub fn spec(
         ));
     }
     if runs > MAX_RUNS {
-        return Err(BadInput(format!(
-            "--batch {runs}: at most {MAX_RUNS} runs (every run's trajectory is kept in memory)"
-        )));
+        return Err(BadInput(format!("--batch {runs}: at most {MAX_RUNS} runs")));
     }
     let mut ranges: Vec<Vary> = Vec::with_capacity(vary.len());
     for text in vary {
@@ -81,14 +87,72 @@ pub fn varied_parameters(spec: &BatchSpec, model: &Model) -> Vec<String> {
         .collect()
 }
 
-/// The statistics of a list of numbers: (min, mean, max), or `None` if empty.
-fn stats(values: &[f64]) -> Option<(f64, f64, f64)> {
-    if values.is_empty() {
-        return None;
+/// The min, mean and max of the runs' energy drifts, summed in run order.
+#[derive(Debug, Clone, Copy)]
+struct Drifts {
+    min: f64,
+    sum: f64,
+    max: f64,
+    count: usize,
+}
+
+impl Drifts {
+    fn new() -> Drifts {
+        Drifts {
+            min: f64::INFINITY,
+            sum: 0.0,
+            max: f64::NEG_INFINITY,
+            count: 0,
+        }
     }
-    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    Some((lo, values.iter().sum::<f64>() / values.len() as f64, hi))
+
+    fn add(&mut self, d: f64) {
+        self.min = self.min.min(d);
+        self.max = self.max.max(d);
+        self.sum += d;
+        self.count += 1;
+    }
+
+    /// (min, mean, max), or `None` if no run records an energy.
+    fn stats(&self) -> Option<(f64, f64, f64)> {
+        (self.count > 0).then(|| (self.min, self.sum / self.count as f64, self.max))
+    }
+}
+
+/// What the batch writes to `--out`, run by run.
+struct Writer<'a> {
+    format: OutFormat,
+    w: &'a mut (dyn Write + Send),
+    names: Names<'a>,
+}
+
+impl Writer<'_> {
+    /// Run i: its CSV rows (the header first for run 0) or its JSON object in the
+    /// array.
+    fn run(&mut self, i: usize, draw: &Draw, traj: &Trajectory) -> io::Result<()> {
+        match self.format {
+            OutFormat::Csv => {
+                if i == 0 {
+                    let header = traj.csv_header(self.names.states, self.names.inputs);
+                    writeln!(self.w, "run,{header}")?;
+                }
+                traj.write_csv_rows(self.w, &format!("{i},"))
+            }
+            OutFormat::Json => {
+                self.w.write_all(if i == 0 { b"[" } else { b"," })?;
+                output::write_json(self.w, &RunJson::new(traj, &self.names, Some((i, draw))))
+            }
+        }
+    }
+
+    /// The end of the file after the last run.
+    fn end(&mut self, runs: usize) -> io::Result<()> {
+        match self.format {
+            OutFormat::Json if runs == 0 => self.w.write_all(b"[]"),
+            OutFormat::Json => self.w.write_all(b"]"),
+            OutFormat::Csv => Ok(()),
+        }
+    }
 }
 
 /// Runs the batch, writes `--out`, prints the summary.
@@ -116,26 +180,57 @@ pub fn run(
             .unwrap_or_else(|p| p.into_inner())
             .instance(draw)
     };
-    let bar = Progress::new(spec.runs as u64, "runs");
-    let result = batch::run(spec, &nominal, &s.opts, &s.input, make, &|done, _| {
-        bar.set(done as u64)
+    let mut file = match (out, path) {
+        (Some(format), Some(path)) => Some((format, AtomicFile::create("--out", path)?)),
+        _ => None,
+    };
+    let mut writer = file.as_mut().map(|(format, f)| Writer {
+        format: *format,
+        w: f.writer(),
+        names: s.names(),
     });
+    let mut drifts = Drifts::new();
+    let mut failed_write: Option<io::Error> = None;
+    let bar = Progress::new(spec.runs as u64, "runs");
+    let summary = batch::run_each(
+        spec,
+        &nominal,
+        &s.opts,
+        &s.input,
+        make,
+        &|done, _| bar.set(done as u64),
+        &mut |i, draw, traj| {
+            if let Some(d) = energy_drift(traj) {
+                drifts.add(d);
+            }
+            if let Some(w) = writer.as_mut() {
+                if let Err(e) = w.run(i, draw, traj) {
+                    failed_write = Some(e);
+                    return ControlFlow::Break(());
+                }
+            }
+            ControlFlow::Continue(())
+        },
+    );
     bar.finish();
-    let result = result.map_err(|e| batch_error(e, s))?;
-    if let (Some(format), Some(path)) = (out, path) {
-        let text = match format {
-            OutFormat::Csv => runs_csv(&result, s),
-            OutFormat::Json => runs_json(&result, s).to_string(),
-        };
-        output::write(path, &text)?;
+    let summary = summary.map_err(|e| batch_error(e, s))?;
+    if let Some(mut w) = writer {
+        if failed_write.is_none() {
+            failed_write = w.end(summary.runs).err();
+        }
+    }
+    if let Some((_, f)) = file {
+        if let Some(e) = failed_write {
+            return Err(f.error(&e));
+        }
+        f.commit()?;
     }
     if json {
-        output::print(&format!("{}\n", summary_json(&result, s, spec)))?;
+        output::print(&format!("{}\n", summary_json(&summary, &drifts, s, spec)))?;
     } else {
-        output::print(&summary_text(&result, s, spec))?;
+        output::print(&summary_text(&summary, &drifts, s, spec))?;
     }
-    let failed: usize = result
-        .summary
+    let failed: usize = summary
         .status
         .iter()
         .filter(|(st, _)| !st.is_success())
@@ -176,46 +271,10 @@ fn batch_error(e: BatchError, s: &Setup) -> anyhow::Error {
     }
 }
 
-/// Every run's samples as one CSV: `run`, then the columns of a single run.
-fn runs_csv(result: &BatchResult, s: &Setup) -> String {
-    let mut out = String::new();
-    for (i, traj) in result.runs.iter().enumerate() {
-        let csv = traj.to_csv(&s.states, &s.inputs);
-        let mut lines = csv.lines();
-        let header = lines.next().unwrap_or("");
-        if i == 0 {
-            let _ = writeln!(out, "run,{header}");
-        }
-        for line in lines {
-            let _ = writeln!(out, "{i},{line}");
-        }
-    }
-    out
-}
-
-/// Every run as a JSON array.
-fn runs_json(result: &BatchResult, s: &Setup) -> Value {
-    Value::Array(
-        result
-            .runs
-            .iter()
-            .zip(&result.draws)
-            .enumerate()
-            .map(|(i, (traj, d))| output::run_json(traj, s, Some((i, d))))
-            .collect(),
-    )
-}
-
-/// The energy drifts of the runs that record the energy.
-fn drifts(result: &BatchResult) -> Vec<f64> {
-    result.runs.iter().filter_map(energy_drift).collect()
-}
-
 /// The summary as JSON: `runs`, `seed`, `vary`, `status` (runs per status),
 /// `states`, `final_min`, `final_mean`, `final_max`, and `energy_drift` ({min, mean,
 /// max}) where the model has an energy.
-fn summary_json(result: &BatchResult, s: &Setup, spec: &BatchSpec) -> Value {
-    let sum = &result.summary;
+fn summary_json(sum: &Summary, drifts: &Drifts, s: &Setup, spec: &BatchSpec) -> Value {
     let mut o = Map::new();
     o.insert("runs".into(), json!(sum.runs));
     o.insert("seed".into(), json!(spec.seed));
@@ -235,7 +294,7 @@ fn summary_json(result: &BatchResult, s: &Setup, spec: &BatchSpec) -> Value {
     o.insert("final_min".into(), json!(sum.final_min));
     o.insert("final_mean".into(), json!(sum.final_mean));
     o.insert("final_max".into(), json!(sum.final_max));
-    if let Some((lo, mean, hi)) = stats(&drifts(result)) {
+    if let Some((lo, mean, hi)) = drifts.stats() {
         o.insert(
             "energy_drift".into(),
             json!({"min": lo, "mean": mean, "max": hi}),
@@ -246,8 +305,7 @@ fn summary_json(result: &BatchResult, s: &Setup, spec: &BatchSpec) -> Value {
 }
 
 /// The summary for a person.
-fn summary_text(result: &BatchResult, s: &Setup, spec: &BatchSpec) -> String {
-    let sum = &result.summary;
+fn summary_text(sum: &Summary, drifts: &Drifts, s: &Setup, spec: &BatchSpec) -> String {
     let mut out = format!(
         "{}, {}: {} runs, seed {}\n",
         s.model.name(),
@@ -270,30 +328,47 @@ fn summary_text(result: &BatchResult, s: &Setup, spec: &BatchSpec) -> String {
         .map(|(st, n)| format!("{st} {n}"))
         .collect();
     let _ = writeln!(out, "status:  {}", counts.join(", "));
-    let width = s.states.iter().map(String::len).max().unwrap_or(0).max(5);
+    // padded by hand: a format width is at most 65,535, a name may be longer
+    let width = s
+        .states
+        .iter()
+        .map(|n| n.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(5);
     let _ = writeln!(
         out,
-        "final {:<w$} {:>14} {:>14} {:>14}",
-        "state",
+        "final {} {:>14} {:>14} {:>14}",
+        padded("state", width),
         "min",
         "mean",
         "max",
-        w = width
     );
     for (i, name) in s.states.iter().enumerate() {
         let _ = writeln!(
             out,
-            "      {name:<width$} {:>14} {:>14} {:>14}",
+            "      {} {:>14} {:>14} {:>14}",
+            padded(name, width),
             sum.final_min[i].text(),
             sum.final_mean[i].text(),
             sum.final_max[i].text()
         );
     }
-    if let Some((lo, mean, hi)) = stats(&drifts(result)) {
+    if let Some((lo, mean, hi)) = drifts.stats() {
         let _ = writeln!(
             out,
             "energy drift max |E - E(0)|: min {lo:.3e}, mean {mean:.3e}, max {hi:.3e} J"
         );
     }
+    out
+}
+
+/// `text` followed by spaces to `width` characters.
+fn padded(text: &str, width: usize) -> String {
+    let mut out = text.to_string();
+    out.extend(std::iter::repeat_n(
+        ' ',
+        width.saturating_sub(text.chars().count()),
+    ));
     out
 }

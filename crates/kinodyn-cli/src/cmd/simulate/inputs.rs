@@ -11,9 +11,11 @@
 //!   inputs in order, interpolated linearly (or held, `--hold`);
 //!
 //! or u = 0 when none is given. Parameters enter at their nominal values, so a
-//! parameter a batch varies may not appear in an expression.
+//! parameter a batch varies may not appear in an expression. The files are read
+//! up to `--max-input-bytes`.
 
 use crate::args::expressions;
+use crate::files::read_limited;
 use crate::input::BadInput;
 use kinodyn::model::Model;
 use kinodyn::sim::{ExpressionInput, Input, Interpolation, Piecewise, Segment, Table};
@@ -33,6 +35,8 @@ pub struct Sources<'a> {
     pub table: Option<&'a Path>,
     /// `--hold`: zero-order hold of the table's samples.
     pub hold: bool,
+    /// `--max-input-bytes`: the largest file read.
+    pub max_bytes: u64,
 }
 
 /// What an input expression may name, and what it must not.
@@ -73,10 +77,10 @@ pub fn signal(
         return Ok(Input::Piecewise(Piecewise::new(0.0, segments)));
     }
     if let Some(path) = given.segments_file {
-        return segments_file(&names, path);
+        return segments_file(&names, path, given.max_bytes);
     }
     if let Some(path) = given.table {
-        return table(inputs, path, given.hold);
+        return table(inputs, path, given.hold, given.max_bytes);
     }
     if given.hold {
         return Err(BadInput(
@@ -170,10 +174,10 @@ fn positive_duration(what: &str, text: &str) -> Result<f64, BadInput> {
 }
 
 /// `--segments FILE.json`.
-fn segments_file(names: &Names<'_>, path: &Path) -> Result<Input, BadInput> {
+fn segments_file(names: &Names<'_>, path: &Path, max_bytes: u64) -> Result<Input, BadInput> {
     let shown = path.display();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| BadInput(format!("--segments {shown}: cannot read: {e}")))?;
+    let text =
+        read_limited(path, max_bytes).map_err(|e| BadInput(format!("--segments {shown}: {e}")))?;
     let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
         BadInput(format!(
             "--segments {shown}:{}:{}: {e}",
@@ -220,10 +224,10 @@ fn segments_file(names: &Names<'_>, path: &Path) -> Result<Input, BadInput> {
 }
 
 /// `--u-table FILE.csv`.
-fn table(inputs: &[String], path: &Path, hold: bool) -> Result<Input, BadInput> {
+fn table(inputs: &[String], path: &Path, hold: bool, max_bytes: u64) -> Result<Input, BadInput> {
     let shown = path.display();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| BadInput(format!("--u-table {shown}: cannot read: {e}")))?;
+    let text =
+        read_limited(path, max_bytes).map_err(|e| BadInput(format!("--u-table {shown}: {e}")))?;
     let how = if hold {
         Interpolation::ZeroOrderHold
     } else {

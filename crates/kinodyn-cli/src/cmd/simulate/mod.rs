@@ -10,8 +10,12 @@
 //! The run starts at t = 0. Defaults: `--method dopri5` with `--rtol 1e-9 --atol
 //! 1e-9` (also the tolerances of `--method dop853`, Dormand–Prince 8(5,3)); without
 //! `--u`, u = 0. A run that ends with a status other than `finished`
-//! or `event` writes the trajectory so far (to `--out`, and to stdout with `--json`)
-//! and exits with code 1.
+//! or `event` (a failure, or a budget of `--max-steps` or `--max-samples` reached)
+//! writes the trajectory so far (to `--out`, and to stdout with `--json`) and exits
+//! with code 1.
+//!
+//! Before any work, the files are checked ([`crate::files::Paths`]): an output that
+//! is an input or another output, or that cannot be written, is bad input.
 //!
 //! With `--batch N`, N runs draw the `--vary` ranges from `--seed` ([`batch`]).
 
@@ -24,16 +28,18 @@ mod progress;
 mod system;
 
 use crate::args::{ModelArgs, numbers};
+use crate::files::{DEFAULT_MAX_INPUT_BYTES, Paths};
 use crate::input::BadInput;
 use clap::{Args, ValueEnum};
 use kinodyn::compiled::Baumgarte;
 use kinodyn::model::Model;
 use kinodyn::sim::{
-    Dop853Options, Dopri5Options, Input, Method, Options, Output, SimError, System, simulate,
+    Budget, Dop853Options, Dopri5Options, Input, Method, Options, Output, SimError, Status, System,
+    Trajectory, simulate,
 };
-use output::OutFormat;
+use output::{OutFormat, RunJson};
 use std::cell::Cell;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use system::{Family, Form};
 
 /// The default relative and absolute tolerances of `--method dopri5` and `dop853`.
@@ -137,6 +143,17 @@ pub struct SimulateArgs {
     /// parameter, `--vary theta=-0.5..0.5`; repeatable.
     #[arg(long, value_name = "NAME=LO..HI", allow_hyphen_values = true)]
     vary: Vec<String>,
+    /// The most steps (accepted and rejected) a run may take; a run that needs
+    /// more ends with the status `step_budget`.
+    #[arg(long, value_name = "N", default_value_t = Budget::DEFAULT_LIMIT as u64)]
+    max_steps: u64,
+    /// The most samples a run may record (the initial one included); a run that
+    /// would record more ends with the status `sample_budget`.
+    #[arg(long, value_name = "N", default_value_t = Budget::DEFAULT_LIMIT)]
+    max_samples: usize,
+    /// The largest input file read (`--u-table`, `--segments`), in bytes.
+    #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAX_INPUT_BYTES)]
+    max_input_bytes: u64,
     /// Print one JSON object instead of plain text.
     #[arg(long)]
     json: bool,
@@ -155,11 +172,44 @@ struct Setup {
     method: MethodArg,
 }
 
+/// The files of the command: the model file (when MODEL is a path), `--u-table` and
+/// `--segments` read; `--out` and `--plot` written.
+fn paths(args: &SimulateArgs) -> Paths {
+    let mut paths = Paths::new();
+    let model = Path::new(&args.model.model);
+    if model.is_file() {
+        paths.input("MODEL", model);
+    }
+    for (flag, file) in [("--u-table", &args.u_table), ("--segments", &args.segments)] {
+        if let Some(f) = file {
+            paths.input(flag, f);
+        }
+    }
+    for (flag, file) in [("--out", &args.out), ("--plot", &args.plot)] {
+        if let Some(f) = file {
+            paths.output(flag, f);
+        }
+    }
+    paths
+}
+
+impl Setup {
+    /// The names a run's JSON lists.
+    fn names(&self) -> output::Names<'_> {
+        output::Names {
+            states: &self.states,
+            inputs: &self.inputs,
+            method: self.method.name(),
+        }
+    }
+}
+
 /// Runs `kinodyn simulate`.
 pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
+    let out = args.out.as_deref().map(OutFormat::of).transpose()?;
+    paths(&args).check()?;
     let loaded = args.model.load()?;
     let model = loaded.model;
-    let out = args.out.as_deref().map(OutFormat::of).transpose()?;
     let spec = batch::spec(args.batch, args.seed, &args.vary)?;
     if let (Some(plot), Some(_)) = (&args.plot, &spec) {
         return Err(BadInput(format!(
@@ -191,6 +241,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         segments_file: args.segments.as_deref(),
         table: args.u_table.as_deref(),
         hold: args.hold,
+        max_bytes: args.max_input_bytes,
     };
     let input = inputs::signal(sources, &inputs, &states, &model, &varied)?;
     let opts = options(&args)?;
@@ -237,23 +288,23 @@ fn single(
     bar.finish();
     let traj = traj?;
     if let (Some(format), Some(path)) = (out, path) {
-        let text = match format {
-            OutFormat::Csv => traj.to_csv(&s.states, &s.inputs),
-            OutFormat::Json => output::run_json(&traj, s, None).to_string(),
-        };
-        output::write(path, &text)?;
+        output::write_run(path, format, &traj, s)?;
     }
     let drawing = match plot {
         Some(file) => Some(picture::draw(file, &s.model, &traj, &s.states, &s.inputs)?),
         None => None,
     };
     if json {
-        let mut j = output::run_json(&traj, s, None);
+        let mut j = RunJson::new(&traj, &s.names(), None);
         if let (Some(file), Some(d)) = (plot, &drawing) {
-            j["plot"] =
-                serde_json::json!({"file": file.display().to_string(), "pictures": d.pictures});
+            j.plot = Some(
+                serde_json::json!({"file": file.display().to_string(), "pictures": d.pictures}),
+            );
         }
-        output::print(&format!("{j}\n"))?;
+        crate::stdout::print_with(|w| {
+            output::write_json(w, &j)?;
+            w.write_all(b"\n")
+        })?;
     } else {
         let mut text = output::run_text(&traj, s);
         if let (Some(file), Some(d)) = (plot, &drawing) {
@@ -268,12 +319,31 @@ fn single(
     if traj.status.is_success() {
         Ok(())
     } else {
-        let t = traj.last().map_or(s.opts.t0, |(t, _)| t);
-        Err(anyhow::anyhow!(
-            "the run ended with status `{}` at t = {t} s; the trajectory up to there is written",
-            traj.status
-        ))
+        Err(anyhow::anyhow!("{}", ended(&traj, &s.opts)))
     }
+}
+
+/// Why a run that did not succeed ended: its status and time, and the flag that
+/// raises a budget it reached.
+fn ended(traj: &Trajectory, opts: &Options) -> String {
+    let t = traj.last().map_or(opts.t0, |(t, _)| t);
+    let budget = match traj.status {
+        Status::StepBudget => format!(
+            " (it took the {} steps of --max-steps; raise it to go on)",
+            opts.budget.max_steps
+        ),
+        Status::SampleBudget => format!(
+            " (it recorded the {} samples of --max-samples; raise it, or give a larger --dt)",
+            opts.budget.max_samples
+        ),
+        Status::NonFinite => " (a value became NaN or infinite after it)".to_string(),
+        _ => String::new(),
+    };
+    format!(
+        "the run ended with status `{}` at t = {t} s{budget}; the trajectory up to there is \
+         written",
+        traj.status
+    )
 }
 
 /// A setup the simulator rejects: its options are user input, named by flag.
@@ -299,9 +369,37 @@ fn positive(flag: &str, text: &str, what: &str) -> Result<f64, BadInput> {
     }
 }
 
-/// The most samples (or rk4 steps) `--tf`/`--dt` may ask of one run: each sample
-/// is kept in memory.
-const MAX_SAMPLES: f64 = 1e7;
+/// The samples of a grid of spacing `dt` over [0, `tf`]: the grid times before
+/// t_f (within 10⁻⁹·dt), and t_f.
+fn grid_samples(tf: f64, dt: f64) -> f64 {
+    (tf / dt - 1e-9).ceil().max(1.0) + 1.0
+}
+
+/// A run whose grid asks for more than its budget, refused before it starts:
+/// rk4's steps over `--max-steps`, its samples (or dopri5's and dop853's at the
+/// spacing `--dt`) over `--max-samples`.
+fn check_grid(method: MethodArg, tf: f64, dt: f64, text: &str, b: &Budget) -> Result<(), BadInput> {
+    let samples = grid_samples(tf, dt);
+    let what = if method == MethodArg::Rk4 {
+        "steps"
+    } else {
+        "samples"
+    };
+    let over = |flag: &str, limit: f64| {
+        BadInput(format!(
+            "--dt {text}: tf/dt = {:.3e} {what}, more than the {limit:e} a run may take \
+             (--{flag}); give a larger --dt, or raise --{flag}",
+            tf / dt
+        ))
+    };
+    if method == MethodArg::Rk4 && samples - 1.0 > b.max_steps as f64 {
+        return Err(over("max-steps", b.max_steps as f64));
+    }
+    if samples > b.max_samples as f64 {
+        return Err(over("max-samples", b.max_samples as f64));
+    }
+    Ok(())
+}
 
 /// The time span, method and output from `--tf`, `--method`, `--rtol`, `--atol`,
 /// `--dt`.
@@ -326,16 +424,24 @@ fn options(args: &SimulateArgs) -> Result<Options, BadInput> {
         tolerance("rtol", &args.rtol)?,
         tolerance("atol", &args.atol)?,
     );
-    if let (Some(dt), Some(text)) = (dt, &args.dt) {
-        if tf / dt > MAX_SAMPLES {
-            return Err(BadInput(format!(
-                "--dt {text}: tf/dt = {:.3e} steps or samples, more than the {MAX_SAMPLES:e} a run \
-                 may record; give a larger --dt",
-                tf / dt
-            )));
-        }
+    if args.max_steps == 0 {
+        return Err(BadInput(
+            "--max-steps 0: a run needs at least 1 step".to_string(),
+        ));
     }
-    Ok(match args.method {
+    if args.max_samples == 0 {
+        return Err(BadInput(
+            "--max-samples 0: a run records at least its initial sample".to_string(),
+        ));
+    }
+    let budget = Budget {
+        max_steps: args.max_steps,
+        max_samples: args.max_samples,
+    };
+    if let (Some(dt), Some(text)) = (dt, &args.dt) {
+        check_grid(args.method, tf, dt, text, &budget)?;
+    }
+    let opts = match args.method {
         MethodArg::Rk4 => {
             let dt = dt.ok_or_else(|| {
                 BadInput("--dt: --method rk4 needs its step, e.g. --dt 0.01".to_string())
@@ -361,7 +467,8 @@ fn options(args: &SimulateArgs) -> Result<Options, BadInput> {
                 None => opts,
             }
         }
-    })
+    };
+    Ok(opts.with_budget(budget))
 }
 
 /// `--baumgarte ALPHA[,BETA]`: α and β (s⁻¹), finite and ≥ 0; β defaults to α.

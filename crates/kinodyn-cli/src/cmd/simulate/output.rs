@@ -1,12 +1,18 @@
 //! What a run prints and writes: the JSON object of a trajectory, its text summary,
 //! the `--out` file.
+//!
+//! The trajectory's CSV and JSON are written as they are produced, through a
+//! buffer, never built in memory first: a run of N samples needs the memory of
+//! its samples (8 bytes a value) and a fixed buffer, not that of its text.
 
 use super::Setup;
 use crate::input::BadInput;
 use crate::report::Element;
 use kinodyn::sim::Trajectory;
 use kinodyn::sim::batch::Draw;
-use serde_json::{Map, Value, json};
+use serde::Serialize;
+use serde::ser::{SerializeMap, Serializer};
+use std::io::{self, Write};
 use std::path::Path;
 
 /// The format of `--out`, from the file's extension.
@@ -37,10 +43,22 @@ impl OutFormat {
     }
 }
 
-/// Writes `text` to `path`, or fails naming `--out` and the file.
-pub fn write(path: &Path, text: &str) -> anyhow::Result<()> {
-    std::fs::write(path, text)
-        .map_err(|e| anyhow::anyhow!("--out {}: cannot write the file: {e}", path.display()))
+/// Writes the trajectory of one run to `path` in `format`.
+pub fn write_run(
+    path: &Path,
+    format: OutFormat,
+    traj: &Trajectory,
+    s: &Setup,
+) -> anyhow::Result<()> {
+    crate::files::write_atomic("--out", path, |w| match format {
+        OutFormat::Csv => traj.write_csv(w, &s.states, &s.inputs),
+        OutFormat::Json => write_json(w, &RunJson::new(traj, &s.names(), None)),
+    })
+}
+
+/// Writes `value` as JSON to `w`.
+pub fn write_json(w: &mut dyn Write, value: &impl Serialize) -> io::Result<()> {
+    serde_json::to_writer(w, value).map_err(io::Error::from)
 }
 
 /// The energy drift max_k |E(t_k) − E(t₀)| (J) over the finite samples, where the
@@ -60,29 +78,74 @@ pub fn energy_drift(traj: &Trajectory) -> Option<f64> {
 
 /// A trajectory as JSON: the contract's `t`, `x`, `u`, `energy` or
 /// `constraint_residual`, `status`, then `stats`, `states`, `inputs`, `method` and
-/// `energy_drift`; a batch's run also has `run` first (`run`: its index and draw).
-pub fn run_json(traj: &Trajectory, s: &Setup, run: Option<(usize, &Draw)>) -> Value {
-    let mut o = Map::new();
-    if let Some((i, draw)) = run {
-        o.insert("run".into(), json!(i));
-        o.insert("x0".into(), json!(draw.x0));
-        let p: Map<String, Value> = draw
-            .params
-            .iter()
-            .map(|(n, v)| (n.clone(), json!(v)))
-            .collect();
-        o.insert("params".into(), Value::Object(p));
+/// `energy_drift`; a batch's run also has `run`, `x0` and `params` first (its
+/// index and draw), a drawn run `plot` last. Serialised as it is written.
+#[derive(Serialize)]
+pub struct RunJson<'a> {
+    #[serde(flatten)]
+    run: Option<RunHead<'a>>,
+    #[serde(flatten)]
+    traj: &'a Trajectory,
+    states: &'a [String],
+    inputs: &'a [String],
+    method: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    energy_drift: Option<f64>,
+    /// What `--plot` drew: `file` and `pictures`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plot: Option<serde_json::Value>,
+}
+
+/// A batch run's index and draw.
+#[derive(Serialize)]
+struct RunHead<'a> {
+    run: usize,
+    x0: &'a [f64],
+    params: Params<'a>,
+}
+
+/// The drawn parameters as an object, by name in the order drawn.
+struct Params<'a>(&'a [(String, f64)]);
+
+impl Serialize for Params<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (name, value) in self.0 {
+            map.serialize_entry(name, value)?;
+        }
+        map.end()
     }
-    if let Ok(Value::Object(t)) = serde_json::to_value(traj) {
-        o.extend(t);
+}
+
+/// The names a run's JSON lists: its states, inputs and method.
+#[derive(Clone, Copy, Debug)]
+pub struct Names<'a> {
+    /// The state names (n).
+    pub states: &'a [String],
+    /// The input names (m).
+    pub inputs: &'a [String],
+    /// The method's name.
+    pub method: &'static str,
+}
+
+impl<'a> RunJson<'a> {
+    /// The JSON of `traj` of a run of `names`, with the batch run `run` (index and
+    /// draw) where it is one.
+    pub fn new(traj: &'a Trajectory, names: &Names<'a>, run: Option<(usize, &'a Draw)>) -> Self {
+        RunJson {
+            run: run.map(|(i, d)| RunHead {
+                run: i,
+                x0: &d.x0,
+                params: Params(&d.params),
+            }),
+            traj,
+            states: names.states,
+            inputs: names.inputs,
+            method: names.method,
+            energy_drift: energy_drift(traj),
+            plot: None,
+        }
     }
-    o.insert("states".into(), json!(s.states));
-    o.insert("inputs".into(), json!(s.inputs));
-    o.insert("method".into(), json!(s.method.name()));
-    if let Some(d) = energy_drift(traj) {
-        o.insert("energy_drift".into(), json!(d));
-    }
-    Value::Object(o)
 }
 
 /// `name = value, …` of a state.
