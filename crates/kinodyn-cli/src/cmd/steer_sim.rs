@@ -1,7 +1,7 @@
-//! The plan of `kinodyn steer` run through the model's own simulation (its
-//! [`KinematicSystem`], q̇ = G(q)v compiled from the model file), and drawn.
+//! The plan of `kinodyn steer` run through the model's own simulation (q̇ = G(q)v
+//! compiled from the model file by [`kinodyn::compiled::system`]), and drawn.
 
-use kinodyn::compiled::{CompiledKinematics, KinematicSystem};
+use kinodyn::compiled::{self, Form, SystemSpec};
 use kinodyn::model::Model;
 use kinodyn::plan::{Plan, PlanSimulation, Pose, simulate_plan};
 use kinodyn::plot::{self, Data, Drawing, TrajectoryOptions};
@@ -22,7 +22,7 @@ pub struct Simulated {
 /// Simulates `plan` from `start` through the model's kinematics at rtol = atol =
 /// 10⁻¹².
 pub fn simulate(model: &Model, plan: &Plan, start: &[f64]) -> anyhow::Result<Simulated> {
-    let system = kinematic_system(model)
+    let system = compiled::system(model, &SystemSpec::in_form(Form::Kinematic))
         .map_err(|e| anyhow::anyhow!("compiling the model's kinematics: {e}"))?;
     let how = PlanSimulation::default();
     let trajectory = simulate_plan(plan, &system, start, how)
@@ -39,27 +39,6 @@ pub fn simulate(model: &Model, plan: &Plan, start: &[f64]) -> anyhow::Result<Sim
         inputs: system.input_names(),
         how,
     })
-}
-
-/// The model's q̇ = G(q)v compiled, G as [`kinodyn::derive::kinematics`] gives it
-/// (the file's, or derived from the constraints).
-fn kinematic_system(model: &Model) -> anyhow::Result<KinematicSystem> {
-    if model.kinematics_g().is_some() {
-        return Ok(KinematicSystem::from_model(model)?);
-    }
-    let k = kinodyn::derive::kinematics(model)?;
-    let compiled = CompiledKinematics::new(
-        &model.coordinate_symbols(),
-        &k.g,
-        &model.parameter_bindings(),
-    )?;
-    let states = model
-        .coordinate_names()
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    let inputs = k.inputs.iter().map(|v| v.to_string()).collect();
-    Ok(KinematicSystem::new(compiled, states, inputs))
 }
 
 /// The pictures of the simulated plan written to `file`: the path with the vehicle

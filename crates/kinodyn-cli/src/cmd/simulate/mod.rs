@@ -22,7 +22,6 @@
 mod batch;
 mod inputs;
 mod output;
-mod parametric;
 mod picture;
 mod progress;
 mod system;
@@ -31,7 +30,7 @@ use crate::args::{ModelArgs, numbers};
 use crate::files::{DEFAULT_MAX_INPUT_BYTES, Paths};
 use crate::input::BadInput;
 use clap::{Args, ValueEnum};
-use kinodyn::compiled::Baumgarte;
+use kinodyn::compiled::{Baumgarte, SystemFamily};
 use kinodyn::model::Model;
 use kinodyn::sim::{
     Budget, Dop853Options, Dopri5Options, Input, Method, Options, Output, SimError, Status, System,
@@ -40,7 +39,7 @@ use kinodyn::sim::{
 use output::{OutFormat, RunJson};
 use std::cell::Cell;
 use std::path::{Path, PathBuf};
-use system::{Family, Form};
+use system::FormArg;
 
 /// The default relative and absolute tolerances of `--method dopri5` and `dop853`.
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
@@ -116,7 +115,7 @@ pub struct SimulateArgs {
     dt: Option<String>,
     /// How a constrained dynamic model is simulated (default reduced).
     #[arg(long, value_enum)]
-    form: Option<Form>,
+    form: Option<FormArg>,
     /// The Baumgarte gains of --form multipliers, `ALPHA` or `ALPHA,BETA` (s⁻¹;
     /// default 10,10; 0 switches the stabilisation off).
     #[arg(long, value_name = "ALPHA[,BETA]", allow_hyphen_values = true)]
@@ -163,7 +162,7 @@ pub struct SimulateArgs {
 /// and options.
 struct Setup {
     model: Model,
-    family: Family,
+    family: SystemFamily,
     states: Vec<String>,
     inputs: Vec<String>,
     x0: Vec<f64>,
@@ -232,8 +231,8 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         args.pseudo_accelerations,
         !varied.is_empty(),
     )?;
-    let states = family.nominal.state_names();
-    let inputs = family.nominal.input_names();
+    let states = family.nominal().state_names();
+    let inputs = family.nominal().input_names();
     let x0 = numbers("x0", &args.x0, &states)?;
     let sources = inputs::Sources {
         u: args.u.as_deref(),
@@ -277,7 +276,7 @@ fn single(
 ) -> anyhow::Result<()> {
     let bar = progress::Progress::new(progress::PER_MILLE, "simulate");
     let tracked = progress::Tracked {
-        system: &s.family.nominal,
+        system: s.family.nominal(),
         progress: &bar,
         t0: s.opts.t0,
         tf: s.opts.tf,

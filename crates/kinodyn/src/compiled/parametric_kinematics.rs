@@ -1,17 +1,37 @@
 //! A kinematic model q̇ = G(q, p)v whose parameters p stay inputs of the compiled
 //! tape, so that a batch sets each run's draw of p without compiling again.
+//!
+//! The tape evaluates G (n × m) at (q, p); q̇ᵢ = Σ_c G_ic v_c is summed in column
+//! order. With p set, it agrees with [`super::KinematicSystem`], whose p are
+//! folded in, to rounding (the folded tape may simplify with the constants).
 
-use kinodyn::mechanics::MechanicsError;
-use kinodyn::model::Model;
-use kinodyn::sim::{System, SystemError};
+use crate::mechanics::MechanicsError;
+use crate::sim::{System, SystemError};
 use kinodyn_sym::compile::Workspace;
-use kinodyn_sym::{Symbol, Tape, compile};
+use kinodyn_sym::{Expr, Symbol, Tape, compile};
 use std::cell::RefCell;
 use std::sync::Arc;
 
-/// q̇ = G(q, p)v: G (n × m) compiled with inputs (q, p).
+/// q̇ = G(q, p)v: G (n × m) compiled with inputs (q, p), as a [`System`] of state
+/// q (n) and inputs v (m).
+///
+/// ```
+/// use kinodyn::compiled::{ParametricKinematicSystem, feasible_velocities};
+/// use kinodyn::model::Model;
+/// use kinodyn::sim::System;
+/// let car = Model::load("car_rwd").unwrap();
+/// let g = feasible_velocities(&car).unwrap();
+/// let p: Vec<_> = car.parameter_bindings();
+/// let names = car.coordinate_names().iter().map(|s| s.to_string()).collect();
+/// let mut s = ParametricKinematicSystem::new(&car.coordinate_symbols(), &g.g, &p, names, g.names)
+///     .unwrap();
+/// s.set_parameters(&[2.0, 0.6]); // l = 2 m, phi_max
+/// let mut qdot = [0.0; 4];
+/// s.rhs(0.0, &[0.0, 0.0, 0.0, 0.5], &[1.0, 0.0], &mut qdot).unwrap();
+/// assert!((qdot[2] - 0.5f64.tan() / 2.0).abs() < 1e-15); // θ̇ = v tan φ / l
+/// ```
 #[derive(Debug, Clone)]
-pub struct ParametricKinematics {
+pub struct ParametricKinematicSystem {
     n: usize,
     m: usize,
     tape: Arc<Tape>,
@@ -28,26 +48,31 @@ struct Scratch {
     ws: Workspace,
 }
 
-impl ParametricKinematics {
-    /// The model's G(q, p) with every parameter p a tape input, set to its current
-    /// value. Fails when the model gives no G.
-    pub fn from_model(model: &Model) -> Result<ParametricKinematics, MechanicsError> {
-        let g = model
-            .kinematics_g()
-            .ok_or_else(|| MechanicsError::NoKinematics(model.name().to_string()))?;
-        let n = model.coordinates().len();
+impl ParametricKinematicSystem {
+    /// G(q, p) (n rows of m entries) in the coordinates `q`, with the symbols of
+    /// `parameters` as tape inputs set to their values; `state_names` (n) and
+    /// `input_names` (m) name q and v.
+    ///
+    /// # Panics
+    /// If the numbers of names do not match G (programmer misuse).
+    pub fn new(
+        q: &[Symbol],
+        g: &[Vec<Expr>],
+        parameters: &[(Symbol, f64)],
+        state_names: Vec<String>,
+        input_names: Vec<String>,
+    ) -> Result<ParametricKinematicSystem, MechanicsError> {
+        let n = q.len();
         let m = g.first().map_or(0, Vec::len);
-        let flat: Vec<_> = g.iter().flatten().cloned().collect();
-        let mut inputs: Vec<Symbol> = model.coordinate_symbols();
-        inputs.extend(model.parameters().iter().map(|p| p.symbol));
+        assert_eq!(state_names.len(), n, "n state names");
+        assert_eq!(input_names.len(), m, "m input names");
+        let flat: Vec<Expr> = g.iter().flatten().cloned().collect();
+        let mut inputs: Vec<Symbol> = q.to_vec();
+        inputs.extend(parameters.iter().map(|(s, _)| *s));
         let tape = compile(&flat, &inputs)?;
         let mut args = vec![0.0; n];
-        args.extend(model.parameters().iter().map(|p| p.value));
-        let input_names = match model.kinematics_inputs() {
-            Some(names) => names.to_vec(),
-            None => (1..=m).map(|i| format!("v{i}")).collect(),
-        };
-        Ok(ParametricKinematics {
+        args.extend(parameters.iter().map(|(_, v)| *v));
+        Ok(ParametricKinematicSystem {
             n,
             m,
             scratch: RefCell::new(Scratch {
@@ -56,16 +81,13 @@ impl ParametricKinematics {
                 ws: tape.workspace(),
             }),
             tape: Arc::new(tape),
-            state_names: model
-                .coordinate_names()
-                .iter()
-                .map(|s| s.to_string())
-                .collect(),
+            state_names,
             input_names,
         })
     }
 
-    /// Sets the parameter values p, in the model's parameter order.
+    /// Sets the parameter values p, in the order they were given to
+    /// [`new`](Self::new).
     ///
     /// # Panics
     /// On a length mismatch (programmer misuse).
@@ -77,7 +99,7 @@ impl ParametricKinematics {
     }
 }
 
-impl System for ParametricKinematics {
+impl System for ParametricKinematicSystem {
     fn dim(&self) -> usize {
         self.n
     }
@@ -105,14 +127,28 @@ impl System for ParametricKinematics {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use kinodyn::compiled::KinematicSystem;
+    use crate::compiled::{KinematicSystem, feasible_velocities};
+    use crate::model::Model;
 
     /// With its parameters set, the parametric G equals the one compiled with them
     /// folded in (the car's wheelbase l enters θ̇ = v tan φ / l).
     #[test]
     fn agrees_with_the_folded_model() {
         let car = Model::load("car_rwd").unwrap();
-        let mut p = ParametricKinematics::from_model(&car).unwrap();
+        let g = feasible_velocities(&car).unwrap();
+        let names = car
+            .coordinate_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let mut p = ParametricKinematicSystem::new(
+            &car.coordinate_symbols(),
+            &g.g,
+            &car.parameter_bindings(),
+            names,
+            g.names,
+        )
+        .unwrap();
         let names: Vec<&str> = car.parameters().iter().map(|p| p.name.as_str()).collect();
         let values: Vec<f64> = names
             .iter()

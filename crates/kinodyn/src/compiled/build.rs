@@ -1,0 +1,100 @@
+//! The one constructor from a model and a form to a runnable system.
+//!
+//! [`system`] derives the form's equations from the model file (the equations of
+//! motion, G(q) given or spanning the null space of Aᵀ, the reduced model or the
+//! multiplier form) and compiles them to tapes with the model's parameter values
+//! folded in as exact constants. [`super::family`] builds the systems of one model
+//! that differ only in parameter values.
+
+use super::{
+    CompiledKinematics, CompiledSystem, CompiledSystemError, DynamicSystem, ExtendedSystem, Form,
+    KinematicSystem, MultiplierSystem, PseudoAccelerationSystem, ReducedSystem, SystemSpec,
+    feasible_velocities,
+};
+use crate::model::Model;
+
+/// The model compiled in the form `spec` asks for (its own, [`Form::of`], by
+/// default), with its current parameter values.
+///
+/// - [`Form::Kinematic`]: q̇ = G(q)v, x = q (n), inputs v (m); G is the file's, or
+///   spans the null space of Aᵀ ([`feasible_velocities`]).
+/// - [`Form::Unconstrained`]: ẋ = (q̇, M⁻¹(Bu − b)), x = (q, q̇) (2n), energy T + V.
+/// - [`Form::DynamicExtension`]: ẋ = (G(q)v, a), x = (q, v) (n + m), inputs a (m).
+/// - [`Form::Reduced`]: q̇ = Gv, v̇ = M⁻¹(Bu − b), x = (q, v), residual max |Aᵀq̇|.
+/// - [`Form::Multipliers`]: K q̈ + n = Aλ + S u, x = (q, q̇), Baumgarte gains.
+/// - [`Form::PseudoAccelerations`]: q̇ = Gv, v̇ = a, x = (q, v), inputs a (m).
+///
+/// Fails with [`CompiledSystemError::FormDoesNotApply`] when the form needs another
+/// kind of model (checked before any derivation), and when the model's pieces
+/// cannot be derived or compiled.
+///
+/// ```
+/// use kinodyn::compiled::{self, Baumgarte, Form, SystemSpec};
+/// use kinodyn::model::Model;
+/// use kinodyn::sim::System;
+/// let uni = Model::load("unicycle_dynamic").unwrap();
+/// let reduced = compiled::system(&uni, &SystemSpec::default()).unwrap();
+/// assert_eq!(reduced.state_names(), ["x", "y", "theta", "v", "omega"]);
+/// let spec = SystemSpec::in_form(Form::Multipliers { baumgarte: Baumgarte::default() });
+/// let full = compiled::system(&uni, &spec).unwrap();
+/// assert_eq!(full.dim(), 6); // (q, q̇)
+/// let pendulum = Model::load("pendulum").unwrap();
+/// assert!(compiled::system(&pendulum, &SystemSpec::in_form(Form::Reduced)).is_err());
+/// ```
+pub fn system(model: &Model, spec: &SystemSpec) -> Result<CompiledSystem, CompiledSystemError> {
+    Ok(match applicable_form(model, spec)? {
+        Form::Kinematic => CompiledSystem::Kinematic(kinematic_system(model)?),
+        Form::Unconstrained => CompiledSystem::Unconstrained(DynamicSystem::from_model(model)?),
+        Form::DynamicExtension => {
+            CompiledSystem::DynamicExtension(ExtendedSystem::from_model(model)?)
+        }
+        Form::Reduced => CompiledSystem::Reduced(ReducedSystem::from_model(model)?),
+        Form::Multipliers { baumgarte } => {
+            CompiledSystem::Multipliers(MultiplierSystem::from_model(model, baumgarte)?)
+        }
+        Form::PseudoAccelerations => {
+            CompiledSystem::PseudoAccelerations(PseudoAccelerationSystem::from_model(model)?)
+        }
+    })
+}
+
+/// The form `spec` asks of `model`, if it applies to the model's kind.
+pub(super) fn applicable_form(
+    model: &Model,
+    spec: &SystemSpec,
+) -> Result<Form, CompiledSystemError> {
+    let form = spec.form_for(model);
+    if form.model_kind() == model.kind() {
+        Ok(form)
+    } else {
+        Err(CompiledSystemError::FormDoesNotApply {
+            form,
+            model: model.name().to_string(),
+            kind: model.kind(),
+        })
+    }
+}
+
+/// q̇ = G(q)v of a kinematic model, G given or derived, parameters folded in.
+fn kinematic_system(model: &Model) -> Result<KinematicSystem, CompiledSystemError> {
+    let g = feasible_velocities(model)?;
+    let kinematics = CompiledKinematics::new(
+        &model.coordinate_symbols(),
+        &g.g,
+        &model.parameter_bindings(),
+    )?;
+    Ok(KinematicSystem::new(
+        kinematics,
+        coordinate_names(model),
+        g.names,
+    ))
+}
+
+/// The names of the n coordinates q, owned.
+pub(super) fn coordinate_names(model: &Model) -> Vec<String> {
+    model
+        .coordinate_names()
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+}
