@@ -6,7 +6,7 @@
 
 use kinodyn::compiled::{self, Baumgarte, CompiledSystemError, Form, SystemSpec};
 use kinodyn::constrained_dynamics::ConstrainedDynamicsError;
-use kinodyn::model::{Model, builtin};
+use kinodyn::model::{Model, ModelKind, builtin};
 use kinodyn::sim::batch::{self, BatchSpec, Nominal, Vary};
 use kinodyn::sim::{Dopri5Options, Input, Method, Options, System, Trajectory, simulate};
 use std::sync::Mutex;
@@ -115,7 +115,8 @@ fn a_form_the_model_does_not_take_is_refused_before_any_work() {
     ] {
         let e = compiled::system(&pendulum, &SystemSpec::in_form(form)).unwrap_err();
         assert!(
-            matches!(e, CompiledSystemError::FormDoesNotApply { form: f, .. } if f == form),
+            matches!(&e, CompiledSystemError::WrongKind(w)
+                if w.kind == ModelKind::Dynamic && w.needed == form.model_kinds()),
             "{e}"
         );
         let text = e.to_string();

@@ -9,22 +9,22 @@
 use super::{
     CompiledKinematics, CompiledSystem, CompiledSystemError, DynamicSystem, ExtendedSystem, Form,
     KinematicSystem, MultiplierSystem, PseudoAccelerationSystem, ReducedSystem, SystemSpec,
-    feasible_velocities,
 };
+use crate::derive::kinematics;
 use crate::model::Model;
 
 /// The model compiled in the form `spec` asks for (its own, [`Form::of`], by
 /// default), with its current parameter values.
 ///
 /// - [`Form::Kinematic`]: q̇ = G(q)v, x = q (n), inputs v (m); G is the file's, or
-///   spans the null space of Aᵀ ([`feasible_velocities`]).
+///   spans the null space of Aᵀ ([`crate::derive::kinematics`]).
 /// - [`Form::Unconstrained`]: ẋ = (q̇, M⁻¹(Bu − b)), x = (q, q̇) (2n), energy T + V.
 /// - [`Form::DynamicExtension`]: ẋ = (G(q)v, a), x = (q, v) (n + m), inputs a (m).
 /// - [`Form::Reduced`]: q̇ = Gv, v̇ = M⁻¹(Bu − b), x = (q, v), residual max |Aᵀq̇|.
 /// - [`Form::Multipliers`]: K q̈ + n = Aλ + S u, x = (q, q̇), Baumgarte gains.
 /// - [`Form::PseudoAccelerations`]: q̇ = Gv, v̇ = a, x = (q, v), inputs a (m).
 ///
-/// Fails with [`CompiledSystemError::FormDoesNotApply`] when the form needs another
+/// Fails with [`CompiledSystemError::WrongKind`] when the form needs another
 /// kind of model (checked before any derivation), and when the model's pieces
 /// cannot be derived or compiled.
 ///
@@ -63,31 +63,27 @@ pub(super) fn applicable_form(
     model: &Model,
     spec: &SystemSpec,
 ) -> Result<Form, CompiledSystemError> {
-    let form = spec.form_for(model);
-    if form.model_kind() == model.kind() {
-        Ok(form)
-    } else {
-        Err(CompiledSystemError::FormDoesNotApply {
-            form,
-            model: model.name().to_string(),
-            kind: model.kind(),
-        })
-    }
+    Ok(spec.form_for(model).check(model)?)
 }
 
 /// q̇ = G(q)v of a kinematic model, G given or derived, parameters folded in.
 fn kinematic_system(model: &Model) -> Result<KinematicSystem, CompiledSystemError> {
-    let g = feasible_velocities(model)?;
-    let kinematics = CompiledKinematics::new(
+    let k = kinematics(model)?;
+    let compiled = CompiledKinematics::new(
         &model.coordinate_symbols(),
-        &g.g,
+        &k.g,
         &model.parameter_bindings(),
     )?;
     Ok(KinematicSystem::new(
-        kinematics,
+        compiled,
         coordinate_names(model),
-        g.names,
+        symbol_names(&k.inputs),
     ))
+}
+
+/// The names of symbols, owned.
+pub(super) fn symbol_names(symbols: &[kinodyn_sym::Symbol]) -> Vec<String> {
+    symbols.iter().map(|s| s.name().to_string()).collect()
 }
 
 /// The names of the n coordinates q, owned.

@@ -8,8 +8,10 @@
 //! The symbolic ẋ = f(x) + g(x)a is [`crate::dynamic_extension`]'s; this is the
 //! one a simulation runs.
 
-use super::{CompiledKinematics, CompiledSystemError, Form, feasible_velocities};
-use crate::model::{Model, ModelKind};
+use super::build::symbol_names;
+use super::{CompiledKinematics, CompiledSystemError, Form};
+use crate::derive::kinematics;
+use crate::model::Model;
 use crate::sim::{System, SystemError};
 
 /// The compiled dynamic extension, x = (q, v), inputs a = v̇, as a [`System`].
@@ -36,17 +38,12 @@ pub struct ExtendedSystem {
 
 impl ExtendedSystem {
     /// The model's dynamic extension, G(q) compiled with its current parameter
-    /// values. Fails unless the model is of kind [`ModelKind::DynamicExtension`].
+    /// values. Fails unless the model is of kind
+    /// [`ModelKind::DynamicExtension`](crate::model::ModelKind::DynamicExtension).
     pub fn from_model(model: &Model) -> Result<ExtendedSystem, CompiledSystemError> {
-        if model.kind() != ModelKind::DynamicExtension {
-            return Err(CompiledSystemError::FormDoesNotApply {
-                form: Form::DynamicExtension,
-                model: model.name().to_string(),
-                kind: model.kind(),
-            });
-        }
-        let g = feasible_velocities(model)?;
-        let kinematics = CompiledKinematics::new(
+        Form::DynamicExtension.check(model)?;
+        let g = kinematics(model)?;
+        let compiled = CompiledKinematics::new(
             &model.coordinate_symbols(),
             &g.g,
             &model.parameter_bindings(),
@@ -57,9 +54,9 @@ impl ExtendedSystem {
             .map(|s| s.to_string())
             .collect();
         Ok(ExtendedSystem::new(
-            kinematics,
+            compiled,
             q,
-            g.names,
+            symbol_names(&g.inputs),
             model.inputs().to_vec(),
         ))
     }
@@ -192,7 +189,7 @@ mod tests {
         let uni = Model::load("unicycle").unwrap();
         assert!(matches!(
             ExtendedSystem::from_model(&uni),
-            Err(CompiledSystemError::FormDoesNotApply { .. })
+            Err(CompiledSystemError::WrongKind(_))
         ));
     }
 }

@@ -15,13 +15,14 @@
 //! non-finite) is a [`CompiledSystem::InvalidDraw`]: a run of it ends with the
 //! status `non_finite` and the reason, and the other runs go on.
 
-use super::build::{applicable_form, coordinate_names};
+use super::build::{applicable_form, coordinate_names, symbol_names};
 use super::{
     Baumgarte, CompiledDynamics, CompiledSystem, CompiledSystemError, DynamicSystem, Form,
     InvalidDraw, MultiplierSystem, ParametricKinematicSystem, ReducedSystem, SystemSpec,
-    dynamic_state_names, feasible_velocities, system,
+    dynamic_state_names, system,
 };
 use crate::constrained_dynamics::ConstrainedDynamics;
+use crate::derive::kinematics;
 use crate::mechanics::equations_of_motion;
 use crate::model::Model;
 use crate::sim::System;
@@ -207,13 +208,13 @@ pub fn family(model: &Model, spec: &SystemSpec) -> Result<SystemFamily, Compiled
         .collect();
     let (nominal, members) = match form {
         Form::Kinematic => {
-            let g = feasible_velocities(model)?;
+            let g = kinematics(model)?;
             let k = ParametricKinematicSystem::new(
                 &model.coordinate_symbols(),
                 &g.g,
                 &model.parameter_bindings(),
                 coordinate_names(model),
-                g.names,
+                symbol_names(&g.inputs),
             )?;
             (CompiledSystem::ParametricKinematic(k), Members::TapeInputs)
         }

@@ -16,7 +16,7 @@
 //! nonholonomic dynamic model's is the reduced one.
 
 use super::Baumgarte;
-use crate::model::{Model, ModelKind};
+use crate::model::{Model, ModelKind, WrongKind};
 use std::fmt;
 
 /// The equations a model is simulated as (see the module docs for each form's
@@ -61,21 +61,42 @@ impl Form {
         }
     }
 
-    /// The kind of model the form takes.
-    pub fn model_kind(self) -> ModelKind {
+    /// The kinds of model the form takes (one each).
+    pub fn model_kinds(self) -> &'static [ModelKind] {
         match self {
-            Form::Kinematic => ModelKind::Kinematic,
-            Form::Unconstrained => ModelKind::Dynamic,
-            Form::DynamicExtension => ModelKind::DynamicExtension,
+            Form::Kinematic => &[ModelKind::Kinematic],
+            Form::Unconstrained => &[ModelKind::Dynamic],
+            Form::DynamicExtension => &[ModelKind::DynamicExtension],
             Form::Reduced | Form::Multipliers { .. } | Form::PseudoAccelerations => {
-                ModelKind::NonholonomicDynamic
+                &[ModelKind::NonholonomicDynamic]
             }
         }
     }
 
     /// Whether the form keeps constraints (its model is nonholonomic dynamic).
     pub fn is_constrained(self) -> bool {
-        self.model_kind() == ModelKind::NonholonomicDynamic
+        self.model_kinds() == [ModelKind::NonholonomicDynamic]
+    }
+
+    /// The form's equations, as the noun phrase of a [`WrongKind`] error.
+    pub(super) fn equations(self) -> &'static str {
+        match self {
+            Form::Kinematic => "the equations of the kinematic form",
+            Form::Unconstrained => "the equations of the unconstrained form",
+            Form::DynamicExtension => "the equations of the dynamic_extension form",
+            Form::Reduced => "the equations of the reduced form",
+            Form::Multipliers { .. } => "the equations of the multipliers form",
+            Form::PseudoAccelerations => "the equations of the pseudo_accelerations form",
+        }
+    }
+
+    /// `Ok(self)` if the form applies to `model`'s kind, else the [`WrongKind`] error.
+    pub fn check(self, model: &Model) -> Result<Form, WrongKind> {
+        if self.model_kinds().contains(&model.kind()) {
+            Ok(self)
+        } else {
+            Err(WrongKind::new(model, self.equations(), self.model_kinds()))
+        }
     }
 
     /// The form's name: `kinematic`, `unconstrained`, `dynamic_extension`,

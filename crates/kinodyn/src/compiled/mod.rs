@@ -9,7 +9,7 @@
 //!   ẋ = f(x) + g(x)u with q̈ = M⁻¹(Bu − b) by a Cholesky solve; the inverse dynamics
 //!   τ = M q̈ + b; the Jacobians ∂ẋ/∂x and ∂ẋ/∂u; the energy T + V.
 //! - [`CompiledKinematics`]: q̇ = G(q)v and its Jacobians; G given by the model or
-//!   spanning the null space of Aᵀ ([`feasible_velocities`]).
+//!   spanning the null space of Aᵀ ([`crate::derive::kinematics`]).
 //! - [`DynamicSystem`], [`KinematicSystem`], [`ParametricKinematicSystem`],
 //!   [`ExtendedSystem`]: these as [`crate::sim::System`]s.
 //! - [`ReducedSystem`], [`PseudoAccelerationSystem`], [`MultiplierSystem`]: a
@@ -42,7 +42,6 @@ mod dynamics;
 mod error;
 mod extended;
 mod family;
-mod feasible_velocities;
 mod form;
 mod kinematics;
 pub mod lu;
@@ -58,7 +57,6 @@ pub use dynamics::CompiledDynamics;
 pub use error::CompiledSystemError;
 pub use extended::ExtendedSystem;
 pub use family::{SystemFamily, family};
-pub use feasible_velocities::{FeasibleVelocities, feasible_velocities};
 pub use form::{Form, SystemSpec};
 pub use kinematics::CompiledKinematics;
 pub use multipliers::{Baumgarte, MultiplierSystem};

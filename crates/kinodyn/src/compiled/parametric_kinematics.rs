@@ -16,15 +16,16 @@ use std::sync::Arc;
 /// q (n) and inputs v (m).
 ///
 /// ```
-/// use kinodyn::compiled::{ParametricKinematicSystem, feasible_velocities};
+/// use kinodyn::compiled::ParametricKinematicSystem;
+/// use kinodyn::derive::kinematics;
 /// use kinodyn::model::Model;
 /// use kinodyn::sim::System;
 /// let car = Model::load("car_rwd").unwrap();
-/// let g = feasible_velocities(&car).unwrap();
+/// let g = kinematics(&car).unwrap();
 /// let p: Vec<_> = car.parameter_bindings();
-/// let names = car.coordinate_names().iter().map(|s| s.to_string()).collect();
-/// let mut s = ParametricKinematicSystem::new(&car.coordinate_symbols(), &g.g, &p, names, g.names)
-///     .unwrap();
+/// let q = car.coordinate_names().iter().map(|s| s.to_string()).collect();
+/// let v = g.inputs.iter().map(|s| s.to_string()).collect();
+/// let mut s = ParametricKinematicSystem::new(&car.coordinate_symbols(), &g.g, &p, q, v).unwrap();
 /// s.set_parameters(&[2.0, 0.6]); // l = 2 m, phi_max
 /// let mut qdot = [0.0; 4];
 /// s.rhs(0.0, &[0.0, 0.0, 0.0, 0.5], &[1.0, 0.0], &mut qdot).unwrap();
@@ -127,7 +128,8 @@ impl System for ParametricKinematicSystem {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::compiled::{KinematicSystem, feasible_velocities};
+    use crate::compiled::KinematicSystem;
+    use crate::derive::kinematics;
     use crate::model::Model;
 
     /// With its parameters set, the parametric G equals the one compiled with them
@@ -135,7 +137,7 @@ mod tests {
     #[test]
     fn agrees_with_the_folded_model() {
         let car = Model::load("car_rwd").unwrap();
-        let g = feasible_velocities(&car).unwrap();
+        let g = kinematics(&car).unwrap();
         let names = car
             .coordinate_names()
             .iter()
@@ -146,7 +148,7 @@ mod tests {
             &g.g,
             &car.parameter_bindings(),
             names,
-            g.names,
+            g.inputs.iter().map(|s| s.to_string()).collect(),
         )
         .unwrap();
         let names: Vec<&str> = car.parameters().iter().map(|p| p.name.as_str()).collect();

@@ -48,9 +48,7 @@ pub fn build(
         compiled::system(m, &spec).map(SystemFamily::single)
     };
     built.map_err(|e| match e {
-        CompiledSystemError::FormDoesNotApply { .. } => {
-            BadInput(format!("MODEL `{model_arg}`: {e}")).into()
-        }
+        CompiledSystemError::WrongKind(_) => BadInput(format!("MODEL `{model_arg}`: {e}")).into(),
         e => anyhow::Error::new(e),
     })
 }
