@@ -19,14 +19,20 @@ fn tight(rtol: f64) -> Method {
     })
 }
 
-/// Every built-in model, each of its variants, and the test models.
+/// Every built-in model, each of its variants, and every test model of
+/// `tests/data/models` and `tests/data/constrained`.
 fn all_models() -> Vec<Model> {
     let mut models = Vec::new();
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data");
-    let files = [
-        format!("{dir}/models/two_arms.toml"),
-        format!("{dir}/constrained/point_pendulum.toml"),
-    ];
+    let mut files: Vec<String> = ["models", "constrained"]
+        .iter()
+        .flat_map(|sub| std::fs::read_dir(format!("{dir}/{sub}")).unwrap())
+        .map(|entry| entry.unwrap().path())
+        .filter(|path| path.extension().is_some_and(|e| e == "toml"))
+        .map(|path| path.to_str().unwrap().to_string())
+        .collect();
+    files.sort();
+    assert!(files.len() >= 6, "the test models: {files:?}");
     let names = builtin::list()
         .into_iter()
         .map(|(name, _)| name.to_string());
@@ -100,8 +106,9 @@ fn every_model_builds_and_runs_in_every_form_it_takes() {
             runs += 1;
         }
     }
-    // 10 built-ins with 7 variants, 2 test models (the constrained ones in 3 forms).
-    assert!(runs >= 20, "{runs} runs");
+    // 10 built-ins with 7 variants, 6 test models (the constrained ones in up to 3
+    // forms).
+    assert!(runs >= 30, "{runs} runs");
 }
 
 #[test]
