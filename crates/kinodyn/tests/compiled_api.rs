@@ -226,7 +226,8 @@ fn a_batch_of_parameter_draws_equals_the_runs_built_one_by_one() {
         ),
         // parameters as tape inputs: M q̈ + b = B u
         ("pendulum", None, None, ("l", 0.5, 2.0), &[1.0, 0.0], &[0.0]),
-        // the constrained model derived once, compiled per draw
+        // parameters as tape inputs: the reduced model and the multiplier form,
+        // derived once
         (
             "unicycle_dynamic",
             None,

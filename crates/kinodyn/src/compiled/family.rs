@@ -3,23 +3,24 @@
 //!
 //! How a member is made depends on the form:
 //!
-//! - q̇ = G(q, p)v and M(q, p)q̈ + b(q, q̇, p) = B(q, p)u keep every parameter as an
-//!   input of their tapes: a member is a clone of the nominal system with p set,
-//!   nothing is compiled per run.
-//! - The reduced and multiplier forms keep their symbolic constrained model
-//!   (derived once) and compile it with the member's p folded in.
+//! - q̇ = G(q, p)v, M(q, p)q̈ + b(q, q̇, p) = B(q, p)u, the reduced model
+//!   M(q, p)v̇ + b(q, v, p) = B(q, p)u and the multiplier form keep every parameter
+//!   as an input of their tapes (the constrained model derived once): a member is a
+//!   clone of the nominal system with p set, nothing is derived or compiled per run.
+//!   A p at which the model degenerates (a mass matrix that is not positive
+//!   definite, an expression that is not finite) ends that run with a failure
+//!   status.
 //! - The dynamic extension and the pseudo-acceleration form are built again from
-//!   the model file at p (the latter checks det(GᵀS) ≠ 0 at each p).
-//!
-//! A member whose p cannot be compiled (a value that makes an expression
-//! non-finite) is a [`CompiledSystem::InvalidDraw`]: a run of it ends with the
-//! status `non_finite` and the reason, and the other runs go on.
+//!   the model file at p (the latter checks det(GᵀS) ≠ 0 at each p). A member whose
+//!   p cannot be compiled (a value that makes an expression non-finite) is a
+//!   [`CompiledSystem::InvalidDraw`]: a run of it ends with the status `non_finite`
+//!   and the reason, and the other runs go on.
 
 use super::build::{applicable_form, coordinate_names, symbol_names};
 use super::{
-    Baumgarte, CompiledDynamics, CompiledSystem, CompiledSystemError, DynamicSystem, Form,
-    InvalidDraw, MultiplierSystem, ParametricKinematicSystem, ReducedSystem, SystemSpec,
-    dynamic_state_names, system,
+    CompiledDynamics, CompiledSystem, CompiledSystemError, DynamicSystem, Form, InvalidDraw,
+    MultiplierSystem, ParametricKinematicSystem, ReducedSystem, SystemSpec, dynamic_state_names,
+    system,
 };
 use crate::constrained_dynamics::ConstrainedDynamics;
 use crate::derive::kinematics;
@@ -65,18 +66,11 @@ enum Members {
     Compiled(Arc<Compile>),
 }
 
-/// What a member is compiled from.
+/// What a member is compiled from: the model file, in a form.
 #[derive(Debug)]
-enum Compile {
-    /// The symbolic constrained model, in the reduced or the multiplier form.
-    Constrained {
-        dynamics: Box<ConstrainedDynamics>,
-        baumgarte: Option<Baumgarte>,
-        symbols: Vec<Symbol>,
-        state_names: Vec<String>,
-    },
-    /// The model file, in a form.
-    File { model: Box<Model>, form: Form },
+struct Compile {
+    model: Box<Model>,
+    form: Form,
 }
 
 impl Compile {
@@ -86,37 +80,15 @@ impl Compile {
         parameters: &[(String, f64)],
         values: &[f64],
     ) -> Result<CompiledSystem, CompiledSystemError> {
-        match self {
-            Compile::Constrained {
-                dynamics,
-                baumgarte,
-                symbols,
-                state_names,
-            } => {
-                let values: Vec<(Symbol, f64)> = symbols
-                    .iter()
-                    .copied()
-                    .zip(values.iter().copied())
-                    .collect();
-                Ok(match baumgarte {
-                    None => CompiledSystem::Reduced(ReducedSystem::new(dynamics, &values)?),
-                    Some(b) => CompiledSystem::Multipliers(MultiplierSystem::new(
-                        dynamics,
-                        &values,
-                        *b,
-                        state_names.clone(),
-                    )?),
-                })
-            }
-            Compile::File { model, form } => {
-                let named: Vec<(&str, f64)> = parameters
-                    .iter()
-                    .zip(values)
-                    .map(|((n, _), v)| (n.as_str(), *v))
-                    .collect();
-                system(&model.with_params(&named)?, &SystemSpec::in_form(*form))
-            }
-        }
+        let named: Vec<(&str, f64)> = parameters
+            .iter()
+            .zip(values)
+            .map(|((n, _), v)| (n.as_str(), *v))
+            .collect();
+        system(
+            &self.model.with_params(&named)?,
+            &SystemSpec::in_form(self.form),
+        )
     }
 }
 
@@ -174,6 +146,8 @@ impl SystemFamily {
                         dynamics.set_parameters(&values);
                         *d = DynamicSystem::new(dynamics, d.state_names(), d.input_names());
                     }
+                    CompiledSystem::Reduced(r) => r.set_parameters(&values),
+                    CompiledSystem::Multipliers(k) => k.set_parameters(&values),
                     _ => unreachable!("only these systems keep their parameters as tape inputs"),
                 }
                 member
@@ -195,8 +169,9 @@ impl SystemFamily {
 
 /// The family of `model`'s systems in the form `spec` asks for, one per set of
 /// parameter values (see the module docs for how a member is made). Its nominal
-/// member is [`system`]'s, except that q̇ = G(q)v and M q̈ + b = B u keep their
-/// parameters as tape inputs (equal to the folded ones to rounding).
+/// member is [`system`]'s, except that q̇ = G(q)v, M q̈ + b = B u, the reduced and
+/// the multiplier form keep their parameters as tape inputs (equal to the folded
+/// ones to rounding).
 ///
 /// Fails as [`system`] does.
 pub fn family(model: &Model, spec: &SystemSpec) -> Result<SystemFamily, CompiledSystemError> {
@@ -230,23 +205,24 @@ pub fn family(model: &Model, spec: &SystemSpec) -> Result<SystemFamily, Compiled
             );
             (CompiledSystem::Unconstrained(system), Members::TapeInputs)
         }
-        Form::Reduced | Form::Multipliers { .. } => {
-            let compile = Compile::Constrained {
-                dynamics: Box::new(ConstrainedDynamics::from_model(model)?),
-                baumgarte: match form {
-                    Form::Multipliers { baumgarte } => Some(baumgarte),
-                    _ => None,
-                },
-                symbols: model.parameters().iter().map(|p| p.symbol).collect(),
-                state_names: dynamic_state_names(model),
-            };
-            let values: Vec<f64> = parameters.iter().map(|(_, v)| *v).collect();
-            let nominal = compile.member(&parameters, &values)?;
-            (nominal, Members::Compiled(Arc::new(compile)))
+        Form::Reduced => {
+            let c = ConstrainedDynamics::from_model(model)?;
+            let r = ReducedSystem::with_parameter_inputs(&c, &model.parameter_bindings())?;
+            (CompiledSystem::Reduced(r), Members::TapeInputs)
+        }
+        Form::Multipliers { baumgarte } => {
+            let c = ConstrainedDynamics::from_model(model)?;
+            let k = MultiplierSystem::with_parameter_inputs(
+                &c,
+                &model.parameter_bindings(),
+                baumgarte,
+                dynamic_state_names(model),
+            )?;
+            (CompiledSystem::Multipliers(k), Members::TapeInputs)
         }
         Form::DynamicExtension | Form::PseudoAccelerations => {
             let nominal = system(model, &SystemSpec::in_form(form))?;
-            let compile = Compile::File {
+            let compile = Compile {
                 model: Box::new(model.clone()),
                 form,
             };

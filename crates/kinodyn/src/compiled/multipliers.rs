@@ -86,6 +86,9 @@ pub struct MultiplierSystem {
     k: usize,
     baumgarte: Baumgarte,
     tape: Arc<Tape>,
+    /// The values of the parameters that are tape inputs after (q, q̇) (empty when
+    /// they are folded in).
+    parameters: Vec<f64>,
     scratch: RefCell<Scratch>,
     lambda: RefCell<Vec<f64>>,
     state_names: Vec<String>,
@@ -147,19 +150,52 @@ impl MultiplierSystem {
         baumgarte: Baumgarte,
         state_names: Vec<String>,
     ) -> Result<MultiplierSystem, ConstrainedDynamicsError> {
+        let exprs = fold(&outputs(c), values)?;
+        MultiplierSystem::build(c, &exprs, &[], baumgarte, state_names)
+    }
+
+    /// Compiles the multiplier form of `c` with the symbols of `parameters` as
+    /// inputs of the tape, set to their values (change them with
+    /// [`MultiplierSystem::set_parameters`]), with the 2n `state_names`.
+    ///
+    /// # Panics
+    /// If the number of names is not 2n (programmer misuse).
+    pub fn with_parameter_inputs(
+        c: &ConstrainedDynamics,
+        parameters: &[(Symbol, f64)],
+        baumgarte: Baumgarte,
+        state_names: Vec<String>,
+    ) -> Result<MultiplierSystem, ConstrainedDynamicsError> {
+        MultiplierSystem::build(c, &outputs(c), parameters, baumgarte, state_names)
+    }
+
+    /// Sets the values of the parameter inputs, in the order they were given to
+    /// [`MultiplierSystem::with_parameter_inputs`].
+    ///
+    /// # Panics
+    /// On a length mismatch (programmer misuse).
+    pub fn set_parameters(&mut self, values: &[f64]) {
+        assert_eq!(
+            values.len(),
+            self.parameters.len(),
+            "one value per parameter input"
+        );
+        self.parameters.copy_from_slice(values);
+    }
+
+    fn build(
+        c: &ConstrainedDynamics,
+        exprs: &[Expr],
+        parameters: &[(Symbol, f64)],
+        baumgarte: Baumgarte,
+        state_names: Vec<String>,
+    ) -> Result<MultiplierSystem, ConstrainedDynamicsError> {
         let (n, p, k) = (c.n_coordinates(), c.eom.inputs.len(), c.n_constraints());
         assert_eq!(state_names.len(), 2 * n, "2n state names");
-        let mut exprs: Vec<Expr> = c.eom.mass_matrix.iter().flatten().cloned().collect();
-        exprs.extend(c.eom.b.iter().cloned());
-        exprs.extend(c.eom.input_matrix.iter().flatten().cloned());
-        exprs.extend(c.a.iter().flatten().cloned());
-        exprs.extend(c.adot_qdot());
-        exprs.extend(c.h.iter().map(|h| h.clone().unwrap_or_else(Expr::zero)));
-        exprs.push(c.eom.potential.clone());
-        let exprs = fold(&exprs, values)?;
         let mut inputs = c.eom.q.clone();
         inputs.extend_from_slice(&c.eom.qdot);
-        let tape = compile(&exprs, &inputs).map_err(MechanicsError::from)?;
+        inputs.extend(parameters.iter().map(|(s, _)| *s));
+        let tape = compile(exprs, &inputs).map_err(MechanicsError::from)?;
         let w = n + k;
         let scratch = Scratch {
             ws: Workspace::new(),
@@ -174,6 +210,7 @@ impl MultiplierSystem {
             k,
             baumgarte,
             tape: Arc::new(tape),
+            parameters: parameters.iter().map(|(_, v)| *v).collect(),
             scratch: RefCell::new(scratch),
             lambda: RefCell::new(vec![0.0; k]),
             state_names,
@@ -220,7 +257,8 @@ impl MultiplierSystem {
 
     fn eval(&self, s: &mut Scratch, x: &[f64]) {
         assert_eq!(x.len(), 2 * self.n, "state x = (q, q_dot) has 2n entries");
-        self.tape.eval(x, &mut s.vals, &mut s.ws);
+        self.tape
+            .eval_split(x, &self.parameters, &mut s.vals, &mut s.ws);
     }
 
     /// q̈ (n) and λ (k) of the saddle-point system at x = (q, q̇) with inputs u (see
@@ -312,6 +350,19 @@ impl MultiplierSystem {
         }
         (0.5 * t, s.vals[l.v])
     }
+}
+
+/// The tape outputs [K (n × n), n (n), S (n × p), Aᵀ (k × n), Ȧᵀq̇ (k), h (k), V]
+/// of the multiplier form of `c`, in the order of `Layout`.
+fn outputs(c: &ConstrainedDynamics) -> Vec<Expr> {
+    let mut exprs: Vec<Expr> = c.eom.mass_matrix.iter().flatten().cloned().collect();
+    exprs.extend(c.eom.b.iter().cloned());
+    exprs.extend(c.eom.input_matrix.iter().flatten().cloned());
+    exprs.extend(c.a.iter().flatten().cloned());
+    exprs.extend(c.adot_qdot());
+    exprs.extend(c.h.iter().map(|h| h.clone().unwrap_or_else(Expr::zero)));
+    exprs.push(c.eom.potential.clone());
+    exprs
 }
 
 impl System for MultiplierSystem {

@@ -10,6 +10,10 @@
 //! E = ½ vᵀM(q)v + V(q) (J), conserved when u = 0 and the model has no forces;
 //! otherwise dE/dt = vᵀB u.
 //!
+//! The parameters are folded in as constants ([`ReducedSystem::new`]) or kept as
+//! inputs of the tape ([`ReducedSystem::with_parameter_inputs`], set by
+//! [`ReducedSystem::set_parameters`]), for the members of a family.
+//!
 //! - [`ReducedSystem`]: the inputs are u.
 //! - [`PseudoAccelerationSystem`]: the inputs are the pseudo-accelerations a = v̇,
 //!   ẋ = (G(q)v, 0) + (0, Iₘ)a, realised by u = B⁻¹(M a + b) when det(GᵀS) ≠ 0
@@ -51,6 +55,9 @@ pub struct ReducedSystem {
     p: usize,
     k: usize,
     tape: Arc<Tape>,
+    /// The values of the parameters that are tape inputs after (q, v) (empty when
+    /// they are folded in).
+    parameters: Vec<f64>,
     scratch: RefCell<Scratch>,
     state_names: Vec<String>,
     input_names: Vec<String>,
@@ -105,6 +112,54 @@ impl ReducedSystem {
         c: &ConstrainedDynamics,
         values: &[(Symbol, f64)],
     ) -> Result<ReducedSystem, ConstrainedDynamicsError> {
+        let exprs = fold(&outputs(c), values)?;
+        ReducedSystem::build(c, &exprs, &[])
+    }
+
+    /// Compiles the reduced model of `c` with the symbols of `parameters` as
+    /// inputs of the tape, set to their values (change them with
+    /// [`ReducedSystem::set_parameters`]: a system per parameter set without
+    /// compiling again). Fails when a symbol other than q, v and these is left.
+    ///
+    /// ```
+    /// use kinodyn::compiled::ReducedSystem;
+    /// use kinodyn::constrained_dynamics::ConstrainedDynamics;
+    /// use kinodyn::model::Model;
+    /// use kinodyn::sim::System;
+    /// let model = Model::load("unicycle_dynamic").unwrap();
+    /// let c = ConstrainedDynamics::from_model(&model).unwrap();
+    /// let mut uni = ReducedSystem::with_parameter_inputs(&c, &model.parameter_bindings()).unwrap();
+    /// uni.set_parameters(&[2.0, 0.5]); // m = 2 kg, J = 0.5 kg m²
+    /// let mut dx = [0.0; 5];
+    /// uni.rhs(0.0, &[0.0, 0.0, 0.0, 1.0, 0.0], &[1.0, 1.0], &mut dx).unwrap();
+    /// assert!((dx[3] - 0.5).abs() < 1e-15 && (dx[4] - 2.0).abs() < 1e-15); // u/m, u/J
+    /// ```
+    pub fn with_parameter_inputs(
+        c: &ConstrainedDynamics,
+        parameters: &[(Symbol, f64)],
+    ) -> Result<ReducedSystem, ConstrainedDynamicsError> {
+        ReducedSystem::build(c, &outputs(c), parameters)
+    }
+
+    /// Sets the values of the parameter inputs, in the order they were given to
+    /// [`ReducedSystem::with_parameter_inputs`].
+    ///
+    /// # Panics
+    /// On a length mismatch (programmer misuse).
+    pub fn set_parameters(&mut self, values: &[f64]) {
+        assert_eq!(
+            values.len(),
+            self.parameters.len(),
+            "one value per parameter input"
+        );
+        self.parameters.copy_from_slice(values);
+    }
+
+    fn build(
+        c: &ConstrainedDynamics,
+        exprs: &[Expr],
+        parameters: &[(Symbol, f64)],
+    ) -> Result<ReducedSystem, ConstrainedDynamicsError> {
         let r = &c.reduced;
         let (n, m, p, k) = (
             c.n_coordinates(),
@@ -112,17 +167,10 @@ impl ReducedSystem {
             r.inputs.len(),
             c.n_constraints(),
         );
-        let mut exprs: Vec<Expr> = r.mass_matrix.iter().flatten().cloned().collect();
-        exprs.extend(r.bias.iter().cloned());
-        exprs.extend(r.input_matrix.iter().flatten().cloned());
-        exprs.extend(r.g.iter().flatten().cloned());
-        exprs.extend(c.a.iter().flatten().cloned());
-        exprs.extend(c.h.iter().map(|h| h.clone().unwrap_or_else(Expr::zero)));
-        exprs.push(c.eom.potential.clone());
-        let exprs = fold(&exprs, values)?;
         let mut inputs = r.q.clone();
         inputs.extend_from_slice(&r.v);
-        let tape = compile(&exprs, &inputs).map_err(MechanicsError::from)?;
+        inputs.extend(parameters.iter().map(|(s, _)| *s));
+        let tape = compile(exprs, &inputs).map_err(MechanicsError::from)?;
         let scratch = Scratch {
             ws: Workspace::new(),
             vals: vec![0.0; tape.n_outputs()],
@@ -139,6 +187,7 @@ impl ReducedSystem {
             p,
             k,
             tape: Arc::new(tape),
+            parameters: parameters.iter().map(|(_, v)| *v).collect(),
             scratch: RefCell::new(scratch),
             state_names,
             input_names: r.inputs.iter().map(|s| s.name().to_string()).collect(),
@@ -183,7 +232,8 @@ impl ReducedSystem {
             self.n + self.m,
             "state x = (q, v) has n + m entries"
         );
-        self.tape.eval(x, &mut s.vals, &mut s.ws);
+        self.tape
+            .eval_split(x, &self.parameters, &mut s.vals, &mut s.ws);
     }
 
     /// M(q) (m × m row-major, kg or kg m²), b(q, v) (m) and B(q) (m × p row-major)
@@ -329,6 +379,20 @@ impl ReducedSystem {
         }
         (0.5 * t, s.vals[l.v])
     }
+}
+
+/// The tape outputs [M (m × m), b (m), B (m × p), G (n × m), Aᵀ (k × n), h (k), V]
+/// of the reduced model of `c`, in the order of `Layout`.
+fn outputs(c: &ConstrainedDynamics) -> Vec<Expr> {
+    let r = &c.reduced;
+    let mut exprs: Vec<Expr> = r.mass_matrix.iter().flatten().cloned().collect();
+    exprs.extend(r.bias.iter().cloned());
+    exprs.extend(r.input_matrix.iter().flatten().cloned());
+    exprs.extend(r.g.iter().flatten().cloned());
+    exprs.extend(c.a.iter().flatten().cloned());
+    exprs.extend(c.h.iter().map(|h| h.clone().unwrap_or_else(Expr::zero)));
+    exprs.push(c.eom.potential.clone());
+    exprs
 }
 
 impl System for ReducedSystem {

@@ -3,8 +3,9 @@
 //! across the cores by [`kinodyn::sim::batch`].
 //!
 //! - A varied state sets that component of x₀; a varied parameter is set in the
-//!   compiled model of the run (the parameters stay tape inputs; nothing is
-//!   compiled per run).
+//!   run's member of the [`kinodyn::compiled::SystemFamily`] (in every form but the
+//!   dynamic extension and the pseudo-accelerations the parameters stay tape
+//!   inputs, and nothing is compiled per run).
 //! - `--out FILE.csv`: every run's samples, with a `run` column (0-based) first;
 //!   `--out FILE.json`: an array of runs, each with `run`, `x0`, `params` and the
 //!   keys of a single run.
