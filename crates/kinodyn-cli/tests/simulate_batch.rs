@@ -145,7 +145,7 @@ fn kinematic_batch_sets_the_wheelbase_of_each_run() {
 }
 
 #[test]
-fn constrained_batch_recompiles_each_drawn_mass() {
+fn constrained_batch_sets_each_drawn_mass() {
     let out = temp("constrained_batch.json");
     let code = kinodyn(&[
         "simulate",
@@ -177,6 +177,75 @@ fn constrained_batch_recompiles_each_drawn_mass() {
         assert!((1.0..=3.0).contains(&m));
         // v(2) = u1·2/m
         close(&[last(run, "v")], &[2.0 / m], 1e-9);
+    }
+}
+
+/// The runs of `simulate unicycle_dynamic` from rest, u = (1, 0) for 2 s, with the
+/// mass drawn from 1..3 kg, in the form of the `extra` flags.
+fn unicycle_mass_batch(name: &str, extra: &[&str]) -> Vec<Value> {
+    let out = temp(name);
+    let mut args = vec![
+        "simulate",
+        "unicycle_dynamic",
+        "--u",
+        "1, 0",
+        "--tf",
+        "2",
+        "--batch",
+        "4",
+        "--seed",
+        "5",
+        "--vary",
+        "m=1..3",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let result = kinodyn(&args);
+    assert!(
+        result.status.success(),
+        "{extra:?}: {}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let runs: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    std::fs::remove_file(&out).ok();
+    let runs = runs.as_array().expect("an array of runs").clone();
+    assert_eq!(runs.len(), 4);
+    runs
+}
+
+#[test]
+fn multiplier_and_pseudo_acceleration_batches_set_each_drawn_mass() {
+    // Multipliers, x = (q, q̇): the force u1 = 1 N along the heading θ = 0 gives
+    // ẍ = 1/m, so ẋ(2) = 2/m, and no side force: ẏ = 0.
+    let runs = unicycle_mass_batch(
+        "multipliers_batch.json",
+        &["--form", "multipliers", "--x0", "0,0,0,0,0,0"],
+    );
+    let masses: Vec<f64> = runs
+        .iter()
+        .map(|r| r["params"]["m"].as_f64().unwrap())
+        .collect();
+    for (run, m) in runs.iter().zip(&masses) {
+        assert!((1.0..=3.0).contains(m));
+        close(
+            &[last(run, "x_dot"), last(run, "y_dot")],
+            &[2.0 / m, 0.0],
+            1e-8,
+        );
+    }
+    assert!(masses.windows(2).any(|w| w[0] != w[1]), "{masses:?}");
+    // Pseudo-accelerations a = (1, 0): v(2) = 2 m/s whatever m, and the energy
+    // E = ½ m v² ends at 2m J.
+    let runs = unicycle_mass_batch(
+        "pseudo_accelerations_batch.json",
+        &["--pseudo-accelerations", "--x0", "0,0,0,0,0"],
+    );
+    for run in &runs {
+        let m = run["params"]["m"].as_f64().unwrap();
+        close(&[last(run, "v")], &[2.0], 1e-9);
+        let energy = numbers(&run["energy"]);
+        close(&[*energy.last().unwrap()], &[2.0 * m], 1e-8);
     }
 }
 
