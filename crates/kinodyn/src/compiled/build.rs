@@ -17,7 +17,7 @@ use crate::model::Model;
 /// default), with its current parameter values.
 ///
 /// - [`Form::Kinematic`]: q̇ = G(q)v, x = q (n), inputs v (m); G is the file's, or
-///   spans the null space of Aᵀ ([`crate::derive::kinematics`]).
+///   spans the null space of Aᵀ ([`crate::derive::kinematics()`]).
 /// - [`Form::Unconstrained`]: ẋ = (q̇, M⁻¹(Bu − b)), x = (q, q̇) (2n), energy T + V.
 /// - [`Form::DynamicExtension`]: ẋ = (G(q)v, a), x = (q, v) (n + m), inputs a (m).
 /// - [`Form::Reduced`]: q̇ = Gv, v̇ = M⁻¹(Bu − b), x = (q, v), residual max |Aᵀq̇|.

@@ -9,7 +9,7 @@
 //!   ẋ = f(x) + g(x)u with q̈ = M⁻¹(Bu − b) by a Cholesky solve; the inverse dynamics
 //!   τ = M q̈ + b; the Jacobians ∂ẋ/∂x and ∂ẋ/∂u; the energy T + V.
 //! - [`CompiledKinematics`]: q̇ = G(q)v and its Jacobians; G given by the model or
-//!   spanning the null space of Aᵀ ([`crate::derive::kinematics`]).
+//!   spanning the null space of Aᵀ ([`crate::derive::kinematics()`]).
 //! - [`DynamicSystem`], [`KinematicSystem`], [`ParametricKinematicSystem`],
 //!   [`ExtendedSystem`]: these as [`crate::sim::System`]s.
 //! - [`ReducedSystem`], [`PseudoAccelerationSystem`], [`MultiplierSystem`]: a
