@@ -7,8 +7,9 @@
 
 use crate::input::{self, BadInput, Binding};
 use clap::Args;
+use kinodyn::derive::{Derivation, DeriveError, DeriveOptions, derive};
 use kinodyn::model::{ErrorKind, Model};
-use kinodyn_sym::{Expr, Symbol};
+use kinodyn_sym::Expr;
 
 /// MODEL, `--variant NAME` and `--param NAME=VALUE`.
 #[derive(Debug, Args)]
@@ -79,12 +80,28 @@ impl ModelArgs {
 }
 
 impl LoadedModel {
-    /// The overrides as a substitution: parameter symbol ↦ the value's expression.
-    pub fn override_map(&self) -> rustc_hash::FxHashMap<Symbol, Expr> {
-        self.overrides
-            .iter()
-            .map(|b| (b.name, b.value.clone()))
-            .collect()
+    /// The model's objects (`kinodyn::derive`), the `--param` values bound as written;
+    /// with `jacobians`, ∂ẋ/∂x and ∂ẋ/∂u; with `explicit_inverse`, M⁻¹ written out.
+    /// A refusal of the explicit inverse names `--explicit-inverse` (bad input).
+    pub fn derive(&self, jacobians: bool, explicit_inverse: bool) -> anyhow::Result<Derivation> {
+        let options = DeriveOptions {
+            overrides: self
+                .overrides
+                .iter()
+                .map(|b| (b.name, b.value.clone()))
+                .collect(),
+            jacobians,
+            explicit_inverse,
+        };
+        derive(&self.model, &options).map_err(|e| match e {
+            DeriveError::WrongKind(_) | DeriveError::InverseTooLarge { .. } if explicit_inverse => {
+                anyhow::Error::new(BadInput(format!("--explicit-inverse: {e}")))
+            }
+            DeriveError::NotAParameter { .. } | DeriveError::NotANumber { .. } => {
+                anyhow::Error::new(BadInput(format!("--param: {e}")))
+            }
+            e => anyhow::Error::new(e),
+        })
     }
 }
 

@@ -72,6 +72,12 @@ pub fn is_size_limit(err: &anyhow::Error) -> bool {
                 e.downcast_ref::<kinodyn::analysis::AnalysisError>(),
                 Some(kinodyn::analysis::AnalysisError::SizeLimit(_))
             )
+            || matches!(
+                e.downcast_ref::<kinodyn::derive::DeriveError>(),
+                Some(kinodyn::derive::DeriveError::Mechanics(
+                    kinodyn::mechanics::MechanicsError::SizeLimit(_)
+                ))
+            )
     })
 }
 

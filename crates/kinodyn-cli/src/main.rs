@@ -19,15 +19,9 @@
 mod args;
 mod bounds;
 mod cmd;
-mod constrained;
-mod derivation;
-mod dynamic;
 mod dynamic_code;
-mod extension;
-mod factored;
 mod files;
 mod input;
-mod kinematic;
 mod plot_units;
 mod report;
 mod stdout;

@@ -13,10 +13,10 @@
 //! in as a constant and the function has no `p`.
 
 use crate::args::LoadedModel;
-use crate::derivation::Derived;
 use kinodyn::codegen::{Kinematics, Parameters, Target, kinematic_xdot_function, xdot_function};
+use kinodyn::derive::Derivation;
 use kinodyn::model::ModelKind;
-use kinodyn_sym::{Expr, Symbol, normal, subs};
+use kinodyn_sym::Symbol;
 
 /// The generated function's name after the prefix (`xdot` is the explicit-inverse
 /// entry's).
@@ -30,7 +30,7 @@ pub const KINEMATIC_NAME: &str = "xdot_kinematic";
 /// `{prefix}_xdot_kinematic` function of a kinematic one, in Rust (`rust = true`) or
 /// C, after a blank line; empty for the other kinds.
 pub fn xdot_code(
-    d: &Derived,
+    d: &Derivation,
     loaded: &LoadedModel,
     rust: bool,
     fold: bool,
@@ -64,31 +64,28 @@ pub fn xdot_code(
     })
 }
 
-/// `xdot_kinematic` of a kinematic model with G(q) in its file (None without).
+/// `xdot_kinematic` of a kinematic model, G(q) as given or derived from the
+/// constraints (`kinodyn::derive::kinematics`).
 fn kinematic_code(
-    d: &Derived,
+    d: &Derivation,
     loaded: &LoadedModel,
     target: Target,
     fold: bool,
     name: &str,
 ) -> anyhow::Result<Option<String>> {
     let model = &loaded.model;
-    let (Some(g), Some(v_names)) = (model.kinematics_g(), model.kinematics_inputs()) else {
+    let Some(k) = &d.kinematics else {
         return Ok(None);
     };
+    let (g, v) = (&k.g, &k.inputs);
     let q = model.coordinate_symbols();
-    let v: Vec<Symbol> = v_names.iter().map(|n| Symbol::new(n)).collect();
     Ok(Some(if fold {
         let values = model.parameter_bindings();
-        let kin = Kinematics { q: &q, v: &v, g };
+        let kin = Kinematics { q: &q, v, g };
         kinematic_xdot_function(&kin, target, &Parameters::Folded(&values), name)?
     } else {
-        let g = substituted(g, &loaded.override_map());
-        let kin = Kinematics {
-            q: &q,
-            v: &v,
-            g: &g,
-        };
+        let g = d.bindings.apply_normal_rows(g);
+        let kin = Kinematics { q: &q, v, g: &g };
         let params = left_symbolic(d);
         kinematic_xdot_function(&kin, target, &Parameters::Inputs(&params), name)?
     }))
@@ -97,7 +94,7 @@ fn kinematic_code(
 /// `xdot_cholesky` of an unconstrained dynamic model.
 fn dynamic_code(
     eom: &kinodyn::mechanics::EquationsOfMotion,
-    d: &Derived,
+    d: &Derivation,
     loaded: &LoadedModel,
     target: Target,
     fold: bool,
@@ -107,31 +104,19 @@ fn dynamic_code(
         let values = loaded.model.parameter_bindings();
         xdot_function(eom, target, &Parameters::Folded(&values), name)?
     } else {
-        let map = loaded.override_map();
+        let bound = &d.bindings;
         let mut eom = eom.clone();
-        if !map.is_empty() {
-            eom.mass_matrix = substituted(&eom.mass_matrix, &map);
-            eom.b = eom.b.iter().map(|e| substituted_one(e, &map)).collect();
-            eom.input_matrix = substituted(&eom.input_matrix, &map);
+        if !bound.is_empty() {
+            eom.mass_matrix = bound.apply_normal_rows(&eom.mass_matrix);
+            eom.b = eom.b.iter().map(|e| bound.apply_normal(e)).collect();
+            eom.input_matrix = bound.apply_normal_rows(&eom.input_matrix);
         }
         xdot_function(&eom, target, &Parameters::Inputs(&left_symbolic(d)), name)?
     })
 }
 
-/// The rows with the `--param` values substituted (`map`), in normal form.
-fn substituted(rows: &[Vec<Expr>], map: &rustc_hash::FxHashMap<Symbol, Expr>) -> Vec<Vec<Expr>> {
-    rows.iter()
-        .map(|r| r.iter().map(|e| substituted_one(e, map)).collect())
-        .collect()
-}
-
-/// `e` with the `--param` values substituted (`map`), in normal form.
-fn substituted_one(e: &Expr, map: &rustc_hash::FxHashMap<Symbol, Expr>) -> Expr {
-    normal(&subs(e, map))
-}
-
 /// The parameters left symbolic (not given by `--param`), in file order: the
 /// entries of `p`.
-fn left_symbolic(d: &Derived) -> Vec<Symbol> {
-    d.parameters.iter().map(|p| Symbol::new(p)).collect()
+fn left_symbolic(d: &Derivation) -> Vec<Symbol> {
+    d.parameters.clone()
 }

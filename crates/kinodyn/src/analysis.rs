@@ -99,16 +99,18 @@ pub struct Analysis {
 /// Why a model could not be analysed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AnalysisError {
-    /// `at` names a symbol that is neither a state nor an input.
-    #[error("--at names `{name}`, which is not a state or input of the model; these are: {known}")]
+    /// The point names a symbol that is neither a state nor an input.
+    #[error(
+        "the point names `{name}`, which is not a state or input of the model; these are: {known}"
+    )]
     UnknownPointSymbol {
         /// The name given.
         name: String,
         /// The names accepted.
         known: String,
     },
-    /// A value of `at` is not finite.
-    #[error("--at {name} = {value} is not finite")]
+    /// A value of the point is not finite.
+    #[error("the point's value {name} = {value} is not finite")]
     NonFinite {
         /// The name.
         name: String,

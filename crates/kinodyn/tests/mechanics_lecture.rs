@@ -212,7 +212,13 @@ fn cart_pole_closed_form() {
 #[test]
 fn kinematic_model_has_no_equations_of_motion() {
     let err = equations_of_motion(&Model::load("unicycle").unwrap()).unwrap_err();
-    assert_eq!(err, MechanicsError::NoDynamics("unicycle".into()));
+    let MechanicsError::WrongKind(w) = &err else {
+        panic!("{err}")
+    };
+    assert_eq!(
+        (w.model.as_str(), w.kind),
+        ("unicycle", ModelKind::Kinematic)
+    );
 }
 
 #[test]

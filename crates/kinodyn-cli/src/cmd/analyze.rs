@@ -5,21 +5,20 @@
 //! `--at`, the linearisation δẋ = A δx + B δu with its Kalman rank.
 //!
 //! The mathematics is `kinodyn::analysis`; a dynamic model's control form comes from
-//! `kinodyn::mechanics` (x = (q, q̇)): with M⁻¹ written out for n ≤ 3, and applied by
-//! Gaussian elimination on expressions beyond (`kinodyn::gaussian_control_form`); the
-//! JSON's `accessibility_method` says which, and how ranks are decided.
+//! `kinodyn::derive::control_system` (x = (q, q̇)): with M⁻¹ written out for n ≤ 3,
+//! and applied by Gaussian elimination on expressions beyond; the JSON's
+//! `accessibility_method` says which, and how ranks are decided.
 
 use crate::args::{ModelArgs, split_list};
 use crate::input::{self, BadInput};
 use clap::Args;
 use kinodyn::analysis::{Analysis, AnalysisError, analyze_with};
 use kinodyn::constraints::pfaffian::ConstraintSource;
-use kinodyn::gaussian_control_form::{self, RANK_TOLERANCE};
-use kinodyn::lie::ControlSystem;
+use kinodyn::derive::{FieldsMethod, control_system};
+use kinodyn::gaussian_control_form::RANK_TOLERANCE;
 use kinodyn::lie::accessibility::PointRank;
 use kinodyn::lie::generic_rank::SAMPLE_COUNT;
-use kinodyn::mechanics::{MechanicsError, control_form, equations_of_motion};
-use kinodyn::model::{Model, ModelKind};
+use kinodyn::model::Model;
 use kinodyn_sym::{Expr, Symbol};
 use serde_json::{Value as Json, json};
 use std::fmt::Write as _;
@@ -47,7 +46,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
     let analysis = analyze_with(model, control.as_ref().map(|c| &c.0), at.as_deref()).map_err(
         |e| match e {
             AnalysisError::UnknownPointSymbol { .. } | AnalysisError::NonFinite { .. } => {
-                anyhow::Error::new(BadInput(e.to_string()))
+                anyhow::Error::new(BadInput(format!("--at: {e}")))
             }
             _ => anyhow::Error::new(e),
         },
@@ -67,12 +66,12 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
             );
         }
     }
-    let method = control.map_or("explicit", |c| c.1);
+    let method = control.map_or(FieldsMethod::Explicit, |c| c.1);
     if args.json {
         let mut j = to_json(&analysis);
         if analysis.drift.is_some() {
             j["accessibility_method"] = json!({
-                "fields": method,
+                "fields": method.as_str(),
                 "rank": "numeric",
                 "points": SAMPLE_COUNT,
                 "rank_tolerance": RANK_TOLERANCE,
@@ -81,7 +80,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
         crate::stdout::println(&j.to_string())
     } else {
         let mut text = to_text(model, &analysis);
-        if analysis.drift.is_some() && method == gaussian_control_form::METHOD {
+        if analysis.drift.is_some() && method == FieldsMethod::GaussianElimination {
             text.push_str(&format!(
                 "  (f and g with M^-1 applied by Gaussian elimination, n > 3; ranks numeric at {SAMPLE_COUNT} random points)\n"
             ));
@@ -108,29 +107,6 @@ fn point(at: &[String]) -> Result<Option<Vec<(Symbol, f64)>>, BadInput> {
         })
         .collect::<Result<Vec<_>, _>>()
         .map(Some)
-}
-
-/// The control form ẋ = f(x) + g(x)u of a dynamic model (x = (q, q̇)), with how its
-/// fields were built: "explicit_inverse" (M⁻¹ = adj M / det M in normal form, n ≤ 3)
-/// or "gaussian_elimination" (M⁻¹ applied by elimination on expressions, any n; see
-/// `kinodyn::gaussian_control_form`). `None` for the other kinds, which
-/// `analyze_with` handles itself.
-fn control_system(model: &Model) -> anyhow::Result<Option<(ControlSystem, &'static str)>> {
-    if model.kind() != ModelKind::Dynamic {
-        return Ok(None);
-    }
-    let eom = equations_of_motion(model)?;
-    match control_form(&eom).explicit() {
-        Ok(explicit) => Ok(Some((
-            ControlSystem::new(explicit.state, explicit.inputs, explicit.f, explicit.g),
-            "explicit_inverse",
-        ))),
-        Err(MechanicsError::InverseTooLarge { .. }) => Ok(Some((
-            gaussian_control_form::control_system(&eom),
-            gaussian_control_form::METHOD,
-        ))),
-        Err(e) => Err(e.into()),
-    }
 }
 
 /// Where a constraint row comes from, as a person reads it (rows from 1).

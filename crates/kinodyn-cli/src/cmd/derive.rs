@@ -5,8 +5,9 @@
 //! functions. Parameters given with `--param` are substituted; the others stay
 //! symbols (in code, they are read from `x` after the state and inputs).
 //!
-//! A dynamic model's f and g are printed factored, f = (q̇, −M⁻¹b), g = (0, M⁻¹B)
-//! (see [`crate::factored`]); `--explicit-inverse` writes M⁻¹ out (n ≤ 3). Its code
+//! The objects are `kinodyn::derive`'s. A dynamic model's f and g are printed
+//! factored, f = (q̇, −M⁻¹b), g = (0, M⁻¹B) (see [`crate::report::Factored`]);
+//! `--explicit-inverse` writes M⁻¹ out (n ≤ 3). Its code
 //! adds the derivatives of M, b and B that ∂ẋ/∂x needs ([`crate::dynamic_code`]) and
 //! `xdot_cholesky`, ẋ by an unrolled Cholesky solve ([`crate::xdot_code`];
 //! `--fold-parameters` folds the parameter values in). Every generated function's
@@ -14,13 +15,15 @@
 //! [`kinodyn::codegen::names::function_prefix`] of the model's name).
 
 use crate::args::ModelArgs;
-use crate::derivation::derive;
-use crate::factored;
+use crate::dynamic_code::{derivative_blocks, functions};
 use crate::input::BadInput;
-use crate::report::{self, Language};
+use crate::report::{self, Factored, Language};
 use crate::xdot_code::xdot_code;
 use clap::{Args, ValueEnum};
 use kinodyn::codegen::names::function_prefix;
+use kinodyn::derive::Derivation;
+use kinodyn::model::ModelKind;
+use kinodyn_sym::Symbol;
 
 /// How `derive` prints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -108,24 +111,37 @@ pub fn run(args: DeriveArgs) -> anyhow::Result<()> {
         }
     }
     let loaded = args.model.load()?;
-    let mut d = derive(&loaded, args.jacobians)?;
-    let dynamic = factored::prepare(&mut d, &loaded, args.explicit_inverse, args.jacobians)?;
+    let d = loaded.derive(args.jacobians, args.explicit_inverse)?;
+    let factored = d.factored.as_ref().map(Factored::of);
     let prefix = args
         .prefix
         .clone()
         .unwrap_or_else(|| function_prefix(loaded.model.name()));
     let code = |lang: Language| -> anyhow::Result<String> {
         let rust = lang == Language::Rust;
-        Ok(
-            report::code(&d.report, lang, &d.parameters, &d.accelerations, &prefix)?
-                + &dynamic.code(&d, rust, &prefix)?
-                + &xdot_code(&d, &loaded, rust, args.fold_parameters, &prefix)?,
-        )
+        Ok(report::code(
+            &d.report,
+            lang,
+            &names(&d.parameters),
+            &names(&d.accelerations),
+            &prefix,
+        )? + &derivative_code(&d, rust, &prefix)?
+            + &xdot_code(&d, &loaded, rust, args.fold_parameters, &prefix)?)
     };
     let out = match format {
-        Format::Text => report::text(&d.report) + &dynamic.text(),
-        Format::Latex => report::latex(&d.report) + &dynamic.latex(),
-        Format::Json => format!("{}\n", dynamic.json(report::json(&d.report, true))),
+        Format::Text => {
+            report::text(&d.report) + &factored.as_ref().map_or(String::new(), Factored::text)
+        }
+        Format::Latex => {
+            report::latex(&d.report) + &factored.as_ref().map_or(String::new(), Factored::latex)
+        }
+        Format::Json => {
+            let mut j = report::json(&d.report, true);
+            if let Some(f) = &factored {
+                j["control_form"] = f.json();
+            }
+            format!("{j}\n")
+        }
         Format::Rust => code(Language::Rust)?,
         Format::C => report::c_file(&code(Language::C)?),
         Format::CHeader => {
@@ -133,4 +149,26 @@ pub fn run(args: DeriveArgs) -> anyhow::Result<()> {
         }
     };
     crate::stdout::print(&out)
+}
+
+/// The names of `symbols`.
+fn names(symbols: &[Symbol]) -> Vec<String> {
+    symbols.iter().map(Symbol::to_string).collect()
+}
+
+/// The functions `{prefix}_dmass_dq`, `_db_dx`, `_dinput_matrix_dq` of a dynamic model
+/// (∂M/∂q, ∂b/∂x, ∂B/∂q from `kinodyn::derive::dynamics_derivatives`), reading the
+/// state then the parameters left symbolic; empty for the other kinds.
+fn derivative_code(d: &Derivation, rust: bool, prefix: &str) -> anyhow::Result<String> {
+    let Some(eom) = d
+        .equations
+        .as_ref()
+        .filter(|e| e.kind == ModelKind::Dynamic)
+    else {
+        return Ok(String::new());
+    };
+    let blocks = derivative_blocks(eom, &d.bindings);
+    let mut args: Vec<Symbol> = d.report.state.iter().map(|s| Symbol::new(s)).collect();
+    args.extend(d.parameters.iter().copied());
+    Ok(functions(&blocks, &args, rust, prefix)?)
 }

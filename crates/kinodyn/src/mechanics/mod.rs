@@ -41,7 +41,7 @@ pub use euler_lagrange::velocity_product_terms;
 pub use kinetic_energy::{kinetic_energy, mass_matrix_from_bodies};
 pub use potential::{gradient, gravity_potential};
 
-use crate::model::{Model, ModelKind};
+use crate::model::{Model, ModelKind, WrongKind};
 use kinodyn_sym::normal::Frac;
 use kinodyn_sym::normal::convert::from_expr;
 use kinodyn_sym::normal::output::ExprBuilder;
@@ -50,11 +50,10 @@ use kinodyn_sym::{Expr, Symbol};
 /// Why equations of motion could not be derived or used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MechanicsError {
-    /// The model is kinematic: it has no `[dynamics]` or `[[bodies]]`.
-    #[error(
-        "model `{0}` is kinematic (no [dynamics] or [[bodies]]): it has no equations of motion"
-    )]
-    NoDynamics(String),
+    /// The model has no Euler-Lagrange dynamics (no `[dynamics]` or `[[bodies]]`): a
+    /// kinematic model or its dynamic extension.
+    #[error(transparent)]
+    WrongKind(#[from] WrongKind),
     /// An explicit symbolic inverse was asked of a matrix larger than 3 × 3.
     #[error(
         "an explicit symbolic inverse is built for n ≤ 3 only (here n = {n}); solve numerically instead"
@@ -124,7 +123,7 @@ pub struct EquationsOfMotion {
 
 /// The Euler-Lagrange equations of a dynamic or nonholonomic dynamic model.
 ///
-/// Fails with [`MechanicsError::NoDynamics`] for a kinematic model (or its dynamic
+/// Fails with [`MechanicsError::WrongKind`] for a kinematic model (or its dynamic
 /// extension, which has no Euler-Lagrange dynamics), and with
 /// [`MechanicsError::SizeLimit`] when a normal form of the derivation would go over the
 /// size limits in force ([`kinodyn_sym::limits`]).
@@ -138,7 +137,12 @@ fn derive_equations_of_motion(model: &Model) -> Result<EquationsOfMotion, Mechan
         model.kind(),
         ModelKind::Kinematic | ModelKind::DynamicExtension
     ) {
-        return Err(MechanicsError::NoDynamics(model.name().to_string()));
+        return Err(WrongKind::new(
+            model,
+            "the equations of motion (from [dynamics] or [[bodies]])",
+            &[ModelKind::Dynamic, ModelKind::NonholonomicDynamic],
+        )
+        .into());
     }
     let q = model.coordinate_symbols();
     let qdot = model.velocity_symbols();
