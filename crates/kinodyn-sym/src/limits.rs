@@ -17,7 +17,7 @@
 //! that would be too large stays unexpanded, an atom of the normal form (its value is
 //! unchanged, but identities through it are no longer decided), and the first limit
 //! hit is recorded for the thread as a [`SizeLimit`]. [`checked`] runs a computation
-//! and returns that record as an error; [`try_normal`] is [`normal`](crate::normal)
+//! and returns that record as an error; [`try_normal`] is [`normal`](fn@crate::normal)
 //! under [`checked`]. Inside [`checked`], once a limit is hit, the rest of the
 //! computation converts each expression to a single atom without expanding
 //! anything, so that it ends quickly; its result is discarded.

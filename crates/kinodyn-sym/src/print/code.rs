@@ -816,7 +816,7 @@ pub fn is_function_name(rust: bool, name: &str) -> bool {
 /// `inputs` gives the order of `x`; `outputs` are named blocks of expressions, written
 /// to `out` one after the other (a matrix row-major, say). The doc comment of the
 /// generated function names every entry of `x` and every block of `out` (its text
-/// escaped by [`rust_comment`](super::rust_comment)). Each input is bound to the local
+/// escaped by [`rust_comment`]). Each input is bound to the local
 /// of [`local_name`] (`let q_ = x[0];`); shared subexpressions become `let t0 = …;`
 /// temporaries.
 ///

@@ -10,7 +10,7 @@
 //! The constraint rows are the Pfaffian rows aᵢᵀ in file order, then ∇hᵢ for each
 //! holonomic hᵢ(q) = 0 ([`crate::constraints::pfaffian::constraint_rows`]). Aᵀ is brought to
 //! reduced row echelon form by exact elimination
-//! ([`crate::constraints::feasible_directions`]); each coordinate that is not a
+//! ([`feasible_directions`](fn@crate::constraints::feasible_directions)); each coordinate that is not a
 //! pivot gives one column of G, with entry 1 in that coordinate and minus the
 //! eliminated entries in the pivot coordinates, and the column is then multiplied by
 //! its denominators until every entry is a polynomial in the coordinates' sines,

@@ -1,6 +1,6 @@
 //! Derivation: the one place that turns a loaded [`Model`] into its objects,
 //! whatever its kind. Every front (the command line, a Python binding, a test) calls
-//! [`derive`] and renders the [`Report`] it returns; none derives anything of its
+//! [`derive`](fn@derive) and renders the [`Report`] it returns; none derives anything of its
 //! own.
 //!
 //! | kind | state x | inputs | objects |

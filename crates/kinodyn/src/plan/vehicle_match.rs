@@ -147,7 +147,7 @@ pub struct VehicleMatch {
 }
 
 impl VehicleMatch {
-    /// The vehicle whose G(q) is the model's ([`crate::derive::kinematics`]: the
+    /// The vehicle whose G(q) is the model's ([`kinematics`](fn@crate::derive::kinematics): the
     /// file's `[kinematics] G`, or G derived from its constraints), if it is one.
     pub fn of_kinematics(model: &Model) -> Option<VehicleMatch> {
         let k = crate::derive::kinematics(model).ok()?;
