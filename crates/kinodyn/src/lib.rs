@@ -12,6 +12,7 @@ pub mod constrained_dynamics;
 pub mod constraints;
 pub mod derive;
 pub mod dynamic_extension;
+pub mod evaluation;
 pub mod gaussian_control_form;
 pub mod lie;
 pub mod mechanics;

@@ -17,9 +17,9 @@
 //!   rule, with l₁ bound by an override.
 
 use kinodyn::derive::{
-    Derivation, DeriveError, DeriveOptions, Key, Point, Report, Value, Velocities, derive,
-    evaluate, kinematics,
+    Derivation, DeriveError, DeriveOptions, Key, Report, Value, Velocities, derive, kinematics,
 };
+use kinodyn::evaluation::{Point, evaluate};
 use kinodyn::model::{Model, ModelKind, builtin};
 use kinodyn_sym::{Expr, Symbol, eval, parse};
 use nalgebra::DMatrix;

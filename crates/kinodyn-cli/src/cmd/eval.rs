@@ -23,7 +23,8 @@ use crate::args::{ModelArgs, numbers};
 use crate::input::BadInput;
 use crate::report::{self, Element};
 use clap::Args;
-use kinodyn::derive::{Derivation, Point, Velocities, evaluate};
+use kinodyn::derive::{Derivation, Velocities};
+use kinodyn::evaluation::{Point, evaluate};
 use kinodyn_sym::Symbol;
 use std::collections::HashMap;
 

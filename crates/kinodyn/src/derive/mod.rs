@@ -18,13 +18,12 @@
 //! (expressions of numbers, kept exact) for some parameters, substituted into every
 //! entry of the report; the others stay symbols ([`Derivation::parameters`]). The
 //! model's own parameter values (its defaults, or [`Model::with_params`]) are what
-//! numeric evaluation uses ([`evaluate`](mod@evaluate)); give both the same values,
+//! numeric evaluation uses ([`crate::evaluation`]); give both the same values,
 //! as the command line's `--param` does.
 //!
 //! - [`kinematics`](mod@kinematics): q̇ = G(q)v, G given or derived from the
 //!   constraints A(q)ᵀq̇ = 0 in a documented, stable basis.
 //! - [`report`]: the typed report (keys, values, sizes) every renderer reads.
-//! - [`evaluate`](mod@evaluate): the report's values at a point.
 //! - [`derivatives`]: ∂M/∂q, ∂b/∂x, ∂B/∂q, for Jacobians without M⁻¹.
 //! - [`control_system`](mod@control_system): a dynamic model's ẋ = f + gu with its
 //!   fields written out, for the analysis.
@@ -51,7 +50,6 @@ pub mod control_system;
 pub mod derivatives;
 mod dynamic;
 mod error;
-pub mod evaluate;
 mod extension;
 mod kinematic;
 pub mod kinematics;
@@ -64,7 +62,6 @@ pub use control_system::{FieldsMethod, control_system};
 pub use derivatives::{DynamicsDerivatives, dynamics_derivatives};
 pub use dynamic::acceleration_symbols;
 pub use error::DeriveError;
-pub use evaluate::{EvaluateError, Point, evaluate};
 pub use kinematics::{Kinematics, kinematics};
 pub use report::{Depends, Entry, Key, Report, Value};
 pub use state_form::state_derivative;

@@ -1,5 +1,6 @@
-//! The values of a derivation's report at a point: every entry whose arguments the
-//! point gives, as numbers.
+//! The values of a derivation's report ([`crate::derive`]) at a point: every entry
+//! whose arguments the point gives, as numbers. Numeric, so apart from the symbolic
+//! derivation: it reads a [`Derivation`] and compiles what it needs.
 //!
 //! A dynamic model's f(x) = (q̇, −M⁻¹b), g(x) = (0, M⁻¹B), ẋ and (when derived with the
 //! Jacobians) ∂ẋ/∂x, ∂ẋ/∂u come from its compiled dynamics
@@ -10,8 +11,8 @@
 //! A value that is NaN or infinite (a point off a function's domain, an overflow) is
 //! [`EvaluateError::NotFinite`], naming the entry: the report holds numbers only.
 
-use super::{Depends, Derivation, Entry, Key, Report, Value, Velocities};
 use crate::compiled::{CompiledDynamics, NotPositiveDefinite};
+use crate::derive::{Depends, Derivation, Entry, Key, Report, Value, Velocities};
 use crate::mechanics::MechanicsError;
 use crate::model::Model;
 use kinodyn_sym::Symbol;
