@@ -7,29 +7,26 @@
 //! ```
 //!
 //! A model file asks for it with `extension = "dynamic"` (in a variant, for the
-//! built-in vehicles: `--variant dynamic`); its kind is
+//! built-in vehicles: their variant `dynamic`); its kind is
 //! [`ModelKind::DynamicExtension`] and its inputs are named `<v>_dot`.
 //!
 //! - [`extended_control_system`]: the symbolic ẋ = f(x) + g(x)a, for the analysis
-//!   (it is [`crate::nonholonomic_reduction::dynamic_extension`] of the model's G).
+//!   (it is [`crate::nonholonomic_reduction::dynamic_extension`] of the model's G,
+//!   given or derived from its constraints: [`kinematics`](fn@crate::derive::kinematics)).
 //! - The compiled one, a simulated system with its Jacobians, is
 //!   [`crate::compiled::ExtendedSystem`].
 
+use crate::derive::{DeriveError, kinematics};
 use crate::lie::ControlSystem;
-use crate::model::{Model, ModelKind};
+use crate::model::{Model, ModelKind, WrongKind};
 use crate::nonholonomic_reduction::dynamic_extension;
-use kinodyn_sym::Symbol;
-
-/// The model is not a dynamic extension, or gives no G.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error(
-    "model `{0}` is not the dynamic extension of a kinematic model (give it `extension = \"dynamic\"`, for the built-in vehicles `--variant dynamic`)"
-)]
-pub struct NotAnExtension(pub String);
 
 /// The symbolic dynamic extension ẋ = (G(q)v, 0) + (0, I)a of `model`, state
-/// (q, v), inputs `<v>_dot`. Fails unless `model` is of kind
-/// [`ModelKind::DynamicExtension`].
+/// (q, v), inputs `<v>_dot`.
+///
+/// Fails with [`DeriveError::WrongKind`] unless `model` is of kind
+/// [`ModelKind::DynamicExtension`], and as [`kinematics`](fn@kinematics) does when
+/// its G(q) cannot be had.
 ///
 /// ```
 /// use kinodyn::dynamic_extension::extended_control_system;
@@ -41,24 +38,21 @@ pub struct NotAnExtension(pub String);
 /// assert_eq!(s.inputs.iter().map(|s| s.to_string()).collect::<Vec<_>>(), ["v_dot", "omega_dot"]);
 /// assert!(s.g[4][0].is_one() && s.g[0][0].is_zero());
 /// ```
-pub fn extended_control_system(model: &Model) -> Result<ControlSystem, NotAnExtension> {
-    let (g, v) = pieces(model)?;
-    Ok(dynamic_extension(g, &model.coordinate_symbols(), &v))
-}
-
-fn pieces(model: &Model) -> Result<(&[Vec<kinodyn_sym::Expr>], Vec<Symbol>), NotAnExtension> {
-    let not = || NotAnExtension(model.name().to_string());
+pub fn extended_control_system(model: &Model) -> Result<ControlSystem, DeriveError> {
     if model.kind() != ModelKind::DynamicExtension {
-        return Err(not());
+        return Err(WrongKind::new(
+            model,
+            "the fields of the dynamic extension x_dot = (G(q) v, 0) + (0, I) a",
+            &[ModelKind::DynamicExtension],
+        )
+        .into());
     }
-    let g = model.kinematics_g().ok_or_else(not)?;
-    let v = model
-        .kinematics_inputs()
-        .ok_or_else(not)?
-        .iter()
-        .map(|s| Symbol::new(s))
-        .collect();
-    Ok((g, v))
+    let k = kinematics(model)?;
+    Ok(dynamic_extension(
+        &k.g,
+        &model.coordinate_symbols(),
+        &k.inputs,
+    ))
 }
 
 #[cfg(test)]
@@ -68,6 +62,11 @@ mod tests {
     #[test]
     fn only_an_extension_is_one() {
         let uni = Model::load("unicycle").unwrap();
-        assert!(extended_control_system(&uni).is_err());
+        let e = extended_control_system(&uni).unwrap_err();
+        assert!(
+            matches!(&e, DeriveError::WrongKind(w) if w.kind == ModelKind::Kinematic),
+            "{e}"
+        );
+        assert!(e.to_string().contains("`unicycle` is kinematic"), "{e}");
     }
 }

@@ -1,4 +1,5 @@
-//! Nonholonomic reduction (lecture section 0.2.2): from
+//! Nonholonomic reduction: from the Euler-Lagrange equations with the constraint
+//! forces Aλ,
 //!
 //! K(q)q̈ + n(q, q̇) = A(q)λ + f_ext(q, q̇) + S(q)u,  A(q)ᵀq̇ = 0,
 //!
@@ -7,8 +8,10 @@
 //! q̇ = G(q)v,  M(q)v̇ + b(q, v) = B(q)u, with
 //!
 //! - M = GᵀKG (m × m, symmetric positive definite when K is and G has full rank),
-//! - b = GᵀKĠv + Gᵀ(n − f_ext), with q̇ replaced by Gv (the erratum: GᵀKĠ, and
-//!   f_ext kept), where Ġv = (∂(Gv)/∂q) Gv = Σᵢ vᵢ (∂gᵢ/∂q) Gv,
+//! - b = GᵀKĠv + Gᵀ(n − f_ext), with q̇ replaced by Gv, where
+//!   Ġv = (∂(Gv)/∂q) Gv = Σᵢ vᵢ (∂gᵢ/∂q) Gv: differentiating q̇ = Gv gives
+//!   q̈ = Gv̇ + Ġv, so Gᵀ times the equations reads GᵀKG v̇ + GᵀKĠv + Gᵀn =
+//!   Gᵀf_ext + GᵀSu (the velocity term is GᵀKĠv, and f_ext stays in b),
 //! - B = GᵀS (m × p).
 //!
 //! Multiplying by Gᵀ removes λ because AᵀG = 0. The multipliers themselves follow from

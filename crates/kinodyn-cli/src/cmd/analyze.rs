@@ -121,7 +121,7 @@ fn strings(v: &[Expr]) -> Vec<String> {
     v.iter().map(Expr::to_string).collect()
 }
 
-/// The analysis as one JSON object (keys of DESIGN.md's `analyze`).
+/// The analysis as one JSON object (the keys of `analyze --json` in docs/cli.md).
 fn to_json(a: &Analysis) -> Json {
     let constraints: Vec<Json> = a
         .constraints
