@@ -6,6 +6,14 @@
 //!
 //! - **products**: the number of term-by-term products |A|·|B| it would take
 //!   ([`Limits::max_products`], a bound on time and on the scratch it needs);
+//! - **coefficient work**: the same products weighted by the size of the
+//!   coefficients, |A|·w_A·|B|·w_B with w the weight of the largest coefficient of
+//!   each factor ([`Rational::words`](crate::rational::Rational::words): its 64-bit
+//!   words, eight times as many for a fraction, which every product reduces by a
+//!   gcd), against the same [`Limits::max_products`]: the exact rationals of a
+//!   product grow with every power taken, so that a few thousand terms with
+//!   coefficients of a thousand bits (`(x/(27.5 + (pi + 5.2)^7)^8 + theta^2)^8`)
+//!   would take minutes though their count of term products is modest;
 //! - **degree**: the total degree of the result, deg A + deg B
 //!   ([`Limits::max_degree`], a bound on the size of the coefficients, which grow
 //!   with it: (1 + x)^n has coefficients of n bits);
@@ -79,6 +87,8 @@ pub enum LimitKind {
     Degree,
     /// [`Limits::max_products`].
     Products,
+    /// [`Limits::max_products`], the products weighted by their coefficients' words.
+    Coefficients,
 }
 
 impl LimitKind {
@@ -87,7 +97,7 @@ impl LimitKind {
         match self {
             LimitKind::Terms => "--max-terms",
             LimitKind::Degree => "--max-degree",
-            LimitKind::Products => "--max-products",
+            LimitKind::Products | LimitKind::Coefficients => "--max-products",
         }
     }
 }
@@ -118,6 +128,10 @@ impl SizeLimit {
             LimitKind::Terms => format!("would have {n} terms (the limit is {l})"),
             LimitKind::Degree => format!("would have degree {n} (the limit is {l})"),
             LimitKind::Products => format!("would take {n} term products (the limit is {l})"),
+            LimitKind::Coefficients => format!(
+                "would take {n} term products weighted by the size of their coefficients \
+                 (the limit is {l})"
+            ),
         }
     }
 }
@@ -237,6 +251,18 @@ pub fn checked<R>(f: impl FnOnce() -> R) -> Result<R, SizeLimit> {
     }
 }
 
+/// [`checked`], naming `what` as the expression when the limit was hit outside the
+/// conversion of an expression (in arithmetic on normal forms already built, such as
+/// a determinant), so that the error always says what was too large.
+pub fn checked_as<R>(what: &str, f: impl FnOnce() -> R) -> Result<R, SizeLimit> {
+    checked(f).map_err(|mut limit| {
+        if limit.expr.is_none() {
+            limit.expr = Some(what.to_string());
+        }
+        limit
+    })
+}
+
 /// `normal(e)` under the limits `l`: the normal form, or the limit it hits.
 pub fn try_normal(e: &Expr, l: &Limits) -> Result<Expr, SizeLimit> {
     with_limits(*l, || checked(|| crate::normal::normal(e)))
@@ -285,14 +311,25 @@ pub(crate) fn name_expr(e: &Expr) {
     });
 }
 
-/// Checks a multiplication of polynomials with `a` and `b` terms and total degrees
-/// `da` and `db` before it allocates; records and returns the limit it would break.
-pub(crate) fn check_product(a: usize, b: usize, da: u32, db: u32) -> Result<(), LimitKind> {
+/// Checks a multiplication of polynomials with `a.0` and `b.0` terms, whose largest
+/// coefficients take `a.1` and `b.1` words, and of total degrees `da` and `db`, before
+/// it allocates; records and returns the limit it would break.
+pub(crate) fn check_product(
+    a: (usize, u64),
+    b: (usize, u64),
+    da: u32,
+    db: u32,
+) -> Result<(), LimitKind> {
     let l = current();
-    let products = (a as u64).saturating_mul(b as u64);
+    let products = (a.0 as u64).saturating_mul(b.0 as u64);
     if products > l.max_products {
         hit(LimitKind::Products, products, l.max_products);
         return Err(LimitKind::Products);
+    }
+    let work = products.saturating_mul(a.1.max(1).saturating_mul(b.1.max(1)));
+    if work > l.max_products {
+        hit(LimitKind::Coefficients, work, l.max_products);
+        return Err(LimitKind::Coefficients);
     }
     let degree = u64::from(da) + u64::from(db);
     if degree > u64::from(l.max_degree) {

@@ -14,7 +14,7 @@ use std::fmt;
 use std::sync::Arc;
 
 /// An exact rational number `n/d`, `d > 0`, in lowest terms.
-#[derive(Clone, PartialEq, Eq, Hash)]
+#[derive(Clone, PartialEq, Eq)]
 pub enum Rational {
     /// Fits in machine integers: numerator, denominator (> 0), coprime.
     Small(i64, i64),
@@ -239,7 +239,10 @@ impl Rational {
         }
     }
     /// `self^e` for an integer exponent; `None` for `0^negative` or a result too large
-    /// to be sensible (more than about a million bits).
+    /// to be sensible: more than 2¹⁴ = 16,384 bits (some 4,900 digits) in the
+    /// numerator or the denominator. Every sum of fractions reduces by a gcd, whose
+    /// binary algorithm takes time of the order of bits², so that constants of a
+    /// million bits took seconds per operation.
     pub fn powi(&self, e: i64) -> Option<Rational> {
         if e < 0 {
             return self.recip()?.powi(e.checked_neg()?);
@@ -248,13 +251,32 @@ impl Rational {
             Rational::Small(n, d) => 64 - (n.unsigned_abs().max(*d as u64)).leading_zeros() as u64,
             Rational::Big(b) => b.numer().bits().max(b.denom().bits()),
         };
-        if bits.saturating_mul(e as u64) > 1 << 20 {
+        if bits.saturating_mul(e as u64) > MAX_POWER_BITS {
             return None;
         }
-        Some(Rational::from_big(num_traits::pow(
-            self.to_big(),
-            e as usize,
-        )))
+        // n/d in lowest terms has n^e/d^e in lowest terms: the powers are taken of the
+        // numerator and the denominator alone, with no gcd (which, on numbers of a
+        // million bits, would take seconds).
+        let e = e as usize;
+        Some(match self {
+            Rational::Small(n, 1) => Rational::from_integer(num_traits::pow(BigInt::from(*n), e)),
+            _ => Rational::from_reduced(BigRational::new_raw(
+                num_traits::pow(self.numer_big(), e),
+                num_traits::pow(self.denom_big(), e),
+            )),
+        })
+    }
+    /// The weight of the number in products: 1 for a machine rational; for a big
+    /// integer its 64-bit words (a product of a w-word and a v-word integer takes w·v
+    /// word products); for a big fraction 8 times the words of its numerator and
+    /// denominator, since every product of fractions is reduced by gcds, whose binary
+    /// algorithm takes a shift of the whole number per bit.
+    pub fn words(&self) -> u64 {
+        match self {
+            Rational::Small(..) => 1,
+            Rational::Big(b) if b.is_integer() => b.numer().bits().div_ceil(64).max(1),
+            Rational::Big(b) => 8 * (b.numer().bits().div_ceil(64) + b.denom().bits().div_ceil(64)),
+        }
     }
     /// Numerator as a big integer.
     pub fn numer_big(&self) -> BigInt {
@@ -312,6 +334,9 @@ impl Rational {
         }
     }
 }
+
+/// The most bits of the numerator or denominator of a power [`Rational::powi`] takes.
+pub const MAX_POWER_BITS: u64 = 1 << 14;
 
 macro_rules! small_or_big {
     ($a:expr, $b:expr, $small:expr, $big:expr) => {
@@ -420,13 +445,36 @@ impl PartialOrd for Rational {
         Some(self.cmp(other))
     }
 }
+/// Structural, as `Eq` is: numerator and denominator (in lowest terms). Not
+/// num-rational's hash, which recurses once per term of a continued fraction and
+/// overflows the stack on numbers such as 1/3^99999.
+impl std::hash::Hash for Rational {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        match self {
+            Rational::Small(n, d) => {
+                state.write_u8(0);
+                n.hash(state);
+                d.hash(state);
+            }
+            Rational::Big(b) => {
+                state.write_u8(1);
+                b.numer().hash(state);
+                b.denom().hash(state);
+            }
+        }
+    }
+}
+
 impl Ord for Rational {
     fn cmp(&self, other: &Self) -> Ordering {
         match (self, other) {
             (Rational::Small(an, ad), Rational::Small(bn, bd)) => {
                 (*an as i128 * *bd as i128).cmp(&(*bn as i128 * *ad as i128))
             }
-            (a, b) => a.to_big().cmp(&b.to_big()),
+            // a/b against c/d (b, d > 0) as a·d against c·b: num-rational's own order
+            // recurses once per term of a continued fraction, which for 1/3^99999
+            // against 1/7^99999 overflows the stack.
+            (a, b) => (a.numer_big() * b.denom_big()).cmp(&(b.numer_big() * a.denom_big())),
         }
     }
 }

@@ -123,3 +123,81 @@ fn the_thread_limits_apply_inside_with_limits_only() {
     assert_eq!((err.kind, err.needed, err.limit), (LimitKind::Terms, 4, 3));
     assert!(checked(|| normal(&e)).is_ok());
 }
+
+/// Found by the fuzz harness: x over a degree-56 polynomial in π with coefficients of
+/// denominators up to 5⁵⁶, plus θ terms, all to the 8th. Its numerator's 4th power has
+/// some 4,000 terms, so the last squaring takes only some 16 million term products,
+/// but on coefficients of about a thousand bits each: minutes of exact arithmetic.
+const BIG_COEFFICIENTS: &str = "((x) / ((0.5 + 19 + 8 + (pi + 42e-1 + 0.5 + 0.5)^7)^8) \
+     + (8) + (683e-2) + (226e-2 + 15 + theta)^2)^8";
+
+#[test]
+fn products_of_large_coefficients_are_weighed_by_their_size() {
+    let e = parse(BIG_COEFFICIENTS).unwrap();
+    let t = Instant::now();
+    let err = try_normal(&e, &Limits::default()).unwrap_err();
+    assert!(t.elapsed() < Duration::from_secs(10), "{:?}", t.elapsed());
+    assert_eq!(err.kind, LimitKind::Coefficients, "{err}");
+    assert!(err.needed > err.limit, "{err}");
+    assert!(
+        err.to_string()
+            .contains("weighted by the size of their coefficients"),
+        "{err}"
+    );
+    // The same shape with small coefficients is computed: (x/(1 + p)^56 + 1 + θ²)²
+    // against its expansion by hand, at a point.
+    let small = parse("(x/(1 + p)^56 + 1 + theta^2)^2").unwrap();
+    let n = try_normal(&small, &Limits::default()).unwrap();
+    let at = [("x", 0.7), ("p", 0.01), ("theta", 0.3)];
+    let d = 1.01f64.powi(56);
+    let by_hand = (0.7 / d).powi(2) + 2.0 * (0.7 / d) * 1.09 + 1.09f64.powi(2);
+    let v = eval(&n, &at).unwrap();
+    assert!((v - by_hand).abs() < 1e-12 * by_hand, "{v} vs {by_hand}");
+}
+
+#[test]
+fn powers_of_large_constants_are_taken_without_a_gcd() {
+    use kinodyn_sym::rational::Rational;
+    // (9/7)^4000 has 12,680 bits over 11,230: a gcd of numbers that large, taken at
+    // every squaring, would be slow. A power is refused once the bits of its base
+    // times its exponent pass 2¹⁴: (9/7)^4097 is.
+    let t = Instant::now();
+    let a = Rational::new(9, 7).powi(4_000).unwrap();
+    assert!(t.elapsed() < Duration::from_secs(2), "{:?}", t.elapsed());
+    assert_eq!(a.numer_big().bits(), 12680);
+    assert_eq!(a.denom_big().bits(), 11230);
+    assert_eq!(Rational::new(9, 7).powi(4_097), None);
+    assert!(parse("9^4097").is_err());
+    // In lowest terms and exact: (9/7)^2000 is (9/7)^1000 squared, and its inverse
+    // is (7/9)^2000.
+    let b = Rational::new(9, 7).powi(1000).unwrap();
+    let c = Rational::new(9, 7).powi(2000).unwrap();
+    assert_eq!(&b * &b, c);
+    assert_eq!(Rational::new(7, 9).powi(2000).unwrap(), c.recip().unwrap());
+    assert_eq!(
+        Rational::int(-2).powi(65).unwrap().to_string(),
+        "-36893488147419103232"
+    );
+}
+
+#[test]
+fn large_fractions_are_ordered_without_recursion() {
+    use kinodyn_sym::rational::Rational;
+    // 1/3^8000 > 1/7^5000, whose continued fractions are thousands of terms long.
+    let a = Rational::new(1, 3).powi(8000).unwrap();
+    let b = Rational::new(1, 7).powi(5000).unwrap();
+    assert!(a > b && b < a && a == a.clone());
+    assert!(-&a < -&b);
+    assert!(Rational::new(2, 3) < a.recip().unwrap());
+}
+
+#[test]
+fn large_fractions_hash_without_recursion() {
+    use kinodyn_sym::rational::Rational;
+    use std::collections::HashSet;
+    let a = Rational::new(1, 3).powi(8000).unwrap();
+    let b = Rational::new(1, 7).powi(5000).unwrap();
+    let set: HashSet<Rational> = [a.clone(), b.clone(), a.clone()].into_iter().collect();
+    assert_eq!(set.len(), 2);
+    assert!(set.contains(&(&a * &Rational::int(1))));
+}

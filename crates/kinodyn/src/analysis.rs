@@ -180,7 +180,7 @@ pub fn analyze_with(
     control: Option<&ControlSystem>,
     at: Option<&[(Symbol, f64)]>,
 ) -> Result<Analysis, AnalysisError> {
-    kinodyn_sym::checked(|| analyze_unchecked(model, control, at))?
+    kinodyn_sym::limits::checked_as("the analysis", || analyze_unchecked(model, control, at))?
 }
 
 /// [`analyze_with`] without its check of the size limits.

@@ -205,6 +205,11 @@ impl Poly {
             .unwrap_or(0)
     }
 
+    /// The size of the largest coefficient, in 64-bit words ([`Rational::words`]).
+    pub fn coefficient_words(&self) -> u64 {
+        self.terms.iter().map(|t| t.coef.words()).max().unwrap_or(1)
+    }
+
     /// self · other: monomials multiply, trigonometric parts by the product-to-sum
     /// rules; the products are collected by key, sorted and merged.
     ///
@@ -241,8 +246,8 @@ impl Poly {
             return Some(self.scale(&c));
         }
         limits::check_product(
-            self.terms.len(),
-            other.terms.len(),
+            (self.terms.len(), self.coefficient_words()),
+            (other.terms.len(), other.coefficient_words()),
             self.total_degree(),
             other.total_degree(),
         )

@@ -62,7 +62,7 @@ impl ControlForm {
     /// f and g with M⁻¹ written out ([`explicit_inverse`]); n ≤ 3 only. Fails as
     /// [`explicit_inverse`] does, and with [`MechanicsError::SizeLimit`].
     pub fn explicit(&self) -> Result<ExplicitControlForm, MechanicsError> {
-        kinodyn_sym::checked(|| self.explicit_unchecked())?
+        kinodyn_sym::limits::checked_as("M^-1 = adj(M)/det M", || self.explicit_unchecked())?
     }
 
     fn explicit_unchecked(&self) -> Result<ExplicitControlForm, MechanicsError> {
@@ -112,7 +112,7 @@ impl ControlForm {
 /// assert!(equivalent(&inv[0][1], &p("-c/(a*d - c^2)")));
 /// ```
 pub fn explicit_inverse(m: &[Vec<Expr>]) -> Result<Vec<Vec<Expr>>, MechanicsError> {
-    kinodyn_sym::checked(|| {
+    kinodyn_sym::limits::checked_as("M^-1 = adj(M)/det M", || {
         Ok(inverse_frac(m)?
             .iter()
             .map(|r| r.iter().map(to_expr).collect())

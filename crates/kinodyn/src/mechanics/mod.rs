@@ -128,7 +128,9 @@ pub struct EquationsOfMotion {
 /// [`MechanicsError::SizeLimit`] when a normal form of the derivation would go over the
 /// size limits in force ([`kinodyn_sym::limits`]).
 pub fn equations_of_motion(model: &Model) -> Result<EquationsOfMotion, MechanicsError> {
-    kinodyn_sym::checked(|| derive_equations_of_motion(model))?
+    kinodyn_sym::limits::checked_as("the Euler-Lagrange equations", || {
+        derive_equations_of_motion(model)
+    })?
 }
 
 /// [`equations_of_motion`] without its check of the size limits.
