@@ -10,11 +10,15 @@
 //! `tests/data/fuzz/expressions.txt` and `tests/data/fuzz/models/`: each is run on
 //! every test run.
 
+use kinodyn::codegen::names::function_prefix;
+use kinodyn::codegen::{Kinematics, Parameters, Target, kinematic_xdot_function, xdot_function};
+use kinodyn::mechanics::EquationsOfMotion;
 use kinodyn::model::Model;
-use kinodyn_sym::{Expr, Symbol, compile, diff, eval, latex, normal, parse};
+use kinodyn_sym::{Expr, SizeLimit, Symbol, checked, compile, diff, eval, latex, normal, parse};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 /// Cases of each target per `cargo test` run.
@@ -40,6 +44,34 @@ fn runner(seed: u8) -> TestRunner {
         config,
         TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
     )
+}
+
+/// The slowest case so far of this test binary, and its input.
+static SLOWEST: Mutex<(Duration, String)> = Mutex::new((Duration::ZERO, String::new()));
+
+/// Fails a case that took longer than [`CASE_BOUND`]; keeps the slowest case, which
+/// [`report_slowest`] prints.
+fn timed(start: Instant, input: &str) -> Result<(), TestCaseError> {
+    let took = start.elapsed();
+    if let Ok(mut slowest) = SLOWEST.lock() {
+        if took > slowest.0 {
+            *slowest = (took, input.to_string());
+        }
+    }
+    prop_assert!(took < CASE_BOUND, "took {took:?}:\n{input}");
+    Ok(())
+}
+
+/// Prints the slowest case yet (seen with `--nocapture`), at the end of a target.
+fn report_slowest(target: &str) {
+    if let Ok(slowest) = SLOWEST.lock() {
+        eprintln!(
+            "{target}: {} cases; slowest case so far {:?}: {}",
+            cases(),
+            slowest.0,
+            slowest.1.lines().next().unwrap_or("")
+        );
+    }
 }
 
 fn corpus(file: &str) -> String {
@@ -168,17 +200,26 @@ fn run_expression(src: &str) -> Result<(), TestCaseError> {
     let value = eval(&e, &at[..])
         .ok()
         .filter(|v| well_conditioned(&e, &point, *v));
-    let n = normal(&e);
-    let _ = n.to_string();
-    let _ = latex(&n);
-    if let (Some(v), Ok(w)) = (value, eval(&n, &at[..])) {
-        if v.is_finite() && w.is_finite() && v.abs() < 1e6 {
-            prop_assert!(close(v, w), "normal form of {src}: {w} vs {v}");
+    // The normal form under the size limits, as every command computes it: a result,
+    // or a typed refusal that names the expression.
+    match checked(|| normal(&e)) {
+        Ok(n) => {
+            let _ = n.to_string();
+            let _ = latex(&n);
+            if let (Some(v), Ok(w)) = (value, eval(&n, &at[..])) {
+                if v.is_finite() && w.is_finite() && v.abs() < 1e6 {
+                    prop_assert!(close(v, w), "normal form of {src}: {w} vs {v}");
+                }
+            }
         }
+        Err(limit) => refused(src, &limit)?,
     }
     if let Some(x) = vars.first() {
         let d = diff(&e, *x);
-        let _ = normal(&d).to_string();
+        match checked(|| normal(&d).to_string()) {
+            Ok(_) => {}
+            Err(limit) => refused(src, &limit)?,
+        }
     }
     if let Ok(tape) = compile(std::slice::from_ref(&e), &vars) {
         let xs: Vec<f64> = point.iter().map(|(_, v)| *v).collect();
@@ -189,10 +230,16 @@ fn run_expression(src: &str) -> Result<(), TestCaseError> {
             }
         }
     }
+    timed(start, src)
+}
+
+/// A size limit hit by `src`: it names the expression that hit it, and the size it
+/// would have taken is over the limit.
+fn refused(src: &str, limit: &SizeLimit) -> Result<(), TestCaseError> {
+    prop_assert!(limit.needed > limit.limit, "{src}: {limit}");
     prop_assert!(
-        start.elapsed() < CASE_BOUND,
-        "{src} took {:?}",
-        start.elapsed()
+        limit.expr.as_ref().is_some_and(|e| !e.is_empty()),
+        "{src}: {limit} names no expression"
     );
     Ok(())
 }
@@ -202,6 +249,7 @@ fn expressions_from_the_grammar() {
     runner(1)
         .run(&expression(), |s| run_expression(&s))
         .unwrap();
+    report_slowest("expressions_from_the_grammar");
 }
 
 #[test]
@@ -228,6 +276,7 @@ fn mutated_expressions() {
     runner(2)
         .run(&mutated(expression()), |s| run_expression(&s))
         .unwrap();
+    report_slowest("mutated_expressions");
 }
 
 #[test]
@@ -250,16 +299,62 @@ fn run_model(text: &str) -> Result<(), TestCaseError> {
     let Ok(model) = Model::from_str(text, "fuzz.toml") else {
         return Ok(());
     };
-    let _ = kinodyn::mechanics::equations_of_motion(&model);
+    let eom = kinodyn::mechanics::equations_of_motion(&model).ok();
     let _ = kinodyn::analysis::analyze(&model, None);
+    generated_code(&model, eom.as_ref())?;
     for (name, _) in model.variants() {
         let _ = model.with_variant(name);
     }
-    prop_assert!(
-        start.elapsed() < CASE_BOUND,
-        "took {:?}:\n{text}",
-        start.elapsed()
-    );
+    timed(start, text)
+}
+
+/// The generated ẋ code of a model, Rust and C, parameters folded or read from `p`:
+/// no panic, and every local bound from an input array (`let q1_ = x[0];`) is a
+/// symbol's name followed by `_`, so that no name of a model file (`fn`, `M_PI`,
+/// `Some`) can collide with a keyword, a macro or a name of the generated code.
+fn generated_code(model: &Model, eom: Option<&EquationsOfMotion>) -> Result<(), TestCaseError> {
+    let name = format!("{}_xdot", function_prefix(model.name()));
+    let values = model.parameter_bindings();
+    let params: Vec<Symbol> = values.iter().map(|(s, _)| *s).collect();
+    let q = model.coordinate_symbols();
+    let v: Vec<Symbol> = model
+        .kinematics_inputs()
+        .unwrap_or_default()
+        .iter()
+        .map(|n| Symbol::new(n))
+        .collect();
+    for target in [Target::Rust, Target::C] {
+        for parameters in [Parameters::Folded(&values), Parameters::Inputs(&params)] {
+            let mut texts = Vec::new();
+            if let Some(eom) = eom {
+                texts.push(xdot_function(eom, target, &parameters, &name));
+            }
+            if let Some(g) = model.kinematics_g() {
+                let kin = Kinematics { q: &q, v: &v, g };
+                texts.push(kinematic_xdot_function(&kin, target, &parameters, &name));
+            }
+            for text in texts.into_iter().flatten() {
+                for line in text.lines() {
+                    let line = line.trim();
+                    let Some(binding) = line
+                        .strip_prefix("let ")
+                        .or_else(|| line.strip_prefix("const double "))
+                    else {
+                        continue;
+                    };
+                    let Some((local, value)) = binding.split_once(" = ") else {
+                        continue;
+                    };
+                    if ["x[", "u[", "p["].iter().any(|a| value.starts_with(a)) {
+                        prop_assert!(
+                            local.ends_with('_'),
+                            "{name}: `{line}` binds a name without its `_`"
+                        );
+                    }
+                }
+            }
+        }
+    }
     Ok(())
 }
 
@@ -325,6 +420,7 @@ fn mutated_model() -> impl Strategy<Value = String> {
 #[test]
 fn mutated_model_files() {
     runner(3).run(&mutated_model(), |t| run_model(&t)).unwrap();
+    report_slowest("mutated_model_files");
 }
 
 #[test]
