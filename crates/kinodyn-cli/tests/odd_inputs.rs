@@ -102,3 +102,26 @@ fn analyze_refuses_a_linearization_that_overflows() {
     assert!(out.contains("e15") || out.contains("e16"), "{out}");
     assert!(!out.contains("106683751524542851650951214792704"), "{out}");
 }
+
+#[test]
+fn a_parameter_that_makes_a_denominator_zero_is_bad_input() {
+    // G₃₁ = tan(φ)/l: with l = 0 the car has no kinematics to derive, evaluate or steer.
+    for args in [
+        &["derive", "car_rwd", "--param", "l=0"][..],
+        &["eval", "car_rwd", "--q", "0,0,0.1,0", "--param", "l=0"][..],
+    ] {
+        let (code, e) = failure(args);
+        assert_eq!(code, 2, "{args:?}: {e}");
+        // The report wraps its lines: compare the words.
+        let e = e
+            .split_whitespace()
+            .filter(|w| *w != "│" && *w != "×")
+            .collect::<Vec<_>>()
+            .join(" ");
+        assert!(
+            e.contains("kinematics.G[2][0]") && e.contains("l = 0"),
+            "{args:?}: {e}"
+        );
+        assert!(!e.contains("tan(phi)/0"), "{e}");
+    }
+}

@@ -503,3 +503,31 @@ fn diagnostic_carries_source_and_label() {
     assert_eq!((labels[0].offset(), labels[0].len()), (offset, 1));
     assert!(e.source_code().is_some());
 }
+
+#[test]
+fn a_parameter_that_makes_a_denominator_zero_is_refused() {
+    // The car's G has tan(phi)/l: l = 0 leaves it undefined at every state.
+    let car = Model::load("car_rwd").unwrap();
+    let e = car.with_params(&[("l", 0.0)]).unwrap_err();
+    assert_eq!((e.kind(), e.line_col()), (ErrorKind::Value, None), "{e}");
+    for needle in ["kinematics.G[2][0]", "tan(phi)", "l = 0"] {
+        assert!(e.message().contains(needle), "`{needle}` not in: {e}");
+    }
+    // Any other wheelbase is bound, and G₃₁ is tan(φ)/l at a point.
+    let short = car.with_params(&[("l", 0.5)]).unwrap();
+    let g = short.kinematics_g().unwrap();
+    let values = [("phi", 0.3), ("l", 0.5)];
+    let v = kinodyn_sym::eval(&g[2][0], &values).unwrap();
+    assert!((v - 0.3f64.tan() / 0.5).abs() < 1e-15, "{v}");
+
+    // A denominator that is a sum of parameters, 0 at the values of the file: refused
+    // when the file is read; a parameter that is 0 in a numerator only is fine.
+    let src = one_mass("potential = \"m*z^2/(m - 2*c - 1)\"");
+    let e = err(&src);
+    assert_eq!(e.kind(), ErrorKind::Value, "{e}");
+    assert!(e.message().contains("dynamics.potential"), "{e}");
+    assert!(e.message().contains("c = 0.5, m = 2"), "{e}");
+    let fine = Model::from_str(&one_mass("potential = \"(m - 2)*z^2/c\""), "t.toml").unwrap();
+    assert!(fine.with_params(&[("m", 2.0)]).is_ok());
+    assert!(fine.with_params(&[("c", 0.0)]).is_err());
+}

@@ -187,7 +187,7 @@ pub(crate) fn build(
         };
 
     let name = raw.name.map_or_else(|| stem(origin), |s| s.into_inner());
-    Ok(Model {
+    let model = Model {
         title: raw.title.map_or_else(|| name.clone(), |s| s.into_inner()),
         name,
         source: raw.source.map(|s| s.into_inner()),
@@ -205,7 +205,9 @@ pub(crate) fn build(
         kinematics_inputs,
         kinematics_g,
         extension,
-    })
+    };
+    super::zero_denominator::check(&model)?;
+    Ok(model)
 }
 
 /// The `extension` key: "dynamic" (the dynamic extension v̇ = a of q̇ = G(q)v), which

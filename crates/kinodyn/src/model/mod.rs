@@ -76,6 +76,7 @@ mod scope;
 mod types;
 mod variant;
 mod wrong_kind;
+mod zero_denominator;
 
 pub use error::{ErrorKind, ModelError};
 pub use types::{Body, Coordinate, CoordinateKind, Extension, ModelKind, Parameter};
@@ -225,7 +226,8 @@ impl Model {
     }
 
     /// The model with parameter values overridden. Fails on a name that is not a
-    /// parameter, or a value that is not finite.
+    /// parameter, a value that is not finite, or values that make a denominator of
+    /// the model's expressions 0 (`tan(phi)/l` with l = 0, [`ErrorKind::Value`]).
     pub fn with_params(&self, values: &[(&str, f64)]) -> Result<Model, ModelError> {
         let mut m = self.clone();
         for &(name, value) in values {
@@ -249,6 +251,7 @@ impl Model {
             m.overrides.retain(|(n, _)| n != name);
             m.overrides.push((name.to_string(), value));
         }
+        zero_denominator::check(&m)?;
         Ok(m)
     }
 
