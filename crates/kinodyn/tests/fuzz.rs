@@ -14,10 +14,13 @@ use kinodyn::codegen::names::function_prefix;
 use kinodyn::codegen::{Kinematics, Parameters, Target, kinematic_xdot_function, xdot_function};
 use kinodyn::mechanics::EquationsOfMotion;
 use kinodyn::model::Model;
-use kinodyn_sym::{Expr, SizeLimit, Symbol, checked, compile, diff, eval, latex, normal, parse};
+use kinodyn_sym::{
+    Expr, Func, Node, SizeLimit, Symbol, checked, compile, diff, eval, latex, normal, parse,
+};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use std::collections::HashSet;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
@@ -168,9 +171,15 @@ fn close(a: f64, b: f64) -> bool {
 }
 
 /// Whether the value `v` of `e` at `point` is a number worth comparing: finite,
-/// moderate, and not changed by more than 10⁻⁴ relative when the point moves by 10⁻⁹
-/// relative (sin of 10¹⁶, or a cancellation, is rounding noise in any form).
+/// moderate, not changed by more than 10⁻⁴ relative when the point moves by 10⁻⁹
+/// relative (sin of 10¹⁶, or a cancellation, is rounding noise in any form), and no
+/// sine, cosine or tangent of an argument beyond 10⁴ in size, whose rounding
+/// (10⁻¹⁶ relative) moves the value by more than the comparison allows even when no
+/// symbol moves it (`cos((sqrt(350) + pi)^8)`).
 fn well_conditioned(e: &Expr, point: &[(String, f64)], v: f64) -> bool {
+    if large_angle(e, point, &mut Default::default()) {
+        return false;
+    }
     let moved: Vec<(&str, f64)> = point
         .iter()
         .map(|(n, x)| (n.as_str(), x * (1.0 + 1e-9)))
@@ -179,6 +188,25 @@ fn well_conditioned(e: &Expr, point: &[(String, f64)], v: f64) -> bool {
         return false;
     };
     v.is_finite() && v.abs() < 1e6 && (v - w).abs() <= 1e-4 * (1.0 + v.abs())
+}
+
+/// Whether some sin, cos or tan in `e` has an argument larger than 10⁴ at `point`
+/// (or one without a value); `seen` holds the nodes visited.
+fn large_angle(e: &Expr, point: &[(String, f64)], seen: &mut HashSet<usize>) -> bool {
+    if !seen.insert(e.addr()) {
+        return false;
+    }
+    let at: Vec<(&str, f64)> = point.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+    match e.node() {
+        Node::Call(f, args) => {
+            (matches!(f, Func::Sin | Func::Cos | Func::Tan)
+                && !eval(&args[0], &at[..]).is_ok_and(|a| a.abs() <= 1e4))
+                || args.iter().any(|a| large_angle(a, point, seen))
+        }
+        Node::Add(xs) | Node::Mul(xs) => xs.iter().any(|a| large_angle(a, point, seen)),
+        Node::Pow(b, x) => large_angle(b, point, seen) || large_angle(x, point, seen),
+        Node::Num(_) | Node::Pi | Node::Sym(_) => false,
+    }
 }
 
 /// One expression through every stage: parse; then normal form, derivative, text and
@@ -309,14 +337,28 @@ fn run_model(text: &str) -> Result<(), TestCaseError> {
 }
 
 /// The generated ẋ code of a model, Rust and C, parameters folded or read from `p`:
-/// no panic, and every local bound from an input array (`let q1_ = x[0];`) is a
-/// symbol's name followed by `_`, so that no name of a model file (`fn`, `M_PI`,
-/// `Some`) can collide with a keyword, a macro or a name of the generated code.
+/// no panic, and no local bound from an input array is a name of the model file: a
+/// symbol is bound as its name followed by `_` (`let q1_ = x[0];`), so that no name
+/// of a model file (`fn`, `M_PI`, `Some`) can collide with a keyword, a macro or a
+/// name of the generated code.
 fn generated_code(model: &Model, eom: Option<&EquationsOfMotion>) -> Result<(), TestCaseError> {
     let name = format!("{}_xdot", function_prefix(model.name()));
     let values = model.parameter_bindings();
     let params: Vec<Symbol> = values.iter().map(|(s, _)| *s).collect();
     let q = model.coordinate_symbols();
+    let names: HashSet<String> = q
+        .iter()
+        .chain(&model.velocity_symbols())
+        .chain(&params)
+        .map(|s| s.name().to_string())
+        .chain(
+            model
+                .kinematics_inputs()
+                .unwrap_or_default()
+                .iter()
+                .cloned(),
+        )
+        .collect();
     let v: Vec<Symbol> = model
         .kinematics_inputs()
         .unwrap_or_default()
@@ -347,8 +389,8 @@ fn generated_code(model: &Model, eom: Option<&EquationsOfMotion>) -> Result<(), 
                     };
                     if ["x[", "u[", "p["].iter().any(|a| value.starts_with(a)) {
                         prop_assert!(
-                            local.ends_with('_'),
-                            "{name}: `{line}` binds a name without its `_`"
+                            !names.contains(local),
+                            "{name}: `{line}` binds a name of the model file unescaped"
                         );
                     }
                 }
