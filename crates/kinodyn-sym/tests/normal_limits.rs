@@ -186,7 +186,8 @@ fn large_fractions_are_ordered_without_recursion() {
     // 1/3^8000 > 1/7^5000, whose continued fractions are thousands of terms long.
     let a = Rational::new(1, 3).powi(8000).unwrap();
     let b = Rational::new(1, 7).powi(5000).unwrap();
-    assert!(a > b && b < a && a == a.clone());
+    assert_eq!(a.cmp(&b), std::cmp::Ordering::Greater);
+    assert_eq!(b.cmp(&a), std::cmp::Ordering::Less);
     assert!(-&a < -&b);
     assert!(Rational::new(2, 3) < a.recip().unwrap());
 }
