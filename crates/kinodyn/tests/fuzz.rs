@@ -9,6 +9,15 @@
 //! fuzz`. The corpus of inputs that once broke something is
 //! `tests/data/fuzz/expressions.txt` and `tests/data/fuzz/models/`: each is run on
 //! every test run.
+//!
+//! Under `cargo test` (256 cases a target, debug) the six tests take some 45 s on two
+//! cores; the slowest case some 8 s. A run at ten times that,
+//! `KINODYN_FUZZ_CASES=2560 cargo test --release -p kinodyn --test fuzz -- --nocapture`
+//! on a loaded two-core machine: `mutated_expressions` and `mutated_model_files`
+//! passed, no panic or abort, the slowest case 16.9 s (a fifth power of a sum of
+//! powers in m, π, q1, q2 and atan2(6.27, 17)); `expressions_from_the_grammar` had
+//! not finished after 20 minutes, so its 2,560 cases are still to be searched for a
+//! case slower than the bound.
 
 use kinodyn::codegen::names::function_prefix;
 use kinodyn::codegen::{Kinematics, Parameters, Target, kinematic_xdot_function, xdot_function};
