@@ -133,6 +133,41 @@ fn an_input_that_overflows_ends_in_non_finite_with_finite_output() {
 }
 
 #[test]
+fn an_input_that_overflows_ends_in_non_finite_under_the_adaptive_methods() {
+    // under dopri5 and dop853 the stages stay finite while their error estimate
+    // overflows; the step shrinks to nothing, and the run ends non_finite (not
+    // step_underflow, not finished), the CSV holding the finite samples only
+    for method in ["dopri5", "dop853"] {
+        let path = temp(&format!("overflow_{method}.csv"));
+        let (j, e) = failed_run(&[
+            "simulate",
+            "pendulum",
+            "--x0",
+            "0.1,0",
+            "--u",
+            "tan(t)*1e300",
+            "--tf",
+            "3",
+            "--method",
+            method,
+            "--out",
+            path.to_str().unwrap(),
+        ]);
+        assert_eq!(j["status"], "non_finite", "{method}: {e}");
+        assert!(e.contains("non_finite"), "{e}");
+        let csv = std::fs::read_to_string(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        let rows: Vec<&str> = csv.lines().skip(1).collect();
+        assert!(!rows.is_empty(), "{method}: the initial sample is written");
+        for line in rows {
+            for v in line.split(',') {
+                assert!(v.parse::<f64>().unwrap().is_finite(), "{line}");
+            }
+        }
+    }
+}
+
+#[test]
 fn plot_refuses_to_write_over_its_input() {
     let path = temp("plot_in.csv");
     let text = "t,x\n0,1\n1,2\n";

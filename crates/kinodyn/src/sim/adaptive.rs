@@ -17,8 +17,12 @@
 //!   given.
 //! - A stage that is NaN or infinite, or where the system fails (a singular mass
 //!   matrix), rejects the step (h /= 4); so does a non-finite error norm. The run
-//!   ends with `step_underflow` where h < 10⁻¹⁴·max(|t|, |t_f − t₀|), or with the
-//!   failing stage's status if the last attempt failed in a stage.
+//!   ends where h < h_min = 10⁻¹⁴·max(|t|, |t_f − t₀|): with the failing stage's
+//!   status if the last attempt failed in a stage, with `non_finite` if its error
+//!   norm was not finite or if one step of h_min would carry a recorded value
+//!   (state, energy, constraint residual) beyond the doubles (the solution leaves
+//!   them faster than any step can follow: u = 10³⁰⁰·tan t), else with
+//!   `step_underflow`.
 //! - The run stops at each input breakpoint and restarts there (a new first
 //!   stage).
 //! - Before each step the budget is checked: once accepted and rejected steps
@@ -176,6 +180,27 @@ fn initial_step<S: System + ?Sized>(
     (100.0 * h).min(h1).min(h_max)
 }
 
+/// How a run ends whose step fell below `h_min` with no failed stage: the status
+/// of a stage of the step h_min from (t, x) if one fails, `non_finite` if the
+/// step's solution is not recordable (a value beyond the doubles), else
+/// `step_underflow`.
+fn underflow_status<P: EmbeddedPair, S: System + ?Sized>(
+    dp: &mut P,
+    rhs: &mut Rhs<'_, S>,
+    rec: &Recorder,
+    (t, x): (f64, &[f64]),
+    h_min: f64,
+) -> Status {
+    if let Err(st) = dp.step(rhs, t, x, h_min) {
+        return st;
+    }
+    if rec.recordable(dp.solution(), rhs) {
+        Status::StepUnderflow
+    } else {
+        Status::NonFinite
+    }
+}
+
 /// Runs the pair `dp` (work space for n = x0.len() states) from (t₀, x₀) to t_f.
 pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
     mut dp: P,
@@ -222,7 +247,10 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                 h = b - t;
             }
             if h < h_min(t) {
-                let st = failure.unwrap_or(Status::StepUnderflow);
+                let st = match failure {
+                    Some(st) => st,
+                    None => underflow_status(&mut dp, rhs, &rec, (t, &x), h_min(t)),
+                };
                 return rec.finish(t, &x, st, rhs);
             }
             if let Err(st) = dp.step(rhs, t, &x, h) {
@@ -232,14 +260,17 @@ pub(crate) fn run<P: EmbeddedPair, S: System + ?Sized>(
                 h *= 0.25;
                 continue;
             }
-            failure = None;
             let err2 = dp.error_norm_squared(&x, h, tol.rtol, tol.atol);
             if !err2.is_finite() {
+                // the stages are finite but their differences overflow: the
+                // solution's scale is beyond the doubles, as a non-finite stage's is
                 rec.rejected();
+                failure = Some(Status::NonFinite);
                 rejected = true;
                 h *= 0.25;
                 continue;
             }
+            failure = None;
             if err2 <= 1.0 {
                 if let Err(st) = dp.complete(rhs, t, &x, h, dense_needed) {
                     rec.rejected();

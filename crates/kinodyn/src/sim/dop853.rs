@@ -27,7 +27,8 @@
 //! where the system fails (a singular mass matrix), rejects the step (h /= 4),
 //! the FSAL stage k₁₃ and the dense output's stages included; if the step then
 //! underflows, the run ends with that stage's status (`non_finite`,
-//! `singular_mass_matrix`). The run stops at each input breakpoint and restarts
+//! `singular_mass_matrix`), or `non_finite` where a step of the smallest length
+//! would carry the recorded values beyond the doubles. The run stops at each input breakpoint and restarts
 //! there (a new first stage).
 
 use super::dop853_tableau::{A, B, BHH, C, D, ER};

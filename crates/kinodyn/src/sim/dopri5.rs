@@ -19,8 +19,10 @@
 //! matrix), rejects the step (h /= 4): a step too long may reach where the
 //! solution does not. If the step then underflows, the run ends with that
 //! stage's status (`non_finite`, `singular_mass_matrix`): the solution itself
-//! runs into it. The run stops at each input
-//! breakpoint and restarts there (a new first stage).
+//! runs into it. It ends `non_finite` too where a step of the smallest length
+//! would carry the recorded values (state, energy, constraint residual) beyond
+//! the doubles. The run stops at each input breakpoint and restarts there (a
+//! new first stage).
 
 use super::lanes::Lanes;
 

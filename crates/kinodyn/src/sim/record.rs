@@ -103,6 +103,23 @@ impl Recorder {
         Ok((rec, watch, dense_needed))
     }
 
+    /// Whether the state x and its recorded diagnostics (energy, constraint
+    /// residual, where the run records them) are finite.
+    pub(crate) fn recordable<S: System + ?Sized>(&self, x: &[f64], rhs: &Rhs<'_, S>) -> bool {
+        let sys = rhs.sys;
+        let energy = self.traj.energy.as_ref().map(|_| sys.energy(x));
+        let residual = self
+            .traj
+            .constraint_residual
+            .as_ref()
+            .map(|_| sys.constraint_residual(x));
+        all_finite(x)
+            && [energy, residual]
+                .into_iter()
+                .flatten()
+                .all(|d| d.is_some_and(f64::is_finite))
+    }
+
     /// Records the accepted step [t_old, t_new] ending at x_new, unless the
     /// event's g crosses zero inside it: then the samples up to the located
     /// time tₑ are recorded and (tₑ, x(tₑ)) is returned, where the run ends.
