@@ -1,11 +1,12 @@
 //! The resource bounds every command shares: global flags, each with its default.
 //!
 //! `--max-file-bytes` bounds how much of a model file is read (a longer file, or an
-//! endless device such as `/dev/zero`, is bad input: exit 2). `--max-terms`,
-//! `--max-degree` and `--max-products` are the size limits of the normal form
-//! ([`kinodyn_sym::limits`]): an expression or a derivation that would go over one is
-//! bad input too (exit 2), reported with the expression that hit it. The values are
-//! set once, by `main`, before any command runs.
+//! endless device such as `/dev/zero`, is bad input: exit 2); `--max-data-bytes`
+//! bounds a data file likewise (`simulate --u-table`, `--segments`, `plot`'s CSV).
+//! `--max-terms`, `--max-degree` and `--max-products` are the size limits of the
+//! normal form ([`kinodyn_sym::limits`]): an expression or a derivation that would
+//! go over one is bad input too (exit 2), reported with the expression that hit it.
+//! The values are set once, by `main`, before any command runs.
 
 use clap::Args;
 use std::sync::OnceLock;
@@ -21,6 +22,15 @@ pub struct BoundArgs {
         default_value_t = kinodyn::model::DEFAULT_MAX_FILE_BYTES
     )]
     pub max_file_bytes: u64,
+    /// Refuse a data file (`--u-table`, `--segments`, `plot`'s CSV) longer than
+    /// BYTES (it is read no further).
+    #[arg(
+        long,
+        global = true,
+        value_name = "BYTES",
+        default_value_t = crate::files::DEFAULT_MAX_DATA_BYTES
+    )]
+    pub max_data_bytes: u64,
     /// Refuse a normal form with more than N terms in one polynomial.
     #[arg(
         long,
@@ -86,4 +96,11 @@ pub fn max_file_bytes() -> u64 {
     BOUNDS
         .get()
         .map_or(kinodyn::model::DEFAULT_MAX_FILE_BYTES, |b| b.max_file_bytes)
+}
+
+/// The longest data file read, in bytes.
+pub fn max_data_bytes() -> u64 {
+    BOUNDS
+        .get()
+        .map_or(crate::files::DEFAULT_MAX_DATA_BYTES, |b| b.max_data_bytes)
 }

@@ -3,8 +3,8 @@
 //!
 //! - Inputs are read with a size limit ([`read_limited`]): a file larger than
 //!   the limit (`/dev/zero`, a mistaken path) is bad input, not an exhausted
-//!   memory. The limit is [`DEFAULT_MAX_INPUT_BYTES`], raised with
-//!   `--max-input-bytes`.
+//!   memory. The limit is [`DEFAULT_MAX_DATA_BYTES`], raised with the global
+//!   `--max-data-bytes` ([`crate::bounds`]).
 //! - Before any work starts, [`Paths::check`] refuses an output that is also an
 //!   input or another output (compared by canonical path, so `./y.csv`, `y.csv`
 //!   and a symbolic link to it are the same file), an output in a directory that
@@ -20,8 +20,8 @@ use std::fs::File;
 use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
-/// The largest input file read by default (256 MiB).
-pub const DEFAULT_MAX_INPUT_BYTES: u64 = 256 << 20;
+/// The largest data file read by default (256 MiB).
+pub const DEFAULT_MAX_DATA_BYTES: u64 = 256 << 20;
 
 /// Why an input file could not be read.
 #[derive(Debug, thiserror::Error)]
@@ -31,7 +31,7 @@ pub enum ReadError {
     Io(#[from] io::Error),
     /// The file is larger than the limit (bytes).
     #[error(
-        "the file is larger than {limit} bytes, the input limit; raise it with --max-input-bytes"
+        "the file is larger than {limit} bytes, the data-file limit; raise it with --max-data-bytes"
     )]
     TooLarge {
         /// The limit (bytes).

@@ -60,7 +60,7 @@ enum Command {
     /// Simulate a model from an initial state under given inputs: the trajectory,
     /// how the run ended, the energy drift; batches of runs with drawn initial states
     /// or parameters.
-    Simulate(cmd::simulate::SimulateArgs),
+    Simulate(Box<cmd::simulate::SimulateArgs>),
     /// Steer a vehicle from one pose to another: the plan's segments, the pose it
     /// reaches and the error.
     Steer(cmd::steer::SteerArgs),
@@ -77,7 +77,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Eval(args) => cmd::eval::run(args),
         Command::Analyze(args) => cmd::analyze::run(args),
         Command::Expr(args) => cmd::expr::run(args),
-        Command::Simulate(args) => cmd::simulate::run(args),
+        Command::Simulate(args) => cmd::simulate::run(*args),
         Command::Steer(args) => cmd::steer::run(args),
         Command::Plot(args) => cmd::plot::run(args),
     }

@@ -315,12 +315,12 @@ fn input_files_over_the_size_limit_are_refused() {
         "1",
         "--u-table",
         table.to_str().unwrap(),
-        "--max-input-bytes",
+        "--max-data-bytes",
         "10",
     ]);
     assert_eq!(code, 2, "{e}");
     assert!(
-        e.contains("--u-table") && e.contains("--max-input-bytes"),
+        e.contains("--u-table") && e.contains("--max-data-bytes"),
         "{e}"
     );
     let svg = temp("big.svg");
@@ -329,7 +329,7 @@ fn input_files_over_the_size_limit_are_refused() {
         table.to_str().unwrap(),
         "-o",
         svg.to_str().unwrap(),
-        "--max-input-bytes",
+        "--max-data-bytes",
         "10",
     ]);
     let _ = std::fs::remove_file(&table);
@@ -396,4 +396,119 @@ fn batch_summary_of_a_very_long_coordinate_name_does_not_panic() {
         .collect();
     assert_eq!(values.len(), 3, "{row:.200}");
     assert!(values.iter().all(|v| (1.0..2.0).contains(v)), "{values:?}");
+}
+
+/// The point pendulum: a point mass (x, y) with h = x² + y² − l² = 0, l = 1.
+const POINT_PENDULUM: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../kinodyn/tests/data/constrained/point_pendulum.toml"
+);
+
+#[test]
+fn an_initial_state_off_a_holonomic_constraint_is_refused_with_its_residual() {
+    // (0.5, 0) is off the unit circle: h = 0.25 − 1 = −0.75
+    for (form, x0) in [("reduced", "0.5,0,0"), ("multipliers", "0.5,0,0,0")] {
+        let (code, e) = failure(&[
+            "simulate",
+            POINT_PENDULUM,
+            "--form",
+            form,
+            "--x0",
+            x0,
+            "--tf",
+            "1",
+        ]);
+        assert_eq!(code, 2, "{e}");
+        assert!(e.contains("--x0") && e.contains("-7.5e-1"), "{e}");
+    }
+    // on the circle the run goes, and stays on it
+    let j: Value = serde_json::from_str(&common::stdout(&[
+        "simulate",
+        POINT_PENDULUM,
+        "--x0",
+        "0.6,-0.8,0.5",
+        "--tf",
+        "1",
+        "--json",
+    ]))
+    .unwrap();
+    assert_eq!(j["status"], "finished");
+    for x in common::matrix(&j["x"]) {
+        assert!((x[0] * x[0] + x[1] * x[1] - 1.0).abs() < 1e-6, "{x:?}");
+    }
+}
+
+#[test]
+fn a_raised_holonomic_tolerance_lets_an_initial_state_off_the_constraint_run() {
+    // h(0.5, 0) = −0.75 against the scale s = max(1, 0.25 + 0 + 1) = 1.25: refused
+    // at τ = 0.5 (0.625 < 0.75), run at τ = 1 (1.25 > 0.75)
+    let base = [
+        "simulate",
+        POINT_PENDULUM,
+        "--x0",
+        "0.5,0,0",
+        "--tf",
+        "0.1",
+        "--holonomic-tolerance",
+    ];
+    let (code, e) = failure(&[&base[..], &["0.5"]].concat());
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("5e-1 · 1.25e0"), "{e}");
+    common::stdout(&[&base[..], &["1"]].concat());
+    let (code, e) = failure(&[&base[..], &["nan"]].concat());
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--holonomic-tolerance"), "{e}");
+}
+
+#[test]
+fn an_unsatisfiable_holonomic_constraint_is_refused_at_its_entry() {
+    let text = std::fs::read_to_string(POINT_PENDULUM).unwrap();
+    let line = 1 + text
+        .lines()
+        .position(|l| l.starts_with("holonomic = "))
+        .unwrap();
+    for (h, why) in [("1", "never zero"), ("0", "constrains nothing")] {
+        let model = temp(&format!("never_{h}.toml"));
+        std::fs::write(
+            &model,
+            text.replace(
+                "holonomic = [\"x^2 + y^2 - l^2\"]",
+                &format!("holonomic = [\"{h}\"]"),
+            ),
+        )
+        .unwrap();
+        let (code, e) = failure(&[
+            "simulate",
+            model.to_str().unwrap(),
+            "--x0",
+            "0,-1,0",
+            "--tf",
+            "1",
+        ]);
+        let _ = std::fs::remove_file(&model);
+        assert_eq!(code, 2, "{e}");
+        // the entry's opening quote: `holonomic = [` is 13 characters
+        let at = format!("never_{h}.toml:{line}:14");
+        assert!(e.contains(&at) && e.contains(why), "{at}: {e}");
+    }
+    // no solution, though not a constant: x² + y² + l² > 0 everywhere; every x0 is
+    // refused with the constraint's place and its residual
+    let model = temp("never_positive.toml");
+    std::fs::write(
+        &model,
+        text.replace("x^2 + y^2 - l^2\"]", "x^2 + y^2 + l^2\"]"),
+    )
+    .unwrap();
+    let (code, e) = failure(&[
+        "simulate",
+        model.to_str().unwrap(),
+        "--x0",
+        "0,-1,0",
+        "--tf",
+        "1",
+    ]);
+    let _ = std::fs::remove_file(&model);
+    assert_eq!(code, 2, "{e}");
+    let at = format!("never_positive.toml:{line}:14");
+    assert!(e.contains(&at) && e.contains("h(q) = 2e0"), "{e}");
 }

@@ -8,12 +8,12 @@
 //! arrow. `--json` prints what was drawn: `file`, `input`, `samples`, and
 //! `pictures` (each `{"kind": …, "columns": […]}`).
 //!
-//! FILE.csv is read up to `--max-input-bytes`; a value that is not finite is bad
+//! FILE.csv is read up to `--max-data-bytes`; a value that is not finite is bad
 //! input naming the line and column. `-o` may not be FILE.csv itself, and is
 //! checked to be writable before the file is read.
 
 use crate::args::split_list;
-use crate::files::{DEFAULT_MAX_INPUT_BYTES, Paths, read_limited, write_bytes};
+use crate::files::{Paths, read_limited, write_bytes};
 use crate::input::BadInput;
 use clap::Args;
 use kinodyn::plot::{self, Data, PlotError, TrajectoryOptions, Vehicle};
@@ -41,9 +41,6 @@ pub struct PlotArgs {
     /// The SVG file to write.
     #[arg(short = 'o', long = "out", value_name = "FILE.svg")]
     out: String,
-    /// The largest FILE.csv read, in bytes.
-    #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAX_INPUT_BYTES)]
-    max_input_bytes: u64,
     /// Print one JSON object instead of plain text.
     #[arg(long)]
     json: bool,
@@ -87,7 +84,7 @@ pub fn run(args: PlotArgs) -> anyhow::Result<()> {
         .input("FILE.csv", input)
         .output("-o", out)
         .check()?;
-    let text = read_limited(input, args.max_input_bytes)
+    let text = read_limited(input, crate::bounds::max_data_bytes())
         .map_err(|e| BadInput(format!("{}: {e}", args.file)))?;
     let data = Data::from_csv(&text).map_err(|e| {
         BadInput(format!(

@@ -10,11 +10,14 @@
 //! - [`gaussian_elimination`]: the exact linear algebra underneath (null spaces).
 //! - [`bareiss`]: fraction-free solves A X = B (multipliers, M⁻¹b, B⁻¹), whose only
 //!   denominator is det A.
+//! - [`holonomic_residual`]: whether a configuration satisfies hᵢ(q) = 0 (the
+//!   check of a simulation's initial state).
 
 pub mod bareiss;
 pub mod feasible_directions;
 pub mod frobenius;
 pub mod gaussian_elimination;
+pub mod holonomic_residual;
 pub mod integrability;
 pub mod pfaffian;
 
@@ -22,5 +25,8 @@ pub use feasible_directions::{
     FeasibleDirectionsError, check_feasible_directions, feasible_directions,
 };
 pub use frobenius::{ConstraintCounts, constraint_counts};
+pub use holonomic_residual::{
+    HOLONOMIC_TOLERANCE, HolonomicError, check_holonomic, holonomic_residuals, holonomic_scales,
+};
 pub use integrability::{ConstraintClass, Integrability, classify};
 pub use pfaffian::{ConstraintRow, ConstraintSource, constraint_rows};

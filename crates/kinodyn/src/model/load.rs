@@ -128,6 +128,14 @@ pub(crate) fn build(
         )?,
         None => Vec::new(),
     };
+    let holonomic_at: Vec<Range<usize>> = cons
+        .holonomic
+        .as_ref()
+        .map(|h| h.get_ref().iter().map(Spanned::span).collect())
+        .unwrap_or_default();
+    for (i, (h, at)) in holonomic.iter().zip(&holonomic_at).enumerate() {
+        constant_constraint(&ctx, i, h, at)?;
+    }
 
     let kinematics_g = match &kin.g {
         Some(g) => {
@@ -202,12 +210,42 @@ pub(crate) fn build(
         dynamics,
         pfaffian,
         holonomic,
+        holonomic_at,
         kinematics_inputs,
         kinematics_g,
         extension,
     };
     super::zero_denominator::check(&model)?;
     Ok(model)
+}
+
+/// A holonomic constraint hᵢ = c that names no symbol is refused at its entry: c ≠ 0
+/// holds at no configuration, c = 0 at every one (it constrains nothing and its
+/// gradient, the row ∂hᵢ/∂q, is zero).
+fn constant_constraint(
+    ctx: &Ctx,
+    i: usize,
+    h: &kinodyn_sym::Expr,
+    at: &Range<usize>,
+) -> Result<(), ModelError> {
+    if !h.symbols().is_empty() {
+        return Ok(());
+    }
+    let no_symbols: std::collections::HashMap<Symbol, f64> = std::collections::HashMap::new();
+    let c = kinodyn_sym::eval(h, &no_symbols).unwrap_or(f64::NAN);
+    let why = if h.is_zero() || c == 0.0 {
+        "it holds at every configuration and constrains nothing".to_string()
+    } else {
+        format!("h = {c:e} is never zero, so no configuration satisfies it")
+    };
+    Err(ctx.err(
+        ErrorKind::Value,
+        Some(at.clone()),
+        format!(
+            "constraints.holonomic entry {} is the constant `{h}`: {why}; a holonomic constraint is h(q) = 0 for a function h of the coordinates",
+            i + 1
+        ),
+    ))
 }
 
 /// The `extension` key: "dynamic" (the dynamic extension v̇ = a of q̇ = G(q)v), which

@@ -154,6 +154,8 @@ pub struct Model {
     pub(crate) dynamics: Option<Dynamics>,
     pub(crate) pfaffian: Vec<Vec<Expr>>,
     pub(crate) holonomic: Vec<Expr>,
+    /// The byte span of each holonomic constraint's entry in `text`.
+    pub(crate) holonomic_at: Vec<std::ops::Range<usize>>,
     pub(crate) kinematics_inputs: Option<Vec<String>>,
     pub(crate) kinematics_g: Option<Vec<Vec<Expr>>>,
     pub(crate) extension: Option<Extension>,
@@ -411,6 +413,14 @@ impl Model {
     /// The holonomic constraints h_i(q) = 0.
     pub fn holonomic(&self) -> &[Expr] {
         &self.holonomic
+    }
+    /// Where the holonomic constraint `i` (from 0) is written: 1-based line and
+    /// column (in characters) of its entry in [`Model::text`], if it has one.
+    pub fn holonomic_position(&self, i: usize) -> Option<(usize, usize)> {
+        let at = self.holonomic_at.get(i)?;
+        self.text
+            .get(..at.start)
+            .map(|_| error::line_col(&self.text, at.start))
     }
     /// G(q), n × m, of q̇ = G(q)v, when the file gives it.
     pub fn kinematics_g(&self) -> Option<&[Vec<Expr>]> {

@@ -12,7 +12,7 @@
 //!
 //! or u = 0 when none is given. Parameters enter at their nominal values, so a
 //! parameter a batch varies may not appear in an expression. The files are read
-//! up to `--max-input-bytes`.
+//! up to `--max-data-bytes`.
 
 use crate::args::expressions;
 use crate::files::read_limited;
@@ -35,7 +35,7 @@ pub struct Sources<'a> {
     pub table: Option<&'a Path>,
     /// `--hold`: zero-order hold of the table's samples.
     pub hold: bool,
-    /// `--max-input-bytes`: the largest file read.
+    /// `--max-data-bytes`: the largest file read.
     pub max_bytes: u64,
 }
 

@@ -27,10 +27,11 @@ mod progress;
 mod system;
 
 use crate::args::{ModelArgs, numbers};
-use crate::files::{DEFAULT_MAX_INPUT_BYTES, Paths};
+use crate::files::Paths;
 use crate::input::BadInput;
 use clap::{Args, ValueEnum};
 use kinodyn::compiled::{Baumgarte, SystemFamily};
+use kinodyn::constraints::{HOLONOMIC_TOLERANCE, check_holonomic};
 use kinodyn::model::Model;
 use kinodyn::sim::{
     Budget, Dop853Options, Dopri5Options, Input, Method, Options, Output, SimError, Status, System,
@@ -150,9 +151,10 @@ pub struct SimulateArgs {
     /// would record more ends with the status `sample_budget`.
     #[arg(long, value_name = "N", default_value_t = Budget::DEFAULT_LIMIT)]
     max_samples: usize,
-    /// The largest input file read (`--u-table`, `--segments`), in bytes.
-    #[arg(long, value_name = "BYTES", default_value_t = DEFAULT_MAX_INPUT_BYTES)]
-    max_input_bytes: u64,
+    /// The relative tolerance τ of the initial configuration on the holonomic
+    /// constraints: |hᵢ(q₀)| ≤ τ · max(1, Σ|terms of hᵢ at q₀|).
+    #[arg(long, value_name = "TOL", default_value_t = HOLONOMIC_TOLERANCE)]
+    holonomic_tolerance: f64,
     /// Print one JSON object instead of plain text.
     #[arg(long)]
     json: bool,
@@ -234,13 +236,14 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let states = family.nominal().state_names();
     let inputs = family.nominal().input_names();
     let x0 = numbers("x0", &args.x0, &states)?;
+    check_initial_configuration(&model, &states, &x0, &args)?;
     let sources = inputs::Sources {
         u: args.u.as_deref(),
         segments: &args.segment,
         segments_file: args.segments.as_deref(),
         table: args.u_table.as_deref(),
         hold: args.hold,
-        max_bytes: args.max_input_bytes,
+        max_bytes: crate::bounds::max_data_bytes(),
     };
     let input = inputs::signal(sources, &inputs, &states, &model, &varied)?;
     let opts = options(&args)?;
@@ -343,6 +346,41 @@ fn ended(traj: &Trajectory, opts: &Options) -> String {
          written",
         traj.status
     )
+}
+
+/// The initial configuration q₀ (the coordinates among the states) satisfies the
+/// model's holonomic constraints within `--holonomic-tolerance`
+/// ([`check_holonomic`]); otherwise bad input naming `--x0`, the constraint's place
+/// in the model file and the residual.
+fn check_initial_configuration(
+    model: &Model,
+    states: &[String],
+    x0: &[f64],
+    args: &SimulateArgs,
+) -> Result<(), BadInput> {
+    let tolerance = args.holonomic_tolerance;
+    if !(tolerance.is_finite() && tolerance >= 0.0) {
+        return Err(BadInput(format!(
+            "--holonomic-tolerance {tolerance}: must be a finite number, 0 or more"
+        )));
+    }
+    if model.holonomic().is_empty() {
+        return Ok(());
+    }
+    let q0: Option<Vec<f64>> = model
+        .coordinate_names()
+        .iter()
+        .map(|c| states.iter().position(|s| s == c).map(|i| x0[i]))
+        .collect();
+    let Some(q0) = q0 else {
+        return Ok(());
+    };
+    check_holonomic(model, &q0, tolerance).map_err(|e| {
+        BadInput(format!(
+            "--x0 {}: {e}; start on the constraint surface, or raise --holonomic-tolerance",
+            args.x0
+        ))
+    })
 }
 
 /// A setup the simulator rejects: its options are user input, named by flag.
