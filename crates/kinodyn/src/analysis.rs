@@ -10,9 +10,13 @@
 //!   only G has n − m implied constraints.
 //! - **Nonholonomy and controllability** of the driftless q̇ = G(q)v ([`crate::lie`]):
 //!   growth vector, degree of nonholonomy, and the rank condition (Chow) at generic
-//!   points and at the point `at`, flagging it singular when its rank is lower.
+//!   points and at the point `at`: regular, singular, or not computed when the bracket
+//!   search there stops at its limit ([`crate::lie::accessibility`]).
 //! - **With drift**: accessibility (rank of the accessibility algebra of {f, gⱼ} = n at
-//!   generic points) and, at `at`, the linearisation with its Kalman rank. A
+//!   generic points) and, at `at`, the linearisation with its Kalman rank. At an
+//!   equilibrium with u = 0 the Kalman rank is a rank of brackets there
+//!   (ad_f^k gⱼ(x₀) = (−A)^k gⱼ(x₀)), so it decides the accessibility rank at `at` when
+//!   it reaches the generic rank. A
 //!   nonholonomic dynamic model is analysed in its pseudo-acceleration form
 //!   ẋ = (G(q)v, 0) + (0, I)a, x = (q, v), and so is the dynamic extension of a
 //!   kinematic model (`extension = "dynamic"`), which is that form. A dynamic model (Euler-Lagrange, no
@@ -25,7 +29,9 @@ use crate::constraints::feasible_directions::{self, FeasibleDirectionsError, col
 use crate::constraints::frobenius::{ConstraintCounts, constraint_counts};
 use crate::constraints::integrability::{ConstraintClass, classify};
 use crate::constraints::pfaffian::{ConstraintSource, constraint_matrix, constraint_rows};
-use crate::lie::accessibility::{Accessibility, PointRank, accessibility};
+use crate::lie::accessibility::{
+    Accessibility, PointRank, accessibility, accessibility_with_known_rank,
+};
 use crate::lie::generic_rank::{SAMPLE_COUNT, SamplePoints};
 use crate::lie::linearization::{ControlSystem, Linearization, linearize};
 use crate::model::{Model, ModelKind};
@@ -290,8 +296,27 @@ pub fn analyze_drift(
     let mut names = vec!["f".to_string()];
     names.extend((1..=system.inputs.len()).map(|j| format!("g{j}")));
     let single = point.cloned().map(SamplePoints::single);
-    let acc = accessibility(&generators, &names, &system.state, &points, single.as_ref())?;
     let linearization = point.map(|p| linearize(&system, p)).transpose()?;
+    // At an equilibrium of the drift with u = 0, ad_f^k gⱼ(x₀) = (−A)^k gⱼ(x₀) with
+    // A = ∂f/∂x(x₀): the Kalman rank is the rank there of brackets of the algebra.
+    let inputs_zero = point.is_some_and(|p| {
+        system
+            .inputs
+            .iter()
+            .all(|u| p.get(u).is_none_or(|v| *v == 0.0))
+    });
+    let known_rank = match &linearization {
+        Some(l) if l.equilibrium && inputs_zero => l.rank,
+        _ => 0,
+    };
+    let acc = accessibility_with_known_rank(
+        &generators,
+        &names,
+        &system.state,
+        &points,
+        single.as_ref(),
+        known_rank,
+    )?;
     Ok(DriftAnalysis {
         accessible: acc.full_rank(),
         accessibility: acc,

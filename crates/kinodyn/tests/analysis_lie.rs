@@ -2,7 +2,7 @@
 //! Lie bracket's identities (antisymmetry, Jacobi, finite differences).
 
 use kinodyn::constraints::frobenius::constraint_counts;
-use kinodyn::lie::accessibility::accessibility;
+use kinodyn::lie::accessibility::{PointRankStatus, accessibility, accessibility_with_known_rank};
 use kinodyn::lie::generic_rank::SamplePoints;
 use kinodyn::lie::lie_bracket;
 use kinodyn_sym::{Expr, Symbol, eval, normal, parse};
@@ -129,7 +129,8 @@ fn singular_point_is_reported() {
     let a = accessibility(&g, &names(2), &q, &pts, Some(&at)).unwrap();
     assert_eq!(a.growth_vector, [2, 3]);
     let p = a.at_point.unwrap();
-    assert_eq!((p.rank, p.generic_rank, p.singular), (2, 3, true));
+    assert_eq!((p.rank, p.generic_rank, p.singular()), (2, 3, true));
+    assert_eq!(p.status, PointRankStatus::Singular);
 }
 
 #[test]
@@ -143,7 +144,51 @@ fn rank_restored_by_longer_brackets_is_not_singular() {
     let a = accessibility(&g, &names(2), &q, &pts, Some(&at)).unwrap();
     assert_eq!(a.growth_vector, [2, 3]);
     assert_eq!(a.at_point.unwrap().rank, 3);
-    assert!(!a.at_point.unwrap().singular);
+    assert_eq!(a.at_point.unwrap().status, PointRankStatus::Regular);
+}
+
+#[test]
+fn a_bracket_search_cut_short_is_not_computed_rather_than_singular() {
+    // Three fields on R¹²: ẋ₁ = v₁ and a chain x_{i+1} = x_i-dependent terms, so that
+    // at the origin the rank is restored only by brackets of length 11, far past the
+    // 256 fields of the point search (3 generators: 3 + 6 + 18 + …).
+    let n = 12;
+    let names_q: Vec<String> = (1..=n).map(|i| format!("x{i}")).collect();
+    let q = syms(&names_q.iter().map(String::as_str).collect::<Vec<_>>());
+    let unit = |k: usize| -> Vec<String> {
+        (0..n)
+            .map(|i| if i == k { "1".into() } else { "0".into() })
+            .collect()
+    };
+    let g1 = unit(0);
+    // g2 = Σ x₁^(i) ∂/∂x_{i+1}, i = 1..n−1: [g1, …[g1, g2]] of length k is nonzero at
+    // x₁ = 0 only in component k + 1, reached at length n.
+    let g2: Vec<String> = (0..n)
+        .map(|i| {
+            if i == 0 {
+                "0".into()
+            } else {
+                format!("x1^{i}")
+            }
+        })
+        .collect();
+    let g3 = unit(1);
+    let fields: Vec<Vec<Expr>> = [g1, g2, g3]
+        .iter()
+        .map(|f| field(&f.iter().map(String::as_str).collect::<Vec<_>>()))
+        .collect();
+    let pts = SamplePoints::new(&q, &FxHashMap::default(), 5, 10);
+    let zero: Vec<(&str, f64)> = names_q.iter().map(|s| (s.as_str(), 0.0)).collect();
+    let at = SamplePoints::single(fixed(&zero));
+    let a = accessibility(&fields, &names(3), &q, &pts, Some(&at)).unwrap();
+    let p = a.at_point.unwrap();
+    assert!(p.rank < p.generic_rank, "{p:?}");
+    assert_eq!(p.status, PointRankStatus::NotComputed, "{p:?}");
+    assert!(!p.singular());
+    // Given the rank from elsewhere (all of it), the point is regular.
+    let b = accessibility_with_known_rank(&fields, &names(3), &q, &pts, Some(&at), p.generic_rank)
+        .unwrap();
+    assert_eq!(b.at_point.unwrap().status, PointRankStatus::Regular);
 }
 
 // ------------------------------------------------------------- bracket identities

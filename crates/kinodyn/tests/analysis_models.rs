@@ -147,7 +147,7 @@ fn unicycle_is_regular_at_every_point_tried() {
     for th in [0.0, 1.0, std::f64::consts::FRAC_PI_2, 3.0] {
         let a = analyze(&m, Some(&[(Symbol::new("theta"), th)])).unwrap();
         let p = a.at_point.unwrap();
-        assert_eq!((p.rank, p.generic_rank, p.singular), (3, 3, false));
+        assert_eq!((p.rank, p.generic_rank, p.singular()), (3, 3, false));
     }
 }
 

@@ -16,7 +16,7 @@ use kinodyn::analysis::{Analysis, AnalysisError, analyze_with};
 use kinodyn::constraints::pfaffian::ConstraintSource;
 use kinodyn::derive::{FieldsMethod, control_system};
 use kinodyn::gaussian_control_form::RANK_TOLERANCE;
-use kinodyn::lie::accessibility::PointRank;
+use kinodyn::lie::accessibility::{POINT_FIELD_LIMIT, PointRank, PointRankStatus};
 use kinodyn::lie::generic_rank::SAMPLE_COUNT;
 use kinodyn::model::Model;
 use kinodyn_sym::{Expr, Symbol};
@@ -180,8 +180,27 @@ fn point_rank(p: &PointRank) -> Json {
     json!({
         "rank": p.rank,
         "generic_rank": p.generic_rank,
-        "singular": p.singular,
+        "singular": p.singular(),
+        "status": p.status.name(),
     })
+}
+
+/// The rank at the point `--at` as one line of text: `rank 3 (generic 3), regular`,
+/// or, when the bracket search stopped at its limit, the lower bound it found.
+fn point_rank_text(p: &PointRank) -> String {
+    match p.status {
+        PointRankStatus::NotComputed => format!(
+            "rank not computed: at least {} (generic {}); the bracket search at the point \
+             stopped at its limit of {POINT_FIELD_LIMIT} brackets",
+            p.rank, p.generic_rank
+        ),
+        status => format!(
+            "rank {} (generic {}), {}",
+            p.rank,
+            p.generic_rank,
+            status.name()
+        ),
+    }
 }
 
 /// The names of the symbols, in order.
@@ -259,13 +278,7 @@ fn to_text(model: &Model, a: &Analysis) -> String {
             );
         }
         if let Some(p) = &a.at_point {
-            let _ = writeln!(
-                out,
-                "at the point: rank {} (generic {}), {}",
-                p.rank,
-                p.generic_rank,
-                if p.singular { "singular" } else { "regular" }
-            );
+            let _ = writeln!(out, "at the point: {}", point_rank_text(p));
         }
     }
     if let Some(d) = &a.drift {
@@ -289,6 +302,9 @@ fn to_text(model: &Model, a: &Analysis) -> String {
             growth.join(", "),
             x.len()
         );
+        if let Some(p) = &d.accessibility.at_point {
+            let _ = writeln!(out, "  accessibility at the point: {}", point_rank_text(p));
+        }
         if let Some(l) = &d.linearization {
             let _ = writeln!(
                 out,

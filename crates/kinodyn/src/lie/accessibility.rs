@@ -27,11 +27,17 @@
 //! [Xᵢ, Y] = Σ c_Z [Xᵢ, Z] + (Xᵢ c_Z) Z adds nothing new. Ranks are generic ranks at
 //! random points ([`super::generic_rank`]).
 //!
-//! At a given point, the rank is that of every bracket computed (kept or not). If it is
-//! below the generic rank, brackets are formed further at that point alone, all of
-//! them (the pruning argument above holds at generic points, not at a given one), up
-//! to bracket length n + 2 or [`POINT_FIELD_LIMIT`] fields; the point is *singular*
-//! when the rank found there stays below the generic rank.
+//! At a given point x₀, the rank is that of every bracket computed (kept or not),
+//! together with any rank known from elsewhere (the Kalman rank of the linearisation
+//! at an equilibrium, see [`accessibility_with_known_rank`]). The rank at a point never
+//! exceeds the generic rank, so once they are equal the point is *regular*. Below it,
+//! brackets are formed further at that point alone, all of them (the pruning argument
+//! above holds at generic points, not at a given one), up to bracket length n + 2 or
+//! [`POINT_FIELD_LIMIT`] fields. Every rank found is a lower bound of the true rank at
+//! x₀, so the outcome is one of three ([`PointRankStatus`]): *regular* (the generic
+//! rank was reached), *singular* (every bracket up to length n + 2 was formed and
+//! their rank stays below), or *not computed* (the search stopped at its limit first;
+//! the rank found is only a lower bound, and the point may well be regular).
 
 use super::generic_rank::{SamplePoints, evaluate_field, numeric_rank, ranks_at_points};
 use super::lie_bracket::lie_bracket_unsimplified;
@@ -52,15 +58,49 @@ pub struct BracketField {
     pub field: Vec<Expr>,
 }
 
+/// What the bracket search at one point decided (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PointRankStatus {
+    /// The rank at the point equals the generic rank.
+    Regular,
+    /// Every bracket up to length n + 2 was formed at the point, and their rank stays
+    /// below the generic rank.
+    Singular,
+    /// The search stopped at [`POINT_FIELD_LIMIT`] brackets below the generic rank:
+    /// the rank found is a lower bound, and nothing is decided.
+    NotComputed,
+}
+
+impl PointRankStatus {
+    /// The name used in reports: `regular`, `singular` or `not_computed`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PointRankStatus::Regular => "regular",
+            PointRankStatus::Singular => "singular",
+            PointRankStatus::NotComputed => "not_computed",
+        }
+    }
+}
+
 /// The rank of the accessibility distribution at one given point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PointRank {
-    /// dim of the span of all computed brackets at the point.
+    /// dim of the span of all computed brackets at the point (with a rank known from
+    /// elsewhere): the rank there when `status` is regular or singular, a lower bound
+    /// when it is not computed.
     pub rank: usize,
     /// The generic rank, dim Δ̄.
     pub generic_rank: usize,
-    /// Whether the point is singular: rank < generic rank.
-    pub singular: bool,
+    /// What the search decided.
+    pub status: PointRankStatus,
+}
+
+impl PointRank {
+    /// Whether the point is known to be singular (rank < generic rank with every
+    /// bracket up to length n + 2 formed); `false` when regular or not computed.
+    pub fn singular(&self) -> bool {
+        self.status == PointRankStatus::Singular
+    }
 }
 
 /// The filtration Δ₁ ⊂ Δ₂ ⊂ … ⊂ Δ̄ of a set of vector fields.
@@ -131,6 +171,22 @@ pub fn accessibility(
     points: &SamplePoints,
     at: Option<&SamplePoints>,
 ) -> Result<Accessibility, UnboundSymbol> {
+    accessibility_with_known_rank(generators, names, state, points, at, 0)
+}
+
+/// As [`accessibility`], with `known_rank` a lower bound of the rank at `at` found by
+/// other means: the dimension of a span of values at `at` of fields of the
+/// accessibility algebra, such as the Kalman rank of the linearisation at an
+/// equilibrium of the drift with u = 0, where ad_f^k gⱼ(x₀) = (−A)^k gⱼ(x₀). The search
+/// at the point stops as soon as the rank found reaches the generic rank.
+pub fn accessibility_with_known_rank(
+    generators: &[Vec<Expr>],
+    names: &[String],
+    state: &[Symbol],
+    points: &SamplePoints,
+    at: Option<&SamplePoints>,
+    known_rank: usize,
+) -> Result<Accessibility, UnboundSymbol> {
     assert_eq!(
         generators.len(),
         names.len(),
@@ -192,7 +248,9 @@ pub fn accessibility(
         }
     }
     let at_point = match at {
-        Some(at) => Some(rank_at_point(generators, state, at, all_fields, rank)?),
+        Some(at) => Some(rank_at_point(
+            generators, state, at, all_fields, rank, known_rank,
+        )?),
         None => None,
     };
     Ok(Accessibility {
@@ -211,15 +269,24 @@ pub fn accessibility(
 }
 
 /// The rank at the single point `at` of the brackets of `generators`: first of
-/// `computed` (those of the generic filtration), then of longer brackets, level by
-/// level, until it reaches `generic_rank` or the limits.
+/// `computed` (those of the generic filtration) and `known_rank`, then of longer
+/// brackets, level by level, until it reaches `generic_rank` or the limits.
 fn rank_at_point(
     generators: &[Vec<Expr>],
     state: &[Symbol],
     at: &SamplePoints,
     computed: Vec<Vec<Expr>>,
     generic_rank: usize,
+    known_rank: usize,
 ) -> Result<PointRank, UnboundSymbol> {
+    // A rank at a point never exceeds the generic rank (the largest rank anywhere).
+    if known_rank >= generic_rank {
+        return Ok(PointRank {
+            rank: generic_rank,
+            generic_rank,
+            status: PointRankStatus::Regular,
+        });
+    }
     let mut values: Vec<Vec<f64>> = Vec::new();
     let push = |f: &[Expr], values: &mut Vec<Vec<f64>>| -> Result<(), UnboundSymbol> {
         if let Some(v) = evaluate_field(f, at)?.pop().flatten() {
@@ -230,35 +297,55 @@ fn rank_at_point(
     for f in &computed {
         push(f, &mut values)?;
     }
-    let mut rank = numeric_rank(&values);
-    let mut frontier: Vec<Vec<Expr>> = generators.to_vec();
+    let found = |values: &[Vec<f64>]| numeric_rank(values).max(known_rank);
+    let mut rank = found(&values);
+    // The level-1 fields as indices into `generators`, so that [Xᵢ, Xⱼ] with j ≤ i is
+    // skipped at level 2 (it is 0 or −[Xⱼ, Xᵢ]).
+    let mut frontier: Vec<(Option<usize>, Vec<Expr>)> = generators
+        .iter()
+        .enumerate()
+        .map(|(j, g)| (Some(j), g.clone()))
+        .collect();
     let mut total = computed.len();
+    let mut stopped = false;
     let n = state.len();
     'levels: for _ in 2..=n + 2 {
         if rank >= generic_rank {
             break;
         }
         let mut next = Vec::new();
-        for g in generators {
-            for y in &frontier {
+        for (i, g) in generators.iter().enumerate() {
+            for (j, y) in &frontier {
+                if j.is_some_and(|j| j <= i) {
+                    continue;
+                }
                 if total >= POINT_FIELD_LIMIT {
+                    stopped = true;
                     break 'levels;
                 }
                 let b = lie_bracket_unsimplified(g, y, state);
                 push(&b, &mut values)?;
                 total += 1;
-                next.push(b);
+                next.push((None, b));
             }
         }
-        rank = numeric_rank(&values);
+        rank = found(&values);
         if next.is_empty() {
             break;
         }
         frontier = next;
     }
+    rank = found(&values).min(generic_rank);
+    let status = if rank >= generic_rank {
+        PointRankStatus::Regular
+    } else if stopped {
+        PointRankStatus::NotComputed
+    } else {
+        PointRankStatus::Singular
+    };
     Ok(PointRank {
         rank,
         generic_rank,
-        singular: rank < generic_rank,
+        status,
     })
 }
