@@ -87,54 +87,48 @@ pub fn coriolis_matrix(m: &[Vec<Expr>], q: &[Symbol], qdot: &[Symbol]) -> Vec<Ve
         .collect()
 }
 
-/// Cᵢⱼ = Σₖ cᵢⱼₖ q̇ₖ from `dm[k][i][j]` = ∂Mᵢⱼ/∂qₖ.
+/// The entries (a, b) of a symmetric matrix that the stored (i, j), i ≤ j, stands
+/// for: one on the diagonal, two off it.
+fn placements(i: usize, j: usize) -> impl Iterator<Item = (usize, usize)> {
+    std::iter::once((i, j)).chain((i != j).then_some((j, i)))
+}
+
+/// Cᵢⱼ = Σₖ cᵢⱼₖ q̇ₖ from the derivatives of M. Each nonzero D = ∂Mₐᵦ/∂q_c enters
+/// through the three terms of cᵢⱼₖ, once per placement (p, r) of (a, b):
+/// ½D q̇_c into C_pr, ½D q̇_r into C_pc, and −½D q̇_r into C_cp.
 pub(crate) fn coriolis(dm: &MassDerivatives, qdot: &[Symbol]) -> Vec<Vec<Frac>> {
     let n = qdot.len();
     let ids: Vec<u32> = qdot.iter().map(|&s| sym_id(s)).collect();
     let (half, minus_half) = (Rational::new(1, 2), Rational::new(-1, 2));
-    (0..n)
-        .map(|i| {
-            (0..n)
-                .map(|j| {
-                    let mut s = Sum::new();
-                    for k in 0..n {
-                        let mono = monomial1(ids[k]);
-                        s.add_term_times(&half, &mono, &dm[k][i][j]);
-                        s.add_term_times(&half, &mono, &dm[j][i][k]);
-                        s.add_term_times(&minus_half, &mono, &dm[i][j][k]);
-                    }
-                    s.finish()
-                })
-                .collect::<Vec<Frac>>()
-        })
+    let mut sums: Vec<Vec<Sum>> = (0..n)
+        .map(|_| (0..n).map(|_| Sum::new()).collect())
+        .collect();
+    for (a, b, c, d) in &dm.entries {
+        for (p, r) in placements(*a, *b) {
+            sums[p][r].add_term_times(&half, &monomial1(ids[*c]), d);
+            sums[p][*c].add_term_times(&half, &monomial1(ids[r]), d);
+            sums[*c][p].add_term_times(&minus_half, &monomial1(ids[r]), d);
+        }
+    }
+    sums.into_iter()
+        .map(|row| row.into_iter().map(Sum::finish).collect())
         .collect()
 }
 
-/// C(q, q̇)q̇ (n entries) straight from the Christoffel symbols, using their symmetry
-/// cᵢⱼₖ = cᵢₖⱼ:
-///
-/// (C q̇)ᵢ = Σⱼ (∂Mᵢⱼ/∂qⱼ − ½ ∂Mⱼⱼ/∂qᵢ) q̇ⱼ² + Σ_{j<k} (∂Mᵢⱼ/∂qₖ + ∂Mᵢₖ/∂qⱼ − ∂Mⱼₖ/∂qᵢ) q̇ⱼq̇ₖ,
-///
-/// which equals Ṁq̇ − ½∇(q̇ᵀMq̇) with about half the additions of forming C first.
+/// C(q, q̇)q̇ = Ṁq̇ − ½∇(q̇ᵀMq̇) (n entries) straight from the derivatives of M, without
+/// forming C: (Ṁq̇)ᵢ = Σⱼₖ ∂Mᵢⱼ/∂qₖ q̇ⱼq̇ₖ and ½∇ᵢ(q̇ᵀMq̇) = ½ Σⱼₖ ∂Mⱼₖ/∂qᵢ q̇ⱼq̇ₖ, so each
+/// nonzero D = ∂Mₐᵦ/∂q_c adds D q̇ᵦq̇_c to row a (and D q̇ₐq̇_c to row b when a ≠ b), and
+/// −½D q̇ₐq̇ᵦ to row c once per placement of (a, b).
 pub(crate) fn velocity_terms(dm: &MassDerivatives, qdot: &[Symbol]) -> Vec<Frac> {
     let n = qdot.len();
     let ids: Vec<u32> = qdot.iter().map(|&s| sym_id(s)).collect();
-    let (one, minus_one, minus_half) = (Rational::ONE, Rational::int(-1), Rational::new(-1, 2));
-    (0..n)
-        .map(|i| {
-            let mut s = Sum::new();
-            for j in 0..n {
-                let jj = monomial2(ids[j], ids[j]);
-                s.add_term_times(&one, &jj, &dm[j][i][j]);
-                s.add_term_times(&minus_half, &jj, &dm[i][j][j]);
-                for k in j + 1..n {
-                    let jk = monomial2(ids[j], ids[k]);
-                    s.add_term_times(&one, &jk, &dm[k][i][j]);
-                    s.add_term_times(&one, &jk, &dm[j][i][k]);
-                    s.add_term_times(&minus_one, &jk, &dm[i][j][k]);
-                }
-            }
-            s.finish()
-        })
-        .collect()
+    let (one, minus_half) = (Rational::ONE, Rational::new(-1, 2));
+    let mut sums: Vec<Sum> = (0..n).map(|_| Sum::new()).collect();
+    for (a, b, c, d) in &dm.entries {
+        for (p, r) in placements(*a, *b) {
+            sums[p].add_term_times(&one, &monomial2(ids[r], ids[*c]), d);
+            sums[*c].add_term_times(&minus_half, &monomial2(ids[p], ids[r]), d);
+        }
+    }
+    sums.into_iter().map(Sum::finish).collect()
 }

@@ -8,52 +8,40 @@
 //! where (Ṁq̇)ᵢ = Σⱼₖ ∂Mᵢⱼ/∂qₖ q̇ₖ q̇ⱼ and ½∇ᵢ(q̇ᵀMq̇) = ½ Σⱼₖ ∂Mⱼₖ/∂qᵢ q̇ⱼ q̇ₖ: the
 //! velocity product terms (Coriolis and centrifugal forces, N or N m).
 
-use super::accumulate::{Sum, monomial2};
 use super::derivative::derivative;
 use kinodyn_sym::normal::Frac;
 use kinodyn_sym::normal::convert::{from_expr, to_expr};
-use kinodyn_sym::normal::generator::sym_id;
-use kinodyn_sym::{Expr, Rational, Symbol};
+use kinodyn_sym::{Expr, Symbol};
 
-/// ∂M/∂q: `d[k][i][j]` = ∂Mᵢⱼ/∂qₖ, for a symmetric M (each derivative computed once).
-pub(crate) type MassDerivatives = Vec<Vec<Vec<Frac>>>;
-
-/// ∂Mᵢⱼ/∂qₖ for all i, j, k, using Mᵢⱼ = Mⱼᵢ.
-pub(crate) fn mass_derivatives(m: &[Vec<Frac>], q: &[Symbol]) -> MassDerivatives {
-    let n = m.len();
-    q.iter()
-        .map(|&qk| {
-            let mut d = vec![vec![Frac::constant(Rational::ZERO); n]; n];
-            for i in 0..n {
-                for j in i..n {
-                    let v = derivative(&m[i][j], qk);
-                    d[j][i] = v.clone();
-                    d[i][j] = v;
-                }
-            }
-            d
-        })
-        .collect()
+/// ∂M/∂q of a symmetric M (n × n), kept sparse: the derivatives ∂Mᵢⱼ/∂qₖ (i ≤ j)
+/// that are not identically 0, each computed once. Memory grows with their number,
+/// not as n³: a 400-coordinate diagonal M has 400 entries and at most 160 000
+/// derivatives to try, of which a constant M keeps none.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct MassDerivatives {
+    /// (i, j, k, ∂Mᵢⱼ/∂qₖ) with i ≤ j and the derivative ≢ 0.
+    pub(crate) entries: Vec<(usize, usize, usize, Frac)>,
 }
 
-/// Ṁq̇ − ½∇_q(q̇ᵀMq̇) from the derivatives of M.
-pub(crate) fn velocity_terms(dm: &MassDerivatives, qdot: &[Symbol]) -> Vec<Frac> {
-    let n = qdot.len();
-    let ids: Vec<u32> = qdot.iter().map(|&s| sym_id(s)).collect();
-    let (one, minus_half) = (Rational::ONE, Rational::new(-1, 2));
-    (0..n)
-        .map(|i| {
-            let mut s = Sum::new();
-            for j in 0..n {
-                for k in 0..n {
-                    let mono = monomial2(ids[j], ids[k]);
-                    s.add_term_times(&one, &mono, &dm[k][i][j]);
-                    s.add_term_times(&minus_half, &mono, &dm[i][j][k]);
+/// ∂Mᵢⱼ/∂qₖ for all i ≤ j and k, skipping the entries that are 0 and the derivatives
+/// that vanish.
+pub(crate) fn mass_derivatives(m: &[Vec<Frac>], q: &[Symbol]) -> MassDerivatives {
+    let n = m.len();
+    let mut entries = Vec::new();
+    for i in 0..n {
+        for j in i..n {
+            if m[i][j].is_zero() {
+                continue;
+            }
+            for (k, &qk) in q.iter().enumerate() {
+                let d = derivative(&m[i][j], qk);
+                if !d.is_zero() {
+                    entries.push((i, j, k, d));
                 }
             }
-            s.finish()
-        })
-        .collect()
+        }
+    }
+    MassDerivatives { entries }
 }
 
 /// Ṁq̇ − ½∇_q(q̇ᵀMq̇) (n entries) for a symmetric M(q) (n × n) in the coordinates q
@@ -77,7 +65,7 @@ pub fn velocity_product_terms(m: &[Vec<Expr>], q: &[Symbol], qdot: &[Symbol]) ->
         .iter()
         .map(|r| r.iter().map(from_expr).collect())
         .collect();
-    velocity_terms(&mass_derivatives(&mf, q), qdot)
+    super::christoffel::velocity_terms(&mass_derivatives(&mf, q), qdot)
         .iter()
         .map(to_expr)
         .collect()
