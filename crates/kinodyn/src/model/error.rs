@@ -38,6 +38,12 @@ pub enum ErrorKind {
     UnknownVariant,
     /// `with_params` names no parameter of the model.
     UnknownParameter,
+    /// A holonomic constraint h(q) = 0 that has no solution, or is identically 0.
+    Unsatisfiable,
+    /// A mass matrix whose determinant is identically 0.
+    Singular,
+    /// A given G that does not fit the constraints (AᵀG ≠ 0, or rank G ≠ n − rank A).
+    NotFeasible,
     /// A bound was hit: a model file longer than its size limit, or an expression
     /// whose normal form exceeds the symbolic engine's size limits.
     TooLarge,

@@ -1,8 +1,10 @@
 //! Validation: a raw model file (with its variant merged) → [`Model`].
 //!
 //! Order of checks: TOML syntax and keys; `format`; the variant; names (declared once,
-//! not reserved); then each section's expressions, symbols and shapes; last, that the
-//! model is of one of the three kinds. The first mistake found is reported.
+//! not reserved); then each section's expressions, symbols and shapes; then that the
+//! model is of one of the three kinds; last, what the pieces mean together
+//! (satisfiable holonomic constraints, a mass matrix with det ≢ 0, a given G that fits
+//! the constraints: see `semantics.rs`). The first mistake found is reported.
 
 use super::dynamics::dynamics;
 use super::error::{ErrorKind, ModelError};
@@ -10,7 +12,7 @@ use super::expression::{Ctx, Dim, matrix, vector};
 use super::file::{RawKind, RawModel};
 use super::scope::{Allowed, Role, Scope};
 use super::types::{Coordinate, CoordinateKind, Extension, Parameter};
-use super::{Model, variant};
+use super::{Model, semantics, variant};
 use kinodyn_sym::Symbol;
 use std::ops::Range;
 use std::sync::Arc;
@@ -194,6 +196,18 @@ pub(crate) fn build(
             None => (None, inputs),
         };
 
+    let spans = semantics::Spans {
+        g: kin.g.as_ref().map(Spanned::span),
+        mass_matrix: raw
+            .dynamics
+            .as_ref()
+            .and_then(|d| d.mass_matrix.as_ref())
+            .map(Spanned::span),
+        holonomic: cons
+            .holonomic
+            .as_ref()
+            .map_or_else(Vec::new, |h| h.get_ref().iter().map(Spanned::span).collect()),
+    };
     let name = raw.name.map_or_else(|| stem(origin), |s| s.into_inner());
     let model = Model {
         title: raw.title.map_or_else(|| name.clone(), |s| s.into_inner()),
@@ -216,6 +230,7 @@ pub(crate) fn build(
         extension,
     };
     super::zero_denominator::check(&model)?;
+    semantics::check(&ctx, &model, &spans)?;
     Ok(model)
 }
 

@@ -73,6 +73,7 @@ mod file;
 mod load;
 mod merged;
 mod scope;
+mod semantics;
 mod types;
 mod variant;
 mod wrong_kind;
