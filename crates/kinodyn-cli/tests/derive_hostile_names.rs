@@ -72,7 +72,7 @@ fn without_rust_comments(code: &str) -> String {
 #[test]
 fn c_comment_cannot_be_closed_by_a_model_name() {
     let path = model("c_name", HOSTILE);
-    let code = stdout(&["derive", &path, "--format", "c"]);
+    let code = stdout(&["derive", &path, "--format", "c", "--jacobians"]);
     assert!(
         code.contains("injected"),
         "the name is in a comment: {code}"
@@ -91,10 +91,18 @@ fn c_comment_cannot_be_closed_by_a_model_name() {
     std::fs::write(&src, &code).expect("a temporary C file");
     common::compile::built("hostile C", {
         let mut c = Command::new(cc);
-        c.args(["-std=c99", "-Wall", "-Werror", "-c"])
-            .arg(&src)
-            .arg("-o")
-            .arg(&obj);
+        c.args([
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-pedantic",
+            "-Wmissing-prototypes",
+            "-Werror",
+            "-c",
+        ])
+        .arg(&src)
+        .arg("-o")
+        .arg(&obj);
         c
     });
     let nm = Command::new("nm").arg(&obj).output();

@@ -712,6 +712,15 @@ fn build(
     })
 }
 
+/// Does the body read `x` (a bound input, or an entry `x[i]` in an expression)?
+fn reads_input(b: &Body) -> bool {
+    !b.inputs.is_empty()
+        || b.assignments
+            .iter()
+            .chain(b.temporaries.iter().map(|(_, e)| e))
+            .any(|e| e.contains("x["))
+}
+
 /// Straight-line code for a list of expressions: the temporaries to bind, in order,
 /// then one expression text per entry, over inputs written as the caller names them.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -856,12 +865,7 @@ pub fn rust_function(
             b.n_in, b.n_out
         ),
     );
-    let reads_x = !b.inputs.is_empty()
-        || b.assignments
-            .iter()
-            .chain(b.temporaries.iter().map(|(_, e)| e))
-            .any(|e| e.contains("x["));
-    if !reads_x {
+    if !reads_input(&b) {
         // Constant outputs read no input; say so rather than leave `x` unused.
         put(w, "    let _ = x;");
     }
@@ -916,6 +920,10 @@ pub fn c_function(
     put(w, " */");
     put(w, &format!("void {name}(const double *x, double *out)"));
     put(w, "{");
+    if !reads_input(&b) {
+        // Constant outputs read no input; say so rather than leave `x` unused.
+        put(w, "    (void)x;");
+    }
     for (local, i) in &b.inputs {
         put(w, &format!("    const double {local} = x[{i}];"));
     }
@@ -1013,6 +1021,8 @@ mod tests {
             "out[0] = a_ / (a_ + b_);"
         );
         assert_eq!(rust(&["a"], &["-3"]), ["let _ = x;", "out[0] = -3.0;"]);
+        // C marks the unread `x` too, so -Wextra finds no unused parameter.
+        assert_eq!(c(&["a"], &["-3"]), ["(void)x;", "out[0] = -3.0;"]);
     }
 
     #[test]
