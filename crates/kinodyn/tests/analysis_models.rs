@@ -169,7 +169,8 @@ pfaffian = [["sin(theta)", "-cos(theta)", 0]]
 [kinematics]
 G = [["sin(theta)", 0], ["cos(theta)", 0], [0, 1]]
 "#;
-    let m = Model::from_str(text, "bad.toml").unwrap();
-    let err = analyze(&m, None).unwrap_err();
+    // Refused when the file is read, before any analysis.
+    let err = Model::from_str(text, "bad.toml").unwrap_err();
+    assert_eq!(err.kind(), kinodyn::model::ErrorKind::NotFeasible, "{err}");
     assert!(err.to_string().contains("column 1"), "{err}");
 }
