@@ -310,6 +310,10 @@ fn toml_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for e in entries {
         let path = e.unwrap().path();
         if path.is_dir() {
+            // The fuzz corpus holds models built to be refused (tests/fuzz.rs).
+            if path.file_name().is_some_and(|n| n == "fuzz") {
+                continue;
+            }
             toml_files(&path, out);
         } else if path.extension().is_some_and(|x| x == "toml") {
             out.push(path);
