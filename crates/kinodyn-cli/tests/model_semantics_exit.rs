@@ -52,5 +52,5 @@ fn an_unsatisfiable_holonomic_constraint_exits_2_at_its_entry() {
         "holonomic_one",
         "[coordinates]\nx = {}\ny = {}\n[constraints]\nholonomic = [\"1\"]\n[kinematics]\nG = [[1], [0]]\n",
     );
-    exits_2_at(&f, "5:14", "has no solution");
+    exits_2_at(&f, "5:14", "constraints.holonomic entry 1");
 }

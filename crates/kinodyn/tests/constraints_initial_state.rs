@@ -94,7 +94,7 @@ fn a_constant_constraint_is_refused_when_the_model_is_read() {
     ] {
         let text = format!("[coordinates]\nx = {{}}\n[constraints]\nholonomic = [\"{h}\"]\n");
         let e = Model::from_str(&text, "never.toml").unwrap_err();
-        assert_eq!(e.kind(), ErrorKind::Value, "{e}");
+        assert_eq!(e.kind(), ErrorKind::Unsatisfiable, "{e}");
         assert_eq!(e.line_col(), Some((4, 14)), "{e}");
         assert!(e.to_string().contains(why), "{e}");
     }

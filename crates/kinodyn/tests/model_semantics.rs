@@ -31,13 +31,19 @@ fn a_given_g_that_breaks_the_constraint_is_refused_at_g() {
     let src = format!(
         "{UNICYCLE_ROW}[kinematics]\nG = [[\"sin(theta)\", 0], [\"cos(theta)\", 0], [0, 1]]\n"
     );
-    refused(&src, ErrorKind::NotFeasible, "G = ", "column 1 of G is not feasible");
+    refused(
+        &src,
+        ErrorKind::NotFeasible,
+        "G = ",
+        "column 1 of G is not feasible",
+    );
 }
 
 #[test]
 fn a_given_g_with_too_few_columns_is_refused_at_g() {
     // One feasible column of the two that the single row leaves.
-    let src = format!("{UNICYCLE_ROW}[kinematics]\nG = [[\"cos(theta)\"], [\"sin(theta)\"], [0]]\n");
+    let src =
+        format!("{UNICYCLE_ROW}[kinematics]\nG = [[\"cos(theta)\"], [\"sin(theta)\"], [0]]\n");
     refused(&src, ErrorKind::NotFeasible, "G = ", "leave n - rank A = 2");
 }
 
@@ -82,15 +88,32 @@ fn with_holonomic(h: &str) -> String {
 
 #[test]
 fn an_unsatisfiable_holonomic_constraint_is_refused_at_its_entry() {
-    for h in ["1", "l", "x^2 + y^2 + 1", "sin(theta) + 2", "-l - cos(x)^2", "0"] {
+    for h in [
+        "1",
+        "l",
+        "x^2 + y^2 + 1",
+        "sin(theta) + 2",
+        "-l - cos(x)^2",
+        "0",
+    ] {
         let src = with_holonomic(h);
-        refused(&src, ErrorKind::Unsatisfiable, "\"x - y\", ", "constraints.holonomic[2]");
+        refused(
+            &src,
+            ErrorKind::Unsatisfiable,
+            "\"x - y\", ",
+            "constraints.holonomic entry 2",
+        );
     }
 }
 
 #[test]
 fn satisfiable_holonomic_constraints_load() {
-    for h in ["x^2 + y^2 - l^2", "sin(theta) - 1", "x^2 - y^2 + 1", "l*cos(theta) - x"] {
+    for h in [
+        "x^2 + y^2 - l^2",
+        "sin(theta) - 1",
+        "x^2 - y^2 + 1",
+        "l*cos(theta) - x",
+    ] {
         Model::from_str(&with_holonomic(h), "test.toml").unwrap();
     }
 }

@@ -203,10 +203,9 @@ pub(crate) fn build(
             .as_ref()
             .and_then(|d| d.mass_matrix.as_ref())
             .map(Spanned::span),
-        holonomic: cons
-            .holonomic
-            .as_ref()
-            .map_or_else(Vec::new, |h| h.get_ref().iter().map(Spanned::span).collect()),
+        holonomic: cons.holonomic.as_ref().map_or_else(Vec::new, |h| {
+            h.get_ref().iter().map(Spanned::span).collect()
+        }),
     };
     let name = raw.name.map_or_else(|| stem(origin), |s| s.into_inner());
     let model = Model {
@@ -254,7 +253,7 @@ fn constant_constraint(
         format!("h = {c:e} is never zero, so no configuration satisfies it")
     };
     Err(ctx.err(
-        ErrorKind::Value,
+        ErrorKind::Unsatisfiable,
         Some(at.clone()),
         format!(
             "constraints.holonomic entry {} is the constant `{h}`: {why}; a holonomic constraint is h(q) = 0 for a function h of the coordinates",

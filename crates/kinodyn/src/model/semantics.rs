@@ -60,7 +60,7 @@ pub(crate) fn check(ctx: &Ctx, model: &Model, spans: &Spans) -> Result<(), Model
             return Err(ctx.err(
                 ErrorKind::Unsatisfiable,
                 spans.holonomic.get(i).cloned(),
-                format!("constraints.holonomic[{}] = `{h}`: {why}", i + 1),
+                format!("constraints.holonomic entry {} = `{h}`: {why}", i + 1),
             ));
         }
     }
@@ -73,7 +73,11 @@ pub(crate) fn check(ctx: &Ctx, model: &Model, spans: &Spans) -> Result<(), Model
             format!("`{}` has no value at the sample points", e.0),
         )
     };
-    if let Some(k) = model.dynamics.as_ref().and_then(|d| d.mass_matrix.as_deref()) {
+    if let Some(k) = model
+        .dynamics
+        .as_ref()
+        .and_then(|d| d.mass_matrix.as_deref())
+    {
         let n = k.len();
         let rank = generic_rank(k, &points).map_err(unbound)?;
         let exactly_singular = n > EXACT_CONFIRM_MAX || {
@@ -129,8 +133,10 @@ pub(crate) fn number(v: f64) -> Expr {
 
 /// The entries of `m` with every parameter replaced by its value.
 fn with_values(m: &[Vec<Expr>], parameters: &[Parameter]) -> Vec<Vec<Expr>> {
-    let map: FxHashMap<Symbol, Expr> =
-        parameters.iter().map(|p| (p.symbol, number(p.value))).collect();
+    let map: FxHashMap<Symbol, Expr> = parameters
+        .iter()
+        .map(|p| (p.symbol, number(p.value)))
+        .collect();
     m.iter()
         .map(|r| r.iter().map(|e| subs(e, &map)).collect())
         .collect()
