@@ -491,8 +491,8 @@ fn an_unsatisfiable_holonomic_constraint_is_refused_at_its_entry() {
         let at = format!("never_{h}.toml:{line}:14");
         assert!(e.contains(&at) && e.contains(why), "{at}: {e}");
     }
-    // no solution, though not a constant: x² + y² + l² > 0 everywhere; every x0 is
-    // refused with the constraint's place and its residual
+    // no solution, though not a constant: x² + y² + l² > 0 everywhere; the model is
+    // refused when read, at the constraint's place, whatever x0
     let model = temp("never_positive.toml");
     std::fs::write(
         &model,
@@ -510,5 +510,5 @@ fn an_unsatisfiable_holonomic_constraint_is_refused_at_its_entry() {
     let _ = std::fs::remove_file(&model);
     assert_eq!(code, 2, "{e}");
     let at = format!("never_positive.toml:{line}:14");
-    assert!(e.contains(&at) && e.contains("h(q) = 2e0"), "{e}");
+    assert!(e.contains(&at) && e.contains("has no solution"), "{e}");
 }
