@@ -3,7 +3,8 @@
 //! The velocities allowed by A(q)ᵀq̇ = 0 are q̇ = G(q)v, the columns gⱼ of G spanning the
 //! null space of Aᵀ (m = n − rank A). When a model gives no G, it is derived by exact
 //! Gauss-Jordan elimination of Aᵀ ([`super::gaussian_elimination`]), each column then
-//! freed of denominators: for the unicycle this gives the lecture's (cos θ, sin θ, 0)
+//! freed of denominators and of the factors then common to all its entries
+//! ([`super::common_factors`]): for the unicycle this gives the lecture's (cos θ, sin θ, 0)
 //! and (0, 0, 1). A derived G need not equal a printed one; any basis of the same span
 //! is right. Where a pivot of the elimination vanishes (a thin set), the derived
 //! columns may lose rank.

@@ -13,10 +13,12 @@
 //! A pivot is nonzero as a function; it may vanish on a singular set, where the
 //! results (which divide by it) do not hold.
 
+use super::common_factors::without_common_factors;
 use kinodyn_sym::Expr;
 use kinodyn_sym::Rational;
 use kinodyn_sym::normal::Frac;
 use kinodyn_sym::normal::convert::{from_expr, to_expr};
+use kinodyn_sym::normal::poly::Poly;
 
 /// A matrix of normal forms, as rows.
 pub type FracMatrix = Vec<Vec<Frac>>;
@@ -91,7 +93,9 @@ pub fn rref(m: &mut [Vec<Frac>], cols: usize) -> Vec<usize> {
 /// A basis of the null space {x : M x = 0} of `m` (rows × `cols`): one vector per
 /// non-pivot column, that column's entry 1. Each vector is then multiplied by the
 /// denominators of its entries until all are polynomials (a column of G may be
-/// rescaled by any nonzero function).
+/// rescaled by any nonzero function), and the factors that leaves common to all its
+/// entries are divided out again ([`super::common_factors`]), so that the vector does
+/// not vanish where only the multipliers do.
 pub fn null_space(m: &[Vec<Frac>], cols: usize) -> Vec<Vec<Frac>> {
     let mut r: FracMatrix = m.to_vec();
     let pivots = rref(&mut r, cols);
@@ -104,22 +108,30 @@ pub fn null_space(m: &[Vec<Frac>], cols: usize) -> Vec<Vec<Frac>> {
             for (row, &p) in pivots.iter().enumerate() {
                 v[p] = r[row][free].neg();
             }
-            clear_denominators(v)
+            let (v, multipliers) = cleared_denominators(v);
+            without_common_factors(v, &multipliers, free)
         })
         .collect()
 }
 
 /// `v` times the denominators of its entries, one at a time, until every entry is a
 /// polynomial (bounded by the number of entries).
-pub fn clear_denominators(mut v: Vec<Frac>) -> Vec<Frac> {
+pub fn clear_denominators(v: Vec<Frac>) -> Vec<Frac> {
+    cleared_denominators(v).0
+}
+
+/// [`clear_denominators`], with the denominators `v` was multiplied by.
+fn cleared_denominators(mut v: Vec<Frac>) -> (Vec<Frac>, Vec<Poly>) {
+    let mut multipliers = Vec::new();
     for _ in 0..v.len() {
         let Some(d) = v.iter().find(|x| !x.is_poly()).map(|x| x.den.clone()) else {
             break;
         };
+        multipliers.push(d.clone());
         let d = Frac::poly(d);
         v = v.iter().map(|x| x.mul(&d)).collect();
     }
-    v
+    (v, multipliers)
 }
 
 /// M⁻¹ for a square `m`, or `None` if it is singular as a matrix of functions.
@@ -198,6 +210,35 @@ mod tests {
     fn singular_matrix_has_no_inverse() {
         let s = m(&[&["x", "x*y"], &["1", "y"]]);
         assert!(inverse(&to_frac(&s)).is_none());
+    }
+
+    #[test]
+    fn null_space_of_the_car_does_not_vanish_where_only_a_multiplier_does() {
+        // The rear-wheel-drive car: its derived first column was sin θ times the
+        // direction (ℓ cos φ cos θ, ℓ cos φ sin θ, sin φ, 0), zero at θ = 0.
+        let a = to_frac(&m(&[
+            &["sin(theta)", "-cos(theta)", "0", "0"],
+            &["sin(theta + phi)", "-cos(theta + phi)", "-l*cos(phi)", "0"],
+        ]));
+        let ns = null_space(&a, 4);
+        assert_eq!(ns.len(), 2);
+        let at: rustc_hash::FxHashMap<kinodyn_sym::Symbol, f64> =
+            [("theta", 0.0), ("phi", 0.3), ("l", 1.5)]
+                .into_iter()
+                .map(|(s, v)| (kinodyn_sym::Symbol::new(s), v))
+                .collect();
+        for v in &ns {
+            let values: Vec<f64> = v
+                .iter()
+                .map(|x| kinodyn_sym::eval(&to_expr(x), &at).unwrap())
+                .collect();
+            let norm = values.iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!(
+                norm > 0.1,
+                "{:?} at θ = 0: {values:?}",
+                v.iter().map(to_expr).collect::<Vec<_>>()
+            );
+        }
     }
 
     #[test]

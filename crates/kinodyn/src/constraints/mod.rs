@@ -14,6 +14,7 @@
 //!   check of a simulation's initial state).
 
 pub mod bareiss;
+pub mod common_factors;
 pub mod feasible_directions;
 pub mod frobenius;
 pub mod gaussian_elimination;
