@@ -11,7 +11,7 @@
 //! - **Nonholonomy and controllability** of the driftless q̇ = G(q)v ([`crate::lie`]):
 //!   growth vector, degree of nonholonomy, and the rank condition (Chow) at generic
 //!   points and at the point `at`: regular, singular, or not computed when the bracket
-//!   search there stops at its limit ([`crate::lie::accessibility`]).
+//!   search there stops at its limit ([`mod@crate::lie::accessibility`]).
 //! - **With drift**: accessibility (rank of the accessibility algebra of {f, gⱼ} = n at
 //!   generic points) and, at `at`, the linearisation with its Kalman rank. At an
 //!   equilibrium with u = 0 the Kalman rank is a rank of brackets there

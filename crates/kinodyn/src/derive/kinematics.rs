@@ -14,7 +14,9 @@
 //! pivot gives one column of G, with entry 1 in that coordinate and minus the
 //! eliminated entries in the pivot coordinates, and the column is then multiplied by
 //! its denominators until every entry is a polynomial in the coordinates' sines,
-//! cosines and the parameters. So m = n − rank A, and the columns are ordered by
+//! cosines and the parameters, and divided by the factors all its entries then share
+//! ([`crate::constraints::common_factors`]), so that it does not vanish where only a
+//! multiplier does. So m = n − rank A, and the columns are ordered by
 //! their free coordinate. For the unicycle (a = (sin θ, −cos θ, 0)) this is the
 //! lecture's (cos θ, sin θ, 0), (0, 0, 1).
 //!
