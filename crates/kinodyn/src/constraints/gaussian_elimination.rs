@@ -108,20 +108,16 @@ pub fn null_space(m: &[Vec<Frac>], cols: usize) -> Vec<Vec<Frac>> {
             for (row, &p) in pivots.iter().enumerate() {
                 v[p] = r[row][free].neg();
             }
-            let (v, multipliers) = cleared_denominators(v);
+            let (v, multipliers) = clear_denominators(v);
             without_common_factors(v, &multipliers, free)
         })
         .collect()
 }
 
 /// `v` times the denominators of its entries, one at a time, until every entry is a
-/// polynomial (bounded by the number of entries).
-pub fn clear_denominators(v: Vec<Frac>) -> Vec<Frac> {
-    cleared_denominators(v).0
-}
-
-/// [`clear_denominators`], with the denominators `v` was multiplied by.
-fn cleared_denominators(mut v: Vec<Frac>) -> (Vec<Frac>, Vec<Poly>) {
+/// polynomial (bounded by the number of entries), with the denominators it was
+/// multiplied by.
+pub fn clear_denominators(mut v: Vec<Frac>) -> (Vec<Frac>, Vec<Poly>) {
     let mut multipliers = Vec::new();
     for _ in 0..v.len() {
         let Some(d) = v.iter().find(|x| !x.is_poly()).map(|x| x.den.clone()) else {
