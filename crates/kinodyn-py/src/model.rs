@@ -1,0 +1,528 @@
+//! `kinodyn.Model`: a loaded model (its variant merged in, its parameter values
+//! set), and the calls that derive, evaluate, compile, simulate and analyse it.
+//!
+//! Parameter values (`params={"l1": 0.5}`) are numbers or constant expressions
+//! (`"pi/6"`). As the command line's `--param`, each is both the model's numeric
+//! value (`Model::with_params`, used by evaluation, compilation and simulation)
+//! and an exact expression bound into the derived objects (a float is bound as
+//! its shortest decimal, `0.1` as 1/10).
+//!
+//! A model pickles as its file's text, origin, variant and the parameter values as
+//! given; unpickling reads the text again, so the copy is the same model.
+
+use crate::errors::{model_error, value_error};
+use crate::{analyze, derivation, evaluate, simulate, system};
+use kinodyn::derive::{Derivation, DeriveError, DeriveOptions, derive, kinematics};
+use kinodyn::model::{Model, ModelKind, builtin};
+use kinodyn_sym::{Expr, Symbol};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString, PyTuple};
+use std::sync::{Arc, OnceLock};
+
+/// A parameter value as the caller gave it: its number and its exact expression.
+#[derive(Debug, Clone)]
+pub struct Override {
+    /// The parameter's name.
+    pub name: String,
+    /// Its value as a number.
+    pub value: f64,
+    /// Its value as written (a float as its shortest decimal), for pickling.
+    pub text: String,
+    /// Its value as an exact expression of numbers.
+    pub expr: Expr,
+}
+
+impl Override {
+    /// `name = text`, `text` an expression of numbers.
+    fn parse(name: &str, text: &str) -> PyResult<Override> {
+        let expr = kinodyn_sym::parse(text)
+            .map_err(|e| PyValueError::new_err(format!("params[{name:?}] = {text:?}: {e}")))?;
+        let value = kinodyn_sym::eval(&expr, &[]).map_err(|e| {
+            PyValueError::new_err(format!(
+                "params[{name:?}] = {text:?}: the value must be a number or an expression of \
+                 numbers, but it has the symbol `{}`",
+                e.0
+            ))
+        })?;
+        if !value.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "params[{name:?}] = {text:?} is not finite"
+            )));
+        }
+        Ok(Override {
+            name: name.to_string(),
+            value,
+            text: text.to_string(),
+            expr,
+        })
+    }
+
+    /// A value from Python: a string is an expression, anything else a float.
+    fn from_py(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Override> {
+        if let Ok(s) = value.cast::<PyString>() {
+            return Override::parse(name, &s.to_cow()?);
+        }
+        let v: f64 = value.extract().map_err(|_| {
+            PyValueError::new_err(format!(
+                "params[{name:?}]: expected a number or an expression string, got {}",
+                value
+                    .repr()
+                    .map_or_else(|_| "?".to_string(), |r| r.to_string())
+            ))
+        })?;
+        if !v.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "params[{name:?}] = {v} is not finite"
+            )));
+        }
+        // Rust prints the shortest decimal that reads back as `v`, never an exponent.
+        Override::parse(name, &format!("{v}"))
+    }
+}
+
+/// The overrides of a `params` mapping, in its order.
+fn overrides(params: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Override>> {
+    let Some(params) = params else {
+        return Ok(Vec::new());
+    };
+    if params.is_none() {
+        return Ok(Vec::new());
+    }
+    let dict = params.cast::<PyDict>().map_err(|_| {
+        PyValueError::new_err("params: expected a dict of parameter names to values")
+    })?;
+    dict.iter()
+        .map(|(k, v)| {
+            let name: String = k
+                .extract()
+                .map_err(|_| PyValueError::new_err("params: the names must be strings"))?;
+            Override::from_py(&name, &v)
+        })
+        .collect()
+}
+
+/// The derivations of a model, derived on first use: without and with the
+/// Jacobians, each with and without M⁻¹ written out.
+type Derivations = [OnceLock<Result<Arc<Derivation>, DeriveError>>; 4];
+
+/// A model of a mechanical system.
+///
+/// Load one with `Model.builtin(name)`, `Model.load(path)` or
+/// `Model.from_toml(text)`; each takes `variant=` (a `[variants.NAME]` of the
+/// file) and `params=` (parameter values, numbers or constant expressions such as
+/// `"pi/6"`).
+#[pyclass(name = "Model", module = "kinodyn", frozen)]
+pub struct PyModel {
+    model: Model,
+    overrides: Vec<Override>,
+    derivations: Derivations,
+    names: OnceLock<Result<(Vec<String>, Vec<String>), DeriveError>>,
+}
+
+impl PyModel {
+    /// `model` with `variant` merged in and `params` applied.
+    fn new(
+        py: Python<'_>,
+        model: Model,
+        variant: Option<&str>,
+        params: Vec<Override>,
+    ) -> PyResult<Self> {
+        let model = match variant {
+            Some(v) => model.with_variant(v).map_err(|e| model_error(py, &e))?,
+            None => model,
+        };
+        PyModel::with_overrides(py, model, Vec::new(), params)
+    }
+
+    /// `model` (carrying `old`) with the values `new` set on top.
+    fn with_overrides(
+        py: Python<'_>,
+        model: Model,
+        old: Vec<Override>,
+        new: Vec<Override>,
+    ) -> PyResult<Self> {
+        let values: Vec<(&str, f64)> = new.iter().map(|o| (o.name.as_str(), o.value)).collect();
+        let model = model
+            .with_params(&values)
+            .map_err(|e| model_error(py, &e))?;
+        let mut overrides = old;
+        for o in new {
+            overrides.retain(|p| p.name != o.name);
+            overrides.push(o);
+        }
+        Ok(PyModel {
+            model,
+            overrides,
+            derivations: Default::default(),
+            names: OnceLock::new(),
+        })
+    }
+
+    /// The library's model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The model's derivation, derived once per set of options.
+    pub fn derivation(&self, jacobians: bool, explicit_inverse: bool) -> PyResult<Arc<Derivation>> {
+        let slot = &self.derivations[usize::from(jacobians) + 2 * usize::from(explicit_inverse)];
+        slot.get_or_init(|| {
+            let options = DeriveOptions {
+                overrides: self
+                    .overrides
+                    .iter()
+                    .map(|o| (Symbol::new(&o.name), o.expr.clone()))
+                    .collect(),
+                jacobians,
+                explicit_inverse,
+            };
+            derive(&self.model, &options).map(Arc::new)
+        })
+        .clone()
+        .map_err(value_error)
+    }
+
+    /// The names of the state x and of the inputs u of ẋ = f(x) + g(x)u: q and the
+    /// pseudo-velocities v (kinematic); (q, q̇) and u (dynamic); (q, v) and u
+    /// (nonholonomic dynamic); (q, v) and v̇ (dynamic extension).
+    pub fn state_and_inputs(&self) -> PyResult<(Vec<String>, Vec<String>)> {
+        self.names
+            .get_or_init(|| {
+                let m = &self.model;
+                let q: Vec<String> = m.coordinate_names().iter().map(|s| s.to_string()).collect();
+                let names =
+                    |s: &[Symbol]| s.iter().map(|s| s.name().to_string()).collect::<Vec<_>>();
+                Ok(match m.kind() {
+                    ModelKind::Kinematic => (q, names(&kinematics(m)?.inputs)),
+                    ModelKind::Dynamic => {
+                        let mut x = q;
+                        x.extend(names(&m.velocity_symbols()));
+                        (x, m.inputs().to_vec())
+                    }
+                    ModelKind::NonholonomicDynamic | ModelKind::DynamicExtension => {
+                        let mut x = q;
+                        x.extend(names(&kinematics(m)?.inputs));
+                        (x, m.inputs().to_vec())
+                    }
+                })
+            })
+            .clone()
+            .map_err(value_error)
+    }
+}
+
+#[pymethods]
+impl PyModel {
+    /// The built-in model `name` (see `kinodyn.builtin_models()`), with `variant`
+    /// merged in and `params` set.
+    #[staticmethod]
+    #[pyo3(signature = (name, variant=None, params=None))]
+    fn builtin(
+        py: Python<'_>,
+        name: &str,
+        variant: Option<&str>,
+        params: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let Some(b) = builtin::get(name) else {
+            let known: Vec<&str> = builtin::list().iter().map(|(n, _)| *n).collect();
+            return Err(PyValueError::new_err(format!(
+                "`{name}` is not a built-in model; the built-in models are: {}",
+                known.join(", ")
+            )));
+        };
+        let model = Model::from_str(b.text, &format!("{}.toml", b.name))
+            .map_err(|e| model_error(py, &e))?;
+        PyModel::new(py, model, variant, overrides(params)?)
+    }
+
+    /// The model file at `path` (a `str` or `os.PathLike`), read up to 4 MiB. As on
+    /// the command line, a built-in model's name wins over a file of that name:
+    /// write `./unicycle` for the file.
+    #[staticmethod]
+    #[pyo3(signature = (path, variant=None, params=None))]
+    fn load(
+        py: Python<'_>,
+        path: std::path::PathBuf,
+        variant: Option<&str>,
+        params: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let path = path.to_string_lossy();
+        let model = Model::load(&path).map_err(|e| model_error(py, &e))?;
+        PyModel::new(py, model, variant, overrides(params)?)
+    }
+
+    /// A model from the text of a model file; `origin` names it in error messages.
+    #[staticmethod]
+    #[pyo3(signature = (text, variant=None, params=None, origin="<string>"))]
+    fn from_toml(
+        py: Python<'_>,
+        text: &str,
+        variant: Option<&str>,
+        params: Option<&Bound<'_, PyAny>>,
+        origin: &str,
+    ) -> PyResult<Self> {
+        let model = Model::from_str(text, origin).map_err(|e| model_error(py, &e))?;
+        PyModel::new(py, model, variant, overrides(params)?)
+    }
+
+    /// The same model with these parameter values set on top of its own.
+    fn with_params(&self, py: Python<'_>, params: &Bound<'_, PyAny>) -> PyResult<Self> {
+        PyModel::with_overrides(
+            py,
+            self.model.clone(),
+            self.overrides.clone(),
+            overrides(Some(params))?,
+        )
+    }
+
+    /// The model file's variant `name` merged in (variants do not stack: it starts
+    /// from the file), the parameter values kept.
+    fn with_variant(&self, py: Python<'_>, name: &str) -> PyResult<Self> {
+        let model = self
+            .model
+            .with_variant(name)
+            .map_err(|e| model_error(py, &e))?;
+        Ok(PyModel {
+            model,
+            overrides: self.overrides.clone(),
+            derivations: Default::default(),
+            names: OnceLock::new(),
+        })
+    }
+
+    /// The model's name.
+    #[getter]
+    fn name(&self) -> &str {
+        self.model.name()
+    }
+
+    /// A one-line description.
+    #[getter]
+    fn title(&self) -> &str {
+        self.model.title()
+    }
+
+    /// The file name (or built-in name) it was read from.
+    #[getter]
+    fn origin(&self) -> &str {
+        self.model.origin()
+    }
+
+    /// `"kinematic"`, `"dynamic"`, `"nonholonomic_dynamic"` or `"dynamic_extension"`.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.model.kind().as_str()
+    }
+
+    /// The names of the n coordinates q, in file order.
+    #[getter]
+    fn coordinates(&self) -> Vec<String> {
+        self.model
+            .coordinate_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    }
+
+    /// The parameters and their current values, in file order.
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for p in self.model.parameters() {
+            d.set_item(&p.name, p.value)?;
+        }
+        Ok(d)
+    }
+
+    /// The names of the inputs u of ẋ = f(x) + g(x)u (a kinematic model's are its
+    /// pseudo-velocities v; a dynamic extension's the accelerations v̇).
+    #[getter]
+    fn inputs(&self) -> PyResult<Vec<String>> {
+        Ok(self.state_and_inputs()?.1)
+    }
+
+    /// The names of the state x: q (kinematic), (q, q̇) (dynamic), or (q, v).
+    #[getter]
+    fn state(&self) -> PyResult<Vec<String>> {
+        Ok(self.state_and_inputs()?.0)
+    }
+
+    /// The variant merged in, or None.
+    #[getter]
+    fn variant(&self) -> Option<&str> {
+        self.model.variant()
+    }
+
+    /// The variants the file offers: name → description (None where it has none).
+    #[getter]
+    fn variants<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (name, doc) in self.model.variants() {
+            d.set_item(name, doc.as_deref())?;
+        }
+        Ok(d)
+    }
+
+    /// The model as one model file of its own: the variant merged in and the
+    /// parameter values written as the parameters' values.
+    #[getter]
+    fn text(&self) -> String {
+        self.model.merged_text()
+    }
+
+    /// The model's objects as expressions (see `Derivation`): with `jacobians`, also
+    /// ∂ẋ/∂x and ∂ẋ/∂u where they are symbolic; with `explicit_inverse` (dynamic
+    /// models, n ≤ 3), f, g and ẋ with M(q)⁻¹ written out.
+    #[pyo3(signature = (jacobians=false, explicit_inverse=false))]
+    fn derive(
+        &self,
+        py: Python<'_>,
+        jacobians: bool,
+        explicit_inverse: bool,
+    ) -> PyResult<derivation::PyDerivation> {
+        let d = py.detach(|| self.derivation(jacobians, explicit_inverse))?;
+        Ok(derivation::PyDerivation::new(d))
+    }
+
+    /// The model's objects as numbers at a point: a dict of NumPy arrays under the
+    /// keys of `kinodyn eval --json`. `q` has n values; `qdot` (dynamic) or `v`
+    /// (nonholonomic dynamic, dynamic extension) the velocities (default 0); `u` the
+    /// inputs (for a kinematic model its pseudo-velocities): the entries that need
+    /// them (`xdot`, `dfdx`, `dfdu`, `lambda`) appear only with `u`; `qddot` the
+    /// accelerations of τ = M q̈ + b.
+    #[pyo3(signature = (q, qdot=None, v=None, u=None, qddot=None, jacobians=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn eval<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: Option<&Bound<'py, PyAny>>,
+        v: Option<&Bound<'py, PyAny>>,
+        u: Option<&Bound<'py, PyAny>>,
+        qddot: Option<&Bound<'py, PyAny>>,
+        jacobians: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let point = evaluate::Given {
+            q,
+            qdot,
+            v,
+            u,
+            qddot,
+        };
+        evaluate::eval(py, self, &point, jacobians)
+    }
+
+    /// The model compiled as a runnable system ẋ = f(x, u) (see `System`), in its
+    /// own form or in `form` (`"reduced"`, `"multipliers"`,
+    /// `"pseudo_accelerations"` for a nonholonomic dynamic model).
+    #[pyo3(signature = (form=None))]
+    fn compile(&self, py: Python<'_>, form: Option<&str>) -> PyResult<system::PySystem> {
+        system::compile(py, self, form)
+    }
+
+    /// One run from `x0` to `tf` (see `kinodyn.Trajectory`).
+    ///
+    /// `u`: None (u = 0), m numbers (constant), m expression strings of `t`, the
+    /// state names and the parameters, or a callable `u(t, x)` returning m values.
+    /// `method`: `"dopri5"` (default), `"dop853"` (both adaptive, `rtol`, `atol`
+    /// default 1e-9, `dt` the output spacing, absent: every step) or `"rk4"` (the
+    /// fixed step `dt`, needed). A run that fails (a singular mass matrix, a
+    /// non-finite value, a budget reached) returns the trajectory so far with its
+    /// `status`.
+    #[pyo3(signature = (x0, tf, u=None, method="dopri5", rtol=None, atol=None, dt=None, form=None, max_steps=10_000_000, max_samples=10_000_000, holonomic_tolerance=1e-9))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate(
+        &self,
+        py: Python<'_>,
+        x0: &Bound<'_, PyAny>,
+        tf: f64,
+        u: Option<&Bound<'_, PyAny>>,
+        method: &str,
+        rtol: Option<f64>,
+        atol: Option<f64>,
+        dt: Option<f64>,
+        form: Option<&str>,
+        max_steps: u64,
+        max_samples: usize,
+        holonomic_tolerance: f64,
+    ) -> PyResult<simulate::PyTrajectory> {
+        let run = simulate::Run {
+            method,
+            tf,
+            rtol,
+            atol,
+            dt,
+            max_steps,
+            max_samples,
+            holonomic_tolerance,
+        };
+        simulate::single(py, self, x0, u, form, &run)
+    }
+
+    /// What `kinodyn analyze --json` reports, as a dict with the same keys; `at`
+    /// (a dict of state and input values, the others 0) adds the ranks and the
+    /// linearisation at that point.
+    #[pyo3(signature = (at=None))]
+    fn analyze<'py>(
+        &self,
+        py: Python<'py>,
+        at: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        analyze::analyze(py, self, at)
+    }
+
+    fn __repr__(&self) -> String {
+        let mut s = format!("Model({:?}, kind={:?}", self.model.name(), self.kind());
+        if let Some(v) = self.model.variant() {
+            s.push_str(&format!(", variant={v:?}"));
+        }
+        if !self.overrides.is_empty() {
+            let p: Vec<String> = self
+                .overrides
+                .iter()
+                .map(|o| format!("{:?}: {}", o.name, o.text))
+                .collect();
+            s.push_str(&format!(", params={{{}}}", p.join(", ")));
+        }
+        s.push(')');
+        s
+    }
+
+    /// Pickling: the model file's text, origin, variant and parameter values as
+    /// given.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let me = slf.get();
+        let params = PyDict::new(py);
+        for o in &me.overrides {
+            params.set_item(&o.name, &o.text)?;
+        }
+        let restore = py.get_type::<PyModel>().getattr("_unpickle")?;
+        let args = PyTuple::new(
+            py,
+            [
+                me.model.text().into_pyobject(py)?.into_any(),
+                me.model.origin().into_pyobject(py)?.into_any(),
+                me.model.variant().into_pyobject(py)?.into_any(),
+                params.into_any(),
+            ],
+        )?;
+        Ok((restore, args))
+    }
+
+    /// The model of a pickle (see `__reduce__`).
+    #[staticmethod]
+    fn _unpickle(
+        py: Python<'_>,
+        text: &str,
+        origin: &str,
+        variant: Option<&str>,
+        params: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let model = Model::from_str(text, origin).map_err(|e| model_error(py, &e))?;
+        PyModel::new(py, model, variant, overrides(Some(params))?)
+    }
+}
