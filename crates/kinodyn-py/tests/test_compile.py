@@ -1,0 +1,144 @@
+"""compile(): f(x, u) and its Jacobians at one state or at N, against eval(), closed
+forms and finite differences."""
+
+import math
+
+import numpy as np
+import pytest
+
+import kinodyn
+
+
+def random_states(model, count, rng):
+    n, m = len(model.state), len(model.inputs)
+    return rng.uniform(-1.5, 1.5, (count, n)), rng.uniform(-1, 1, (count, m))
+
+
+def eval_args(model, x, u):
+    """eval() keywords of the state x = (q, velocities) and the inputs u."""
+    n = len(model.coordinates)
+    kw = {"q": x[:n], "u": u}
+    if len(x) > n:
+        kw["qdot" if model.kind == "dynamic" else "v"] = x[n:]
+    return kw
+
+
+@pytest.mark.parametrize("name", ["planar_2link", "acrobot", "cart_pole", "unicycle", "unicycle_dynamic", "boat"])
+def test_f_on_a_stack_of_states_equals_eval_per_state(name):
+    """10^5 states in one call, against f at each state alone and, on a sample of
+    them, against eval()'s xdot (the report's own route)."""
+    rng = np.random.default_rng(7)
+    model = kinodyn.Model.builtin(name)
+    f = model.compile()
+    X, U = random_states(model, 100_000, rng)
+    Y = f(X, U)
+    assert Y.shape == X.shape
+    for i in rng.choice(len(X), 300, replace=False):
+        np.testing.assert_array_equal(Y[i], f(X[i], U[i]))
+        want = model.eval(**eval_args(model, X[i], U[i]))["xdot"]
+        np.testing.assert_allclose(Y[i], want, rtol=1e-12, atol=1e-12)
+
+
+def test_the_unicycle_is_g_of_q_times_v():
+    f = kinodyn.Model.builtin("unicycle").compile()
+    rng = np.random.default_rng(3)
+    X, U = rng.uniform(-3, 3, (1000, 3)), rng.uniform(-2, 2, (1000, 2))
+    th, v, w = X[:, 2], U[:, 0], U[:, 1]
+    want = np.stack([v * np.cos(th), v * np.sin(th), w], axis=1)
+    np.testing.assert_allclose(f(X, U), want, rtol=1e-14, atol=1e-14)
+
+
+def test_one_u_for_every_state_and_u_none_is_zero():
+    f = kinodyn.Model.builtin("pendulum").compile()
+    X = np.array([[0.1, 0.0], [0.5, 1.0], [-1.0, 2.0]])
+    np.testing.assert_array_equal(f(X, [0.3]), f(X, np.full((3, 1), 0.3)))
+    np.testing.assert_array_equal(f(X), f(X, [0.0]))
+    # one state, N inputs
+    assert f(X[0], np.zeros((3, 1))).shape == (3, 2)
+    # the pendulum: theta_ddot = (tau - m g l sin theta) / (m l^2) with m = l = 1
+    np.testing.assert_allclose(f(X)[:, 1], -9.81 * np.sin(X[:, 0]), rtol=1e-14)
+
+
+def test_jacobians_equal_eval_and_finite_differences():
+    rng = np.random.default_rng(11)
+    for name in ["planar_2link", "unicycle", "cart_pole"]:
+        model = kinodyn.Model.builtin(name)
+        f = model.compile()
+        X, U = random_states(model, 50, rng)
+        A, B = f.jacobians(X, U)
+        n, m = X.shape[1], U.shape[1]
+        assert A.shape == (50, n, n) and B.shape == (50, n, m)
+        for i in range(5):
+            r = model.eval(**eval_args(model, X[i], U[i]), jacobians=True)
+            np.testing.assert_allclose(A[i], r["dfdx"], rtol=1e-10, atol=1e-10)
+            np.testing.assert_allclose(B[i], r["dfdu"], rtol=1e-10, atol=1e-10)
+            a1, b1 = f.jacobians(X[i], U[i])
+            np.testing.assert_array_equal(a1, A[i])
+            np.testing.assert_array_equal(b1, B[i])
+            h = 1e-6
+            for j in range(n):
+                e = np.zeros(n)
+                e[j] = h
+                fd = (f(X[i] + e, U[i]) - f(X[i] - e, U[i])) / (2 * h)
+                np.testing.assert_allclose(A[i][:, j], fd, rtol=1e-6, atol=1e-6)
+
+
+def test_energy_of_the_pendulum():
+    f = kinodyn.Model.builtin("pendulum").compile()
+    X = np.array([[0.3, 1.2], [-2.0, 0.0]])
+    want = 0.5 * X[:, 1] ** 2 - 9.81 * np.cos(X[:, 0])
+    np.testing.assert_allclose(f.energy(X), want, rtol=1e-14)
+    assert f.energy(X[0]) == pytest.approx(want[0], rel=1e-14)
+    assert kinodyn.Model.builtin("unicycle").compile().energy([0, 0, 0]) is None
+
+
+def test_forms_of_a_constrained_model():
+    uni = kinodyn.Model.builtin("unicycle_dynamic")
+    reduced = uni.compile()
+    assert reduced.form == "reduced"
+    assert reduced.state == ["x", "y", "theta", "v", "omega"]
+    full = uni.compile("multipliers")
+    assert full.state == ["x", "y", "theta", "x_dot", "y_dot", "theta_dot"]
+    with pytest.raises(NotImplementedError):
+        reduced.jacobians(np.zeros(5))
+    with pytest.raises(ValueError):
+        kinodyn.Model.builtin("pendulum").compile("reduced")
+    with pytest.raises(ValueError):
+        uni.compile("no_such_form")
+
+
+@pytest.mark.parametrize(
+    "x, u",
+    [
+        (np.zeros(3), None),
+        (np.zeros((4, 3)), None),
+        (np.zeros((4, 2)), np.zeros((5, 1))),
+        (np.zeros((2, 2, 2)), None),
+        (np.zeros(2), np.zeros(2)),
+        ("ab", None),
+    ],
+)
+def test_bad_shapes_raise_value_error(x, u):
+    f = kinodyn.Model.builtin("pendulum").compile()
+    with pytest.raises(ValueError):
+        f(x, u)
+
+
+def test_a_singular_mass_matrix_names_its_row():
+    text = """
+format = 1
+[coordinates]
+q = {}
+r = {}
+[parameters]
+[inputs]
+names = ["u"]
+[dynamics]
+mass_matrix = [["1", "0"], ["0", "r^2"]]
+input_matrix = [[1], [0]]
+"""
+    f = kinodyn.Model.from_toml(text).compile()
+    X = np.array([[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]])
+    with pytest.raises(ValueError, match="row 1"):
+        f(X, [0.0])
+    np.testing.assert_array_equal(f(X[0], [2.0]), [0.0, 0.0, 2.0, 0.0])

@@ -1,0 +1,133 @@
+"""simulate(): one run, against closed forms and the command line's trajectory."""
+
+import math
+
+import numpy as np
+import pytest
+
+import kinodyn
+from conftest import csv
+
+
+def test_the_unicycle_drives_its_circle():
+    uni = kinodyn.Model.builtin("unicycle")
+    tr = uni.simulate([0, 0, 0], 2.0, u=[1.0, 0.5], rtol=1e-11, atol=1e-11)
+    assert tr.status == "finished" and tr.success
+    assert tr.state == ["x", "y", "theta"] and tr.inputs == ["v", "omega"]
+    assert tr.t[0] == 0.0 and tr.t[-1] == 2.0
+    t = tr.t
+    want = np.stack([2 * np.sin(0.5 * t), 2 * (1 - np.cos(0.5 * t)), 0.5 * t], axis=1)
+    np.testing.assert_allclose(tr.x, want, atol=1e-9)
+    np.testing.assert_array_equal(tr.u, np.tile([1.0, 0.5], (len(t), 1)))
+    assert tr.x.shape == (len(tr), 3) and tr.energy is None
+
+
+def test_the_pendulum_keeps_its_energy():
+    p = kinodyn.Model.builtin("pendulum")
+    tr = p.simulate([1.0, 0.0], 5.0, method="dop853", rtol=1e-12, atol=1e-12)
+    assert tr.success
+    assert np.ptp(tr.energy) < 1e-9
+    assert tr.energy[0] == pytest.approx(-9.81 * math.cos(1.0), rel=1e-15)
+
+
+@pytest.mark.parametrize(
+    "name, x0, u, flags",
+    [
+        ("pendulum", [0.5, 0.0], None, []),
+        ("pendulum", [0.5, 0.0], ["sin(t) - 0.1*q_dot"], ["--u", "sin(t) - 0.1*q_dot"]),
+        ("planar_2link", [0.3, -0.2, 0.0, 1.0], [0.0, "0.5*cos(t)"], ["--u", "0, 0.5*cos(t)"]),
+        ("unicycle_dynamic", [0, 0, 0.1, 1.0, 0.2], [0.0, 0.1], ["--u", "0,0.1"]),
+    ],
+)
+@pytest.mark.parametrize("method", [["dopri5"], ["dop853", "--dt", "0.1"], ["rk4", "--dt", "0.01"]])
+def test_a_run_equals_the_command_line(cli, name, x0, u, flags, method):
+    kw = {"method": method[0]}
+    if len(method) > 1:
+        kw["dt"] = float(method[2])
+    want = cli("simulate", name, "--x0", csv(x0), "--tf", "1.5", "--method", *method, *flags, "--json")
+    tr = kinodyn.Model.builtin(name).simulate(x0, 1.5, u=u, **kw)
+    assert tr.status == want["status"]
+    np.testing.assert_array_equal(tr.t, want["t"])
+    np.testing.assert_array_equal(tr.x, np.array(want["x"]).reshape(tr.x.shape))
+    np.testing.assert_array_equal(tr.u, np.array(want["u"]).reshape(tr.u.shape))
+    assert tr.stats == want["stats"]
+    for diag in ("energy", "constraint_residual"):
+        if diag in want:
+            np.testing.assert_array_equal(getattr(tr, diag), want[diag])
+        else:
+            assert getattr(tr, diag) is None
+
+
+def test_a_callable_input_equals_the_same_expression():
+    p = kinodyn.Model.builtin("pendulum")
+    a = p.simulate([0.2, 0.0], 2.0, u=["-2*q - q_dot"])
+    b = p.simulate([0.2, 0.0], 2.0, u=lambda t, x: [-2 * x[0] - x[1]])
+    np.testing.assert_allclose(b.x, a.x, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(b.u, a.u, rtol=1e-15, atol=1e-15)
+
+
+def test_an_exception_in_the_input_is_raised():
+    def u(t, x):
+        if t > 0.5:
+            raise ZeroDivisionError("controller failed")
+        return [0.0]
+
+    with pytest.raises(ZeroDivisionError, match="controller failed"):
+        kinodyn.Model.builtin("pendulum").simulate([0.2, 0.0], 2.0, u=u)
+    with pytest.raises(ValueError):
+        kinodyn.Model.builtin("pendulum").simulate([0.2, 0.0], 2.0, u=lambda t, x: [1.0, 2.0])
+
+
+def test_a_budget_ends_the_run_with_its_status():
+    tr = kinodyn.Model.builtin("pendulum").simulate([0.2, 0.0], 100.0, max_steps=10)
+    assert tr.status == "step_budget" and not tr.success
+    assert tr.stats["accepted_steps"] + tr.stats["rejected_steps"] == 10
+    assert 0 < tr.t[-1] < 100.0
+    # a fixed-step grid beyond the budget is refused before the run
+    with pytest.raises(ValueError, match="max_steps"):
+        kinodyn.Model.builtin("pendulum").simulate([0.2, 0.0], 1.0, method="rk4", dt=0.01, max_steps=10)
+
+
+def test_a_holonomic_constraint_refuses_an_initial_state_off_it():
+    text = """
+format = 1
+[coordinates]
+x = {}
+y = {}
+[parameters]
+l = 1.0
+m = 1.0
+[inputs]
+names = []
+[dynamics]
+mass_matrix = [["m", "0"], ["0", "m"]]
+input_matrix = [[], []]
+[constraints]
+holonomic = ["x^2 + y^2 - l^2"]
+"""
+    m = kinodyn.Model.from_toml(text)
+    with pytest.raises(ValueError, match="holonomic"):
+        m.simulate([0.5, 0.5, 0.0], 1.0)
+
+
+@pytest.mark.parametrize(
+    "x0, tf, kw",
+    [
+        ([0.1], 1.0, {}),
+        ([0.1, 0.0], 0.0, {}),
+        ([0.1, 0.0], float("inf"), {}),
+        ([0.1, 0.0], 1.0, {"method": "euler"}),
+        ([0.1, 0.0], 1.0, {"method": "rk4"}),
+        ([0.1, 0.0], 1.0, {"method": "rk4", "dt": 0.1, "rtol": 1e-6}),
+        ([0.1, 0.0], 1.0, {"rtol": -1.0}),
+        ([0.1, 0.0], 1.0, {"dt": 1e-9, "max_samples": 1000}),
+        ([0.1, 0.0], 1.0, {"u": [1.0, 2.0]}),
+        ([0.1, 0.0], 1.0, {"u": ["sin("]}),
+        ([0.1, 0.0], 1.0, {"u": ["nope"]}),
+        ([0.1, float("nan")], 1.0, {}),
+        ([0.1, 0.0], 1.0, {"form": "reduced"}),
+    ],
+)
+def test_bad_runs_raise_value_error(x0, tf, kw):
+    with pytest.raises(ValueError):
+        kinodyn.Model.builtin("pendulum").simulate(x0, tf, **kw)
