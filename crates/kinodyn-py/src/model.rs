@@ -106,6 +106,9 @@ fn overrides(params: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Override>> {
 /// Jacobians, each with and without M⁻¹ written out.
 type Derivations = [OnceLock<Result<Arc<Derivation>, DeriveError>>; 4];
 
+/// The names of the state x and of the inputs u, found on first use.
+type Names = OnceLock<Result<(Vec<String>, Vec<String>), DeriveError>>;
+
 /// A model of a mechanical system.
 ///
 /// Load one with `Model.builtin(name)`, `Model.load(path)` or
@@ -117,7 +120,7 @@ pub struct PyModel {
     model: Model,
     overrides: Vec<Override>,
     derivations: Derivations,
-    names: OnceLock<Result<(Vec<String>, Vec<String>), DeriveError>>,
+    names: Names,
 }
 
 impl PyModel {
@@ -458,6 +461,41 @@ impl PyModel {
             holonomic_tolerance,
         };
         simulate::single(py, self, x0, u, form, &run)
+    }
+
+    /// One run from each row of `x0` (shape (N, n)), in parallel with the GIL
+    /// released, on `threads` threads (default: the machine's cores): a list of N
+    /// `Trajectory`, in row order. The arguments are those of `simulate`, except
+    /// that `u` is numbers or expression strings (not a callable).
+    #[pyo3(signature = (x0, tf, u=None, method="dopri5", rtol=None, atol=None, dt=None, form=None, max_steps=10_000_000, max_samples=10_000_000, holonomic_tolerance=1e-9, threads=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate_batch(
+        &self,
+        py: Python<'_>,
+        x0: &Bound<'_, PyAny>,
+        tf: f64,
+        u: Option<&Bound<'_, PyAny>>,
+        method: &str,
+        rtol: Option<f64>,
+        atol: Option<f64>,
+        dt: Option<f64>,
+        form: Option<&str>,
+        max_steps: u64,
+        max_samples: usize,
+        holonomic_tolerance: f64,
+        threads: Option<usize>,
+    ) -> PyResult<Vec<simulate::PyTrajectory>> {
+        let run = simulate::Run {
+            method,
+            tf,
+            rtol,
+            atol,
+            dt,
+            max_steps,
+            max_samples,
+            holonomic_tolerance,
+        };
+        simulate::batch(py, self, x0, u, form, &run, threads)
     }
 
     /// What `kinodyn analyze --json` reports, as a dict with the same keys; `at`

@@ -131,3 +131,34 @@ holonomic = ["x^2 + y^2 - l^2"]
 def test_bad_runs_raise_value_error(x0, tf, kw):
     with pytest.raises(ValueError):
         kinodyn.Model.builtin("pendulum").simulate(x0, tf, **kw)
+
+
+def test_a_batch_is_the_single_runs_of_its_rows():
+    arm = kinodyn.Model.builtin("planar_2link")
+    rng = np.random.default_rng(5)
+    X0 = rng.uniform(-1, 1, (12, 4))
+    runs = arm.simulate_batch(X0, 1.0, u=["0", "-0.2*q2_dot"], dt=0.05)
+    assert len(runs) == 12
+    one_thread = arm.simulate_batch(X0, 1.0, u=["0", "-0.2*q2_dot"], dt=0.05, threads=1)
+    for i, run in enumerate(runs):
+        alone = arm.simulate(X0[i], 1.0, u=["0", "-0.2*q2_dot"], dt=0.05)
+        assert run.status == alone.status == "finished"
+        np.testing.assert_array_equal(run.t, alone.t)
+        np.testing.assert_array_equal(run.x, alone.x)
+        np.testing.assert_array_equal(run.x, one_thread[i].x)
+        np.testing.assert_array_equal(run.x[0], X0[i])
+
+
+@pytest.mark.parametrize(
+    "x0, kw",
+    [
+        (np.zeros((3, 3)), {}),
+        (np.array([[0.1, 0.0], [float("nan"), 0.0]]), {}),
+        (np.zeros((2, 2)), {"u": lambda t, x: [0.0]}),
+        (np.zeros((2, 2)), {"threads": 0}),
+        (np.zeros((2, 2)), {"method": "rk4"}),
+    ],
+)
+def test_bad_batches_raise_value_error(x0, kw):
+    with pytest.raises(ValueError):
+        kinodyn.Model.builtin("pendulum").simulate_batch(x0, 1.0, **kw)

@@ -150,4 +150,19 @@ class Model:
         max_samples: int = 10_000_000,
         holonomic_tolerance: float = 1e-9,
     ) -> Trajectory: ...
+    def simulate_batch(
+        self,
+        x0: ArrayLike,
+        tf: float,
+        u: Union[None, ArrayLike, Sequence[Union[float, str]]] = None,
+        method: str = "dopri5",
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+        dt: Optional[float] = None,
+        form: Optional[str] = None,
+        max_steps: int = 10_000_000,
+        max_samples: int = 10_000_000,
+        holonomic_tolerance: float = 1e-9,
+        threads: Optional[int] = None,
+    ) -> List[Trajectory]: ...
     def analyze(self, at: Optional[Mapping[str, ParamValue]] = None) -> dict: ...
