@@ -8,14 +8,22 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// `obj` as a C-contiguous float64 array (a copy only where it is not one already).
-fn float_array<'py>(obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+/// `obj` as a C-contiguous float64 array (a copy only where it is not one already);
+/// complex values are refused, not cast to their real parts.
+fn float_array<'py>(obj: &Bound<'py, PyAny>, what: &str) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
     let py = obj.py();
+    let numpy = py.import("numpy")?;
+    let raw = numpy.getattr("asarray")?.call1((obj,))?;
+    if raw.getattr("dtype")?.getattr("kind")?.extract::<String>()? == "c" {
+        return Err(PyValueError::new_err(format!(
+            "{what}: expected real numbers, got complex values"
+        )));
+    }
     let kwargs = PyDict::new(py);
     kwargs.set_item("dtype", "float64")?;
-    py.import("numpy")?
+    numpy
         .getattr("ascontiguousarray")?
-        .call((obj,), Some(&kwargs))?
+        .call((raw,), Some(&kwargs))?
         .extract()
 }
 
@@ -41,7 +49,7 @@ pub fn values(
     names: &[String],
     finite: bool,
 ) -> PyResult<Vec<f64>> {
-    let a = float_array(obj)?;
+    let a = float_array(obj, what)?;
     if a.ndim() > 1 {
         return Err(PyValueError::new_err(format!(
             "{what}: expected a vector of {} values {}, got an array of shape {:?}",
@@ -80,7 +88,7 @@ pub struct Points {
 /// `obj` read as [`Points`] of `width` values (named `names`); `what` names the
 /// argument in messages.
 pub fn points(obj: &Bound<'_, PyAny>, what: &str, names: &[String]) -> PyResult<Points> {
-    let a = float_array(obj)?;
+    let a = float_array(obj, what)?;
     let width = names.len();
     let shape = a.shape().to_vec();
     let count = match shape.as_slice() {

@@ -297,7 +297,8 @@ impl PySystem {
         let call = self.call(x, None)?;
         let n = self.state.len();
         let system = self.system();
-        if system.energy(call.x(0, n)).is_none() {
+        // whether the form has an energy, asked at x = 0 (a stack may have no rows)
+        if system.energy(&vec![0.0; n]).is_none() {
             return Ok(None);
         }
         let c = &call;

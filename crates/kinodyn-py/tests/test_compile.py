@@ -90,6 +90,15 @@ def test_energy_of_the_pendulum():
     np.testing.assert_allclose(f.energy(X), want, rtol=1e-14)
     assert f.energy(X[0]) == pytest.approx(want[0], rel=1e-14)
     assert kinodyn.Model.builtin("unicycle").compile().energy([0, 0, 0]) is None
+    assert f.energy(np.zeros((0, 2))).shape == (0,)
+
+
+def test_empty_stacks_give_empty_results():
+    f = kinodyn.Model.builtin("planar_2link").compile()
+    assert f(np.zeros((0, 4))).shape == (0, 4)
+    A, B = f.jacobians(np.zeros((0, 4)))
+    assert A.shape == (0, 4, 4) and B.shape == (0, 4, 2)
+    assert f(np.zeros(4), np.zeros((0, 2))).shape == (0, 4)
 
 
 def test_forms_of_a_constrained_model():
