@@ -76,6 +76,18 @@ pub fn values(
     Ok(values)
 }
 
+/// A 1-D array of any length (a series of times); `what` names the argument.
+pub fn series(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
+    let a = float_array(obj, what)?;
+    if a.ndim() != 1 {
+        return Err(PyValueError::new_err(format!(
+            "{what}: expected a 1-D array, got an array of shape {:?}",
+            a.shape()
+        )));
+    }
+    Ok(a.as_slice()?.to_vec())
+}
+
 /// Points of `width` values each: one (shape `(width,)`) or a stack of N (shape
 /// `(N, width)`), flat row by row, with N (`None` for a single point).
 pub struct Points {

@@ -428,12 +428,15 @@ impl PyModel {
     ///
     /// `u`: None (u = 0), m numbers (constant), m expression strings of `t`, the
     /// state names and the parameters, or a callable `u(t, x)` returning m values.
+    /// Or `segments=[(duration, inputs), ...]`, each segment's inputs in its own
+    /// time `t`, the last going on past its end; or `table=(t, U)`, samples (K,)
+    /// and (K, m) interpolated linearly (`hold=True`: held).
     /// `method`: `"dopri5"` (default), `"dop853"` (both adaptive, `rtol`, `atol`
     /// default 1e-9, `dt` the output spacing, absent: every step) or `"rk4"` (the
     /// fixed step `dt`, needed). A run that fails (a singular mass matrix, a
     /// non-finite value, a budget reached) returns the trajectory so far with its
     /// `status`.
-    #[pyo3(signature = (x0, tf, u=None, method="dopri5", rtol=None, atol=None, dt=None, form=None, max_steps=10_000_000, max_samples=10_000_000, holonomic_tolerance=1e-9))]
+    #[pyo3(signature = (x0, tf, u=None, method="dopri5", rtol=None, atol=None, dt=None, form=None, max_steps=10_000_000, max_samples=10_000_000, holonomic_tolerance=1e-9, segments=None, table=None, hold=false))]
     #[allow(clippy::too_many_arguments)]
     fn simulate(
         &self,
@@ -449,6 +452,9 @@ impl PyModel {
         max_steps: u64,
         max_samples: usize,
         holonomic_tolerance: f64,
+        segments: Option<&Bound<'_, PyAny>>,
+        table: Option<&Bound<'_, PyAny>>,
+        hold: bool,
     ) -> PyResult<simulate::PyTrajectory> {
         let run = simulate::Run {
             method,
@@ -460,14 +466,20 @@ impl PyModel {
             max_samples,
             holonomic_tolerance,
         };
-        simulate::single(py, self, x0, u, form, &run)
+        let signals = simulate::Signals {
+            u,
+            segments,
+            table,
+            hold,
+        };
+        simulate::single(py, self, x0, &signals, form, &run)
     }
 
     /// One run from each row of `x0` (shape (N, n)), in parallel with the GIL
     /// released, on `threads` threads (default: the machine's cores): a list of N
     /// `Trajectory`, in row order. The arguments are those of `simulate`, except
     /// that `u` is numbers or expression strings (not a callable).
-    #[pyo3(signature = (x0, tf, u=None, method="dopri5", rtol=None, atol=None, dt=None, form=None, max_steps=10_000_000, max_samples=10_000_000, holonomic_tolerance=1e-9, threads=None))]
+    #[pyo3(signature = (x0, tf, u=None, method="dopri5", rtol=None, atol=None, dt=None, form=None, max_steps=10_000_000, max_samples=10_000_000, holonomic_tolerance=1e-9, segments=None, table=None, hold=false, threads=None))]
     #[allow(clippy::too_many_arguments)]
     fn simulate_batch(
         &self,
@@ -483,6 +495,9 @@ impl PyModel {
         max_steps: u64,
         max_samples: usize,
         holonomic_tolerance: f64,
+        segments: Option<&Bound<'_, PyAny>>,
+        table: Option<&Bound<'_, PyAny>>,
+        hold: bool,
         threads: Option<usize>,
     ) -> PyResult<Vec<simulate::PyTrajectory>> {
         let run = simulate::Run {
@@ -495,7 +510,13 @@ impl PyModel {
             max_samples,
             holonomic_tolerance,
         };
-        simulate::batch(py, self, x0, u, form, &run, threads)
+        let signals = simulate::Signals {
+            u,
+            segments,
+            table,
+            hold,
+        };
+        simulate::batch(py, self, x0, &signals, form, &run, threads)
     }
 
     /// What `kinodyn analyze --json` reports, as a dict with the same keys; `at`

@@ -8,14 +8,14 @@
 //! `u(t, x)` returning m values. The run releases the GIL; a callable takes it
 //! back at each call, and an exception it raises ends the run and is raised.
 
-use crate::arrays::{array, points, values};
+use crate::arrays::{array, points, series, values};
 use crate::errors::value_error;
 use crate::model::PyModel;
 use crate::system::build;
 use kinodyn::constraints::check_holonomic;
 use kinodyn::sim::{
-    Budget, Dop853Options, Dopri5Options, ExpressionInput, Input, Method, Options, Output, Status,
-    System, Trajectory, simulate,
+    Budget, Dop853Options, Dopri5Options, ExpressionInput, Input, Interpolation, Method, Options,
+    Output, Piecewise, Segment, Status, System, Table, Trajectory, simulate,
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -171,24 +171,27 @@ fn callable(f: Py<PyAny>, inputs: Vec<String>, raised: Raised) -> Input {
     })
 }
 
-/// The input of a run from the `u` argument (see the module docs).
-fn input(
+/// Where the input of a run comes from: at most one of `u`, `segments`, `table`.
+pub struct Signals<'a, 'py> {
+    /// u: numbers, expressions or a callable.
+    pub u: Option<&'a Bound<'py, PyAny>>,
+    /// Segments (duration, inputs), one after another from t = 0.
+    pub segments: Option<&'a Bound<'py, PyAny>>,
+    /// Samples (t, U) interpolated.
+    pub table: Option<&'a Bound<'py, PyAny>>,
+    /// Hold each sample of the table until the next (zero-order hold).
+    pub hold: bool,
+}
+
+/// m numbers (a constant input) or m expressions of `t`, the states and the
+/// parameters (numbers among them are expressions too); `what` names the argument.
+fn fixed(
     model: &PyModel,
-    u: Option<&Bound<'_, PyAny>>,
+    u: &Bound<'_, PyAny>,
+    what: &str,
     states: &[String],
     inputs: &[String],
-    raised: &Raised,
 ) -> PyResult<Input> {
-    let Some(u) = u.filter(|u| !u.is_none()) else {
-        return Ok(Input::constant(&vec![0.0; inputs.len()]));
-    };
-    if u.is_callable() {
-        return Ok(callable(
-            u.clone().unbind(),
-            inputs.to_vec(),
-            raised.clone(),
-        ));
-    }
     let items: Vec<Bound<'_, PyAny>> = if u.is_instance_of::<PyString>() {
         vec![u.clone()]
     } else {
@@ -198,11 +201,11 @@ fn input(
         }
     };
     if !items.iter().any(|i| i.is_instance_of::<PyString>()) {
-        return Ok(Input::constant(&values(u, "u", inputs, true)?));
+        return Ok(Input::constant(&values(u, what, inputs, true)?));
     }
     if items.len() != inputs.len() {
         return Err(PyValueError::new_err(format!(
-            "u: expected {} expressions ({}), got {}",
+            "{what}: expected {} expressions ({}), got {}",
             inputs.len(),
             inputs.join(", "),
             items.len()
@@ -212,7 +215,7 @@ fn input(
     for (i, item) in items.iter().enumerate() {
         let text = item.str()?.to_string();
         let e = kinodyn_sym::parse(&text)
-            .map_err(|e| PyValueError::new_err(format!("u[{i}] = {text:?}: {e}")))?;
+            .map_err(|e| PyValueError::new_err(format!("{what}[{i}] = {text:?}: {e}")))?;
         exprs.push(e);
     }
     let params: Vec<(&str, f64)> = model
@@ -222,8 +225,110 @@ fn input(
         .map(|p| (p.name.as_str(), p.value))
         .collect();
     let e = ExpressionInput::new(&exprs, states, &params)
-        .map_err(|e| PyValueError::new_err(format!("u: {e}")))?;
+        .map_err(|e| PyValueError::new_err(format!("{what}: {e}")))?;
     Ok(Input::Expression(e))
+}
+
+/// `segments=[(duration, inputs), ...]`: each segment's inputs (numbers or
+/// expressions of its own time `t`, from 0 at its start, and the states) held for
+/// its duration (s, > 0); the last goes on past its end.
+fn piecewise(
+    model: &PyModel,
+    segments: &Bound<'_, PyAny>,
+    states: &[String],
+    inputs: &[String],
+) -> PyResult<Input> {
+    let mut out = Vec::new();
+    for (i, seg) in segments.try_iter()?.enumerate() {
+        let seg = seg?;
+        let what = format!("segments[{i}]");
+        let (duration, u): (f64, Bound<'_, PyAny>) = seg
+            .extract()
+            .map_err(|_| PyValueError::new_err(format!("{what}: expected (duration, inputs)")))?;
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "{what}: the duration {duration} must be finite and > 0"
+            )));
+        }
+        out.push(Segment {
+            duration,
+            input: fixed(model, &u, &what, states, inputs)?,
+        });
+    }
+    if out.is_empty() {
+        return Err(PyValueError::new_err(
+            "segments: expected at least one segment",
+        ));
+    }
+    Ok(Input::Piecewise(Piecewise::new(0.0, out)))
+}
+
+/// `table=(t, U)`: samples at the strictly increasing times t (K,) of the inputs U
+/// (K, m), interpolated linearly or held.
+fn sampled(table: &Bound<'_, PyAny>, hold: bool, inputs: &[String]) -> PyResult<Input> {
+    let (t, u): (Bound<'_, PyAny>, Bound<'_, PyAny>) = table.extract().map_err(|_| {
+        PyValueError::new_err("table: expected (t, U), arrays of shapes (K,) and (K, m)")
+    })?;
+    let times = series(&t, "table t")?;
+    let rows = points(&u, "table U", inputs)?;
+    let m = inputs.len();
+    let values: Vec<Vec<f64>> = match rows.count {
+        Some(k) => (0..k)
+            .map(|i| rows.values[i * m..(i + 1) * m].to_vec())
+            .collect(),
+        None => vec![rows.values],
+    };
+    let how = if hold {
+        Interpolation::ZeroOrderHold
+    } else {
+        Interpolation::Linear
+    };
+    Table::new(inputs.to_vec(), times, values, how)
+        .map(Input::Table)
+        .map_err(|e| PyValueError::new_err(format!("table: {e}")))
+}
+
+/// The input of a run (see the module docs).
+fn input(
+    model: &PyModel,
+    given: &Signals<'_, '_>,
+    states: &[String],
+    inputs: &[String],
+    raised: &Raised,
+) -> PyResult<Input> {
+    let u = given.u.filter(|u| !u.is_none());
+    let segments = given.segments.filter(|s| !s.is_none());
+    let table = given.table.filter(|s| !s.is_none());
+    if [u.is_some(), segments.is_some(), table.is_some()]
+        .iter()
+        .filter(|g| **g)
+        .count()
+        > 1
+    {
+        return Err(PyValueError::new_err(
+            "u, segments, table: give the input one way only",
+        ));
+    }
+    if given.hold && table.is_none() {
+        return Err(PyValueError::new_err("hold: holds the samples of a table"));
+    }
+    if let Some(s) = segments {
+        return piecewise(model, s, states, inputs);
+    }
+    if let Some(t) = table {
+        return sampled(t, given.hold, inputs);
+    }
+    let Some(u) = u else {
+        return Ok(Input::constant(&vec![0.0; inputs.len()]));
+    };
+    if u.is_callable() {
+        return Ok(callable(
+            u.clone().unbind(),
+            inputs.to_vec(),
+            raised.clone(),
+        ));
+    }
+    fixed(model, u, "u", states, inputs)
 }
 
 /// The initial configuration (the coordinates among the states) on the model's
@@ -261,7 +366,7 @@ pub fn single(
     py: Python<'_>,
     model: &PyModel,
     x0: &Bound<'_, PyAny>,
-    u: Option<&Bound<'_, PyAny>>,
+    u: &Signals<'_, '_>,
     form: Option<&str>,
     run: &Run<'_>,
 ) -> PyResult<PyTrajectory> {
@@ -289,13 +394,13 @@ pub fn batch(
     py: Python<'_>,
     model: &PyModel,
     x0: &Bound<'_, PyAny>,
-    u: Option<&Bound<'_, PyAny>>,
+    u: &Signals<'_, '_>,
     form: Option<&str>,
     run: &Run<'_>,
     threads: Option<usize>,
 ) -> PyResult<Vec<PyTrajectory>> {
     let opts = options(run)?;
-    if u.is_some_and(|u| u.is_callable()) {
+    if u.u.is_some_and(|u| u.is_callable()) {
         return Err(PyValueError::new_err(
             "u: simulate_batch takes numbers or expression strings; a Python callable would \
              hold the GIL at every step (use simulate for it)",

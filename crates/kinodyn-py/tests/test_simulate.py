@@ -162,3 +162,69 @@ def test_a_batch_is_the_single_runs_of_its_rows():
 def test_bad_batches_raise_value_error(x0, kw):
     with pytest.raises(ValueError):
         kinodyn.Model.builtin("pendulum").simulate_batch(x0, 1.0, **kw)
+
+
+def assert_same_run(tr, want):
+    assert tr.status == want["status"]
+    np.testing.assert_array_equal(tr.t, want["t"])
+    np.testing.assert_array_equal(tr.x, np.array(want["x"]).reshape(tr.x.shape))
+    np.testing.assert_array_equal(tr.u, np.array(want["u"]).reshape(tr.u.shape))
+
+
+def test_segments_equal_the_command_line(cli):
+    want = cli(
+        "simulate", "unicycle", "--x0", "0,0,0", "--tf", "4",
+        "--segment", "1.5: 1, 0", "--segment", "1: 0, 0.5*t", "--segment", "2: -1, sin(theta)",
+        "--json",
+    )
+    tr = kinodyn.Model.builtin("unicycle").simulate(
+        [0, 0, 0], 4.0, segments=[(1.5, [1, 0]), (1.0, [0, "0.5*t"]), (2.0, [-1, "sin(theta)"])]
+    )
+    assert_same_run(tr, want)
+
+
+def test_segments_hold_their_inputs():
+    # drive 1 m/s for 2 s, then turn in place at 0.5 rad/s for 1 s
+    tr = kinodyn.Model.builtin("unicycle").simulate(
+        [0, 0, 0], 3.0, segments=[(2.0, [1.0, 0.0]), (1.0, [0.0, 0.5])], rtol=1e-12, atol=1e-12
+    )
+    np.testing.assert_allclose(tr.x[-1], [2.0, 0.0, 0.5], atol=1e-10)
+
+
+@pytest.mark.parametrize("hold", [False, True])
+def test_a_table_equals_the_command_line(cli, tmp_path, hold):
+    t = np.array([0.0, 0.5, 1.25, 2.0])
+    U = np.array([[1.0, 0.0], [1.0, 0.5], [0.5, -0.25], [0.0, 0.0]])
+    path = tmp_path / "u.csv"
+    path.write_text("t,v,omega\n" + "".join(f"{float(a)!r},{float(b)!r},{float(c)!r}\n" for a, (b, c) in zip(t, U)))
+    want = cli(
+        "simulate", "unicycle", "--x0", "0,0,0", "--tf", "2.5", "--u-table", str(path),
+        *(["--hold"] if hold else []), "--json",
+    )
+    tr = kinodyn.Model.builtin("unicycle").simulate([0, 0, 0], 2.5, table=(t, U), hold=hold)
+    assert_same_run(tr, want)
+    if hold:
+        # held: u at t = 1 is the sample of t = 0.5
+        i = np.searchsorted(tr.t, 1.0)
+        assert np.all(tr.u[(tr.t >= 0.5) & (tr.t < 1.25)] == [1.0, 0.5])
+        assert i > 0
+
+
+@pytest.mark.parametrize(
+    "kw",
+    [
+        {"segments": []},
+        {"segments": [(0.0, [1, 0])]},
+        {"segments": [(1.0, [1])]},
+        {"segments": [1.0]},
+        {"segments": [(1.0, [1, 0])], "u": [1, 0]},
+        {"table": ([0.0, 1.0], [[1, 0]])},
+        {"table": ([1.0, 0.0], [[1, 0], [0, 1]])},
+        {"table": ([0.0], [[1, 0, 0]])},
+        {"table": [0.0]},
+        {"hold": True},
+    ],
+)
+def test_bad_signals_raise_value_error(kw):
+    with pytest.raises(ValueError):
+        kinodyn.Model.builtin("unicycle").simulate([0, 0, 0], 1.0, **kw)

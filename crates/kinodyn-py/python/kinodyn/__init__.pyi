@@ -149,6 +149,9 @@ class Model:
         max_steps: int = 10_000_000,
         max_samples: int = 10_000_000,
         holonomic_tolerance: float = 1e-9,
+        segments: Optional[Sequence[Tuple[float, Sequence[Union[float, str]]]]] = None,
+        table: Optional[Tuple[ArrayLike, ArrayLike]] = None,
+        hold: bool = False,
     ) -> Trajectory: ...
     def simulate_batch(
         self,
@@ -163,6 +166,9 @@ class Model:
         max_steps: int = 10_000_000,
         max_samples: int = 10_000_000,
         holonomic_tolerance: float = 1e-9,
+        segments: Optional[Sequence[Tuple[float, Sequence[Union[float, str]]]]] = None,
+        table: Optional[Tuple[ArrayLike, ArrayLike]] = None,
+        hold: bool = False,
         threads: Optional[int] = None,
     ) -> List[Trajectory]: ...
     def analyze(self, at: Optional[Mapping[str, ParamValue]] = None) -> dict: ...
