@@ -418,10 +418,11 @@ impl PyModel {
 
     /// The model compiled as a runnable system ẋ = f(x, u) (see `System`), in its
     /// own form or in `form` (`"reduced"`, `"multipliers"`,
-    /// `"pseudo_accelerations"` for a nonholonomic dynamic model).
+    /// `"pseudo_accelerations"` for a nonholonomic dynamic model). It pickles as the
+    /// model and the form.
     #[pyo3(signature = (form=None))]
-    fn compile(&self, py: Python<'_>, form: Option<&str>) -> PyResult<system::PySystem> {
-        system::compile(py, self, form)
+    fn compile(slf: &Bound<'_, Self>, form: Option<&str>) -> PyResult<system::PySystem> {
+        system::compile(slf, form)
     }
 
     /// One run from `x0` to `tf` (see `kinodyn.Trajectory`).

@@ -28,6 +28,7 @@ const ROWS_PER_THREAD: usize = 4096;
 /// columns of x and u.
 #[pyclass(name = "System", module = "kinodyn", frozen)]
 pub struct PySystem {
+    model: Py<PyModel>,
     system: Mutex<CompiledSystem>,
     form: Form,
     state: Vec<String>,
@@ -66,11 +67,14 @@ pub fn build(py: Python<'_>, model: &PyModel, form_name: Option<&str>) -> PyResu
 }
 
 /// `Model.compile`.
-pub fn compile(py: Python<'_>, model: &PyModel, form_name: Option<&str>) -> PyResult<PySystem> {
+pub fn compile(model: &Bound<'_, PyModel>, form_name: Option<&str>) -> PyResult<PySystem> {
+    let py = model.py();
     let spec_form = form_name.map(form).transpose()?;
-    let system = build(py, model, form_name)?;
+    let system = build(py, model.get(), form_name)?;
+    let model_ref = model.get();
     Ok(PySystem {
-        form: spec_form.unwrap_or_else(|| Form::of(model.model())),
+        model: model.clone().unbind(),
+        form: spec_form.unwrap_or_else(|| Form::of(model_ref.model())),
         state: system.state_names(),
         inputs: system.input_names(),
         system: Mutex::new(system),
@@ -333,6 +337,11 @@ impl PySystem {
     #[getter]
     fn form(&self) -> &'static str {
         self.form.name()
+    }
+
+    /// Pickling: the model and the form, compiled again when unpickled.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (&'static str,))> {
+        Ok((self.model.bind(py).getattr("compile")?, (self.form.name(),)))
     }
 
     fn __repr__(&self) -> String {

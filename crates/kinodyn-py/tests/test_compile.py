@@ -151,3 +151,14 @@ input_matrix = [[1], [0]]
     with pytest.raises(ValueError, match="row 1"):
         f(X, [0.0])
     np.testing.assert_array_equal(f(X[0], [2.0]), [0.0, 0.0, 2.0, 0.0])
+
+
+def test_a_system_pickles_as_its_model_and_form():
+    import pickle
+
+    m = kinodyn.Model.builtin("unicycle_dynamic", params={"m": 2.0})
+    f = m.compile("multipliers")
+    g = pickle.loads(pickle.dumps(f))
+    assert g.form == "multipliers" and g.state == f.state
+    X = np.random.default_rng(2).uniform(-1, 1, (100, 6))
+    np.testing.assert_array_equal(g(X, [0.5, -0.5]), f(X, [0.5, -0.5]))
