@@ -25,7 +25,7 @@
 //! let c = ConstrainedDynamics::from_model(&Model::load("unicycle_dynamic").unwrap()).unwrap();
 //! // Example 4: M = diag(m, J), b = 0, B = I.
 //! assert!(equivalent(&c.reduced.mass_matrix[1][1], &parse("J").unwrap()));
-//! assert!(c.reduced.bias.iter().all(|b| b.is_zero()));
+//! assert!(c.reduced.b.iter().all(|b| b.is_zero()));
 //! assert_eq!(c.v_names(), ["v", "omega"]);
 //! ```
 
@@ -151,8 +151,8 @@ impl ConstrainedDynamics {
             qdot: eom.qdot.clone(),
             v,
             inputs: eom.inputs.clone(),
-            k: eom.mass_matrix.clone(),
-            n: eom.b.clone(),
+            mass_matrix: eom.mass_matrix.clone(),
+            b: eom.b.clone(),
             f_ext: vec![Expr::zero(); n],
             a: a.clone(),
             s: eom.input_matrix.clone(),

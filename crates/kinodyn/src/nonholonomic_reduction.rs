@@ -47,16 +47,20 @@ use rustc_hash::FxHashMap;
 pub struct ConstrainedSystem {
     /// q, n symbols.
     pub q: Vec<Symbol>,
-    /// q̇, n symbols (those that `n` and `f_ext` are written in).
+    /// q̇, n symbols (those that `b` and `f_ext` are written in).
     pub qdot: Vec<Symbol>,
     /// v, m symbols.
     pub v: Vec<Symbol>,
     /// u, p symbols.
     pub inputs: Vec<Symbol>,
-    /// K(q), n × n, symmetric positive definite (kg, kg m, kg m² entries).
-    pub k: Vec<Vec<Expr>>,
-    /// n(q, q̇) = K̇q̇ − ½∇(q̇ᵀKq̇) + ∇V, n entries (generalised forces).
-    pub n: Vec<Expr>,
+    /// The mass matrix K(q) of the unconstrained equations (the lecture's K, keeping M
+    /// for the reduced GᵀKG), n × n, symmetric positive definite (kg, kg m, kg m²
+    /// entries).
+    pub mass_matrix: Vec<Vec<Expr>>,
+    /// The velocity and gravity forces of the unconstrained equations, the lecture's
+    /// n(q, q̇) = K̇q̇ − ½∇(q̇ᵀKq̇) + ∇V (the `b` of [`crate::mechanics::EquationsOfMotion`]),
+    /// n entries (generalised forces: N or N m).
+    pub b: Vec<Expr>,
     /// f_ext(q, q̇), n entries (zeros when there are none).
     pub f_ext: Vec<Expr>,
     /// The k constraint rows aᵢ(q)ᵀ, each of n entries.
@@ -81,7 +85,7 @@ pub struct ReducedModel {
     /// M(q) = GᵀKG, m × m.
     pub mass_matrix: Vec<Vec<Expr>>,
     /// b(q, v) = GᵀKĠv + Gᵀ(n − f_ext)|_{q̇ = Gv}, m entries.
-    pub bias: Vec<Expr>,
+    pub b: Vec<Expr>,
     /// B(q) = GᵀS, m × p.
     pub input_matrix: Vec<Vec<Expr>>,
     /// Ġv = (∂(Gv)/∂q) Gv, n entries.
@@ -126,11 +130,11 @@ impl ConstrainedSystem {
         let n = self.q.len();
         let m = self.v.len();
         check("q_dot", self.qdot.len(), n)?;
-        check("K (rows)", self.k.len(), n)?;
-        for r in &self.k {
+        check("K (rows)", self.mass_matrix.len(), n)?;
+        for r in &self.mass_matrix {
             check("a row of K", r.len(), n)?;
         }
-        check("n(q, q_dot)", self.n.len(), n)?;
+        check("n(q, q_dot)", self.b.len(), n)?;
         check("f_ext", self.f_ext.len(), n)?;
         for r in &self.a {
             check("a constraint row", r.len(), n)?;
@@ -202,13 +206,13 @@ pub fn g_dot_v(g: &[Vec<Expr>], q: &[Symbol], v: &[Symbol]) -> Vec<Expr> {
 /// let sys = ConstrainedSystem {
 ///     q: vec![s("x"), s("y"), s("theta")], qdot: vec![s("x_dot"), s("y_dot"), s("theta_dot")],
 ///     v: vec![s("v"), s("omega")], inputs: vec![s("u1"), s("u2")],
-///     k: vec![vec![p("m"), z(), z()], vec![z(), p("m"), z()], vec![z(), z(), p("J")]],
-///     n: vec![z(), z(), z()], f_ext: vec![z(), z(), z()],
+///     mass_matrix: vec![vec![p("m"), z(), z()], vec![z(), p("m"), z()], vec![z(), z(), p("J")]],
+///     b: vec![z(), z(), z()], f_ext: vec![z(), z(), z()],
 ///     a: vec![vec![p("sin(theta)"), p("-cos(theta)"), z()]], s: g.clone(), g,
 /// };
 /// let r = reduce(&sys).unwrap();
 /// assert!(equivalent(&r.mass_matrix[0][0], &p("m")) && r.mass_matrix[0][1].is_zero());
-/// assert!(r.bias.iter().all(|b| b.is_zero()));
+/// assert!(r.b.iter().all(|b| b.is_zero()));
 /// assert!(r.input_matrix[0][0].is_one() && r.input_matrix[1][1].is_one());
 /// ```
 pub fn reduce(sys: &ConstrainedSystem) -> Result<ReducedModel, ReductionError> {
@@ -216,7 +220,7 @@ pub fn reduce(sys: &ConstrainedSystem) -> Result<ReducedModel, ReductionError> {
     let m = sys.v.len();
     let g = &sys.g;
     let col = |j: usize| -> Vec<Expr> { g.iter().map(|r| r[j].clone()).collect() };
-    let kg: Vec<Vec<Expr>> = (0..m).map(|j| times(&sys.k, &col(j))).collect(); // columns K gⱼ
+    let kg: Vec<Vec<Expr>> = (0..m).map(|j| times(&sys.mass_matrix, &col(j))).collect(); // columns K gⱼ
     let mass_matrix: Vec<Vec<Expr>> = (0..m)
         .map(|i| {
             (0..m)
@@ -231,13 +235,13 @@ pub fn reduce(sys: &ConstrainedSystem) -> Result<ReducedModel, ReductionError> {
     let gdot_v = g_dot_v(g, &sys.q, &sys.v);
     let map = sys.qdot_to_gv();
     let rest: Vec<Expr> = sys
-        .n
+        .b
         .iter()
         .zip(&sys.f_ext)
         .map(|(ni, fi)| subs(&(ni - fi), &map))
         .collect();
-    let k_gdot_v = times(&sys.k, &gdot_v);
-    let bias = transpose_times(g, &k_gdot_v)
+    let k_gdot_v = times(&sys.mass_matrix, &gdot_v);
+    let b = transpose_times(g, &k_gdot_v)
         .into_iter()
         .zip(transpose_times(g, &rest))
         .map(|(a, b)| normal(&(a + b)))
@@ -259,7 +263,7 @@ pub fn reduce(sys: &ConstrainedSystem) -> Result<ReducedModel, ReductionError> {
         inputs: sys.inputs.clone(),
         g: g.clone(),
         mass_matrix,
-        bias,
+        b,
         input_matrix,
         gdot_v,
     })
@@ -285,7 +289,7 @@ pub fn multipliers(sys: &ConstrainedSystem) -> Result<Vec<Expr>, ReductionError>
     let mut rhs: Vec<Vec<Frac>> = times(&sys.s, &u)
         .iter()
         .zip(&sys.f_ext)
-        .zip(&sys.n)
+        .zip(&sys.b)
         .map(|((su, f), ni)| vec![from_expr(&subs(&(su + f - ni), &map))])
         .collect();
     rhs.extend(sys.a.iter().map(|ai| {
@@ -293,7 +297,7 @@ pub fn multipliers(sys: &ConstrainedSystem) -> Result<Vec<Expr>, ReductionError>
         let adot_qdot = Expr::add_all(sys.q.iter().zip(&qd).map(|(ql, v)| diff(&c, *ql) * v));
         vec![from_expr(&subs(&-adot_qdot, &map))]
     }));
-    let k_frac = to_frac(&sys.k);
+    let k_frac = to_frac(&sys.mass_matrix);
     let a_t = to_frac(&sys.a); // k × n
     let zero = Frac::constant(Rational::ZERO);
     let mut saddle: Vec<Vec<Frac>> = k_frac
@@ -357,7 +361,7 @@ pub fn input_for_pseudo_acceleration(
     let av: Vec<Expr> = a.iter().map(|s| Expr::symbol(*s)).collect();
     let rhs: Vec<Vec<Frac>> = times(&reduced.mass_matrix, &av)
         .into_iter()
-        .zip(&reduced.bias)
+        .zip(&reduced.b)
         .map(|(x, b)| vec![from_expr(&(x + b))])
         .collect();
     let s = bareiss::solve(&to_frac(&reduced.input_matrix), &rhs)
@@ -393,7 +397,7 @@ pub fn control_form(reduced: &ReducedModel) -> Result<ControlSystem, ReductionEr
     let (n, m) = (reduced.q.len(), reduced.v.len());
     let p = reduced.inputs.len();
     let rhs: Vec<Vec<Frac>> = reduced
-        .bias
+        .b
         .iter()
         .zip(&reduced.input_matrix)
         .map(|(b, br)| {

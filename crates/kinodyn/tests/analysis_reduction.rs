@@ -33,9 +33,9 @@ fn unicycle_dynamic(f_ext: Vec<Expr>) -> ConstrainedSystem {
         qdot: m.velocity_symbols(),
         v: vec![s("v"), s("omega")],
         inputs: vec![s("u1"), s("u2")],
-        k: m.mass_matrix().unwrap().to_vec(),
+        mass_matrix: m.mass_matrix().unwrap().to_vec(),
         // K is constant and V = 0: n = K̇q̇ − ½∇(q̇ᵀKq̇) + ∇V = 0.
-        n: zeros(3),
+        b: zeros(3),
         f_ext,
         a: m.pfaffian().to_vec(),
         s: m.input_matrix().unwrap().to_vec(),
@@ -55,7 +55,7 @@ fn unicycle_reduces_to_diag_m_j() {
                 &Expr::int(i64::from(i == j))
             ));
         }
-        assert!(r.bias[i].is_zero());
+        assert!(r.b[i].is_zero());
     }
     let pts = SamplePoints::new(
         &r.q,
@@ -79,8 +79,8 @@ fn viscous_drag_enters_the_bias() {
     // f_ext = −c q̇: b = Gᵀ(−f_ext)|_{q̇=Gv} = c GᵀG v = (c v, c ω).
     let f_ext = vec![p("-c*x_dot"), p("-c*y_dot"), p("-c*theta_dot")];
     let r = reduce(&unicycle_dynamic(f_ext)).unwrap();
-    assert!(equivalent(&r.bias[0], &p("c*v")));
-    assert!(equivalent(&r.bias[1], &p("c*omega")));
+    assert!(equivalent(&r.b[0], &p("c*v")));
+    assert!(equivalent(&r.b[1], &p("c*omega")));
 }
 
 /// A rear-wheel-drive car with K = diag(m, m, J, Jp), S: u1 along the heading, u2
@@ -92,13 +92,13 @@ fn car() -> ConstrainedSystem {
         qdot: m.velocity_symbols(),
         v: vec![s("v"), s("omega")],
         inputs: vec![s("u1"), s("u2")],
-        k: mat(&[
+        mass_matrix: mat(&[
             &["m", "0", "0", "0"],
             &["0", "m", "0", "0"],
             &["0", "0", "J", "0"],
             &["0", "0", "0", "Jp"],
         ]),
-        n: zeros(4),
+        b: zeros(4),
         f_ext: zeros(4),
         a: m.pfaffian().to_vec(),
         s: mat(&[
@@ -133,11 +133,11 @@ fn car_reduced_model_matches_the_hand_derivation() {
     assert!(r.mass_matrix[0][1].is_zero() && r.mass_matrix[1][0].is_zero());
     assert!(equivalent(&r.mass_matrix[1][1], &p("Jp")));
     assert!(
-        equivalent(&r.bias[0], &p("J*tan(phi)*v*omega/(l^2*cos(phi)^2)")),
+        equivalent(&r.b[0], &p("J*tan(phi)*v*omega/(l^2*cos(phi)^2)")),
         "{}",
-        r.bias[0]
+        r.b[0]
     );
-    assert!(r.bias[1].is_zero());
+    assert!(r.b[1].is_zero());
     assert!(r.input_matrix[0][0].is_one() && r.input_matrix[1][1].is_one());
 }
 
@@ -158,7 +158,7 @@ fn vdot(r: &ReducedModel, at: &FxHashMap<Symbol, f64>) -> [f64; 2] {
             (0..2)
                 .map(|j| num(&r.input_matrix[i][j], at) * u[j])
                 .sum::<f64>()
-                - num(&r.bias[i], at)
+                - num(&r.b[i], at)
         })
         .collect();
     let det = mm[0][0] * mm[1][1] - mm[0][1] * mm[1][0];
@@ -187,7 +187,9 @@ fn multipliers_satisfy_the_full_equations_of_motion() {
         let u = [at[&s("u1")], at[&s("u2")]];
         let lam: Vec<f64> = lambda.iter().map(|l| num(l, &at)).collect();
         for i in 0..4 {
-            let kq: f64 = (0..4).map(|j| num(&sys.k[i][j], &at) * qdd[j]).sum();
+            let kq: f64 = (0..4)
+                .map(|j| num(&sys.mass_matrix[i][j], &at) * qdd[j])
+                .sum();
             let al: f64 = (0..2).map(|c| num(&sys.a[c][i], &at) * lam[c]).sum();
             let su: f64 = (0..2).map(|j| num(&sys.s[i][j], &at) * u[j]).sum();
             let res = kq - al - su;
@@ -221,7 +223,7 @@ fn reduced_bias_satisfies_the_power_balance() {
             mm
         };
         let half_vmdotv = (shifted(1.0) - shifted(-1.0)) / (2.0 * h) / 2.0;
-        let vb: f64 = (0..2).map(|i| v[i] * num(&r.bias[i], &at)).sum();
+        let vb: f64 = (0..2).map(|i| v[i] * num(&r.b[i], &at)).sum();
         assert!(
             (vb - half_vmdotv).abs() < 1e-6 * (1.0 + vb.abs()),
             "{vb} vs {half_vmdotv}"
@@ -270,6 +272,6 @@ fn control_form_and_dynamic_extension() {
 #[test]
 fn sizes_are_checked() {
     let mut sys = unicycle_dynamic(zeros(3));
-    sys.n = zeros(2);
+    sys.b = zeros(2);
     assert!(reduce(&sys).is_err());
 }

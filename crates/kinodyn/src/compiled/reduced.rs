@@ -386,7 +386,7 @@ impl ReducedSystem {
 fn outputs(c: &ConstrainedDynamics) -> Vec<Expr> {
     let r = &c.reduced;
     let mut exprs: Vec<Expr> = r.mass_matrix.iter().flatten().cloned().collect();
-    exprs.extend(r.bias.iter().cloned());
+    exprs.extend(r.b.iter().cloned());
     exprs.extend(r.input_matrix.iter().flatten().cloned());
     exprs.extend(r.g.iter().flatten().cloned());
     exprs.extend(c.a.iter().flatten().cloned());

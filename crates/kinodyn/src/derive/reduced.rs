@@ -41,7 +41,7 @@ pub(super) fn derive(model: &Model, with_jacobians: bool) -> Result<Parts, Deriv
     let accelerations = pseudo_acceleration_symbols(&r.v);
     let mut put = |key: Key, value: Value<Expr>| out.insert(Entry { key, value });
     put(Key::MassMatrix, Value::Matrix(r.mass_matrix.clone()));
-    put(Key::Bias, Value::Vector(r.bias.clone()));
+    put(Key::Bias, Value::Vector(r.b.clone()));
     put(Key::InputMatrix, Value::Matrix(r.input_matrix.clone()));
     put(Key::Drift, Value::Vector(cf.f.clone()));
     put(Key::InputFields, Value::Matrix(cf.g.clone()));
@@ -72,7 +72,7 @@ pub(super) fn derive(model: &Model, with_jacobians: bool) -> Result<Parts, Deriv
         Value::Matrix(c.eom.input_matrix.clone()),
     );
     put(Key::Multipliers, Value::Vector(c.multipliers()?));
-    let tau = state_derivative(&r.bias, &r.mass_matrix, &accelerations, true);
+    let tau = state_derivative(&r.b, &r.mass_matrix, &accelerations, true);
     put(Key::InverseDynamics, Value::Vector(tau));
     Ok(Parts {
         report: out,
