@@ -146,7 +146,8 @@ def read_tree(urdf_text):
             joint["axis"] = floats(axis.get("xyz") if axis is not None else None, [1.0, 0.0, 0.0])
         lim = je.find("limit")
         if lim is not None and joint["type"] != "fixed":
-            joint["limit"] = {k: float(lim.get(k)) for k in ("lower", "upper", "effort", "velocity") if lim.get(k) is not None}
+            keys = ("lower", "upper", "effort", "velocity")
+            joint["limit"] = {k: float(lim.get(k)) for k in keys if lim.get(k) is not None}
         mimic = je.find("mimic")
         if mimic is not None:
             joint["mimic"] = {
