@@ -21,3 +21,5 @@ pub mod nonholonomic_reduction;
 pub mod plan;
 pub mod plot;
 pub mod sim;
+pub mod spatial;
+pub mod urdf;
