@@ -22,6 +22,7 @@ pub mod eval;
 pub mod expr;
 pub mod func;
 pub mod limits;
+mod nearest_f64;
 pub mod normal;
 
 pub mod parse;

@@ -5,7 +5,8 @@
 //! and a big result that fits again is demoted, so equal values always have equal
 //! representations (and `Eq`/`Hash` are structural).
 
-use num_bigint::BigInt;
+use crate::nearest_f64::nearest_f64;
+use num_bigint::{BigInt, BigUint};
 use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
@@ -207,19 +208,26 @@ impl Rational {
             Rational::Big(_) => None,
         }
     }
-    /// The nearest `f64`.
+    /// The nearest `f64`, ties to even, by exact integer division; `±∞` beyond
+    /// `±f64::MAX`.
     pub fn to_f64(&self) -> f64 {
+        /// Integers up to 2^53 are exact doubles, and IEEE division of exact
+        /// operands is correctly rounded.
+        const EXACT: u64 = 1 << 53;
         match self {
-            Rational::Small(n, d) => *n as f64 / *d as f64,
-            Rational::Big(b) => b.to_f64().unwrap_or_else(|| {
-                // Ratio of huge numbers: scale down by shifting both.
-                let nb = b.numer().bits() as i64;
-                let db = b.denom().bits() as i64;
-                let shift = (nb.max(db) - 1000).max(0) as usize;
-                let n = (b.numer() >> shift).to_f64().unwrap_or(f64::NAN);
-                let d = (b.denom() >> shift).to_f64().unwrap_or(f64::NAN);
-                n / d
-            }),
+            Rational::Small(n, d) if n.unsigned_abs() <= EXACT && d.unsigned_abs() <= EXACT => {
+                *n as f64 / *d as f64
+            }
+            Rational::Small(n, d) => nearest_f64(
+                *n < 0,
+                &BigUint::from(n.unsigned_abs()),
+                &BigUint::from(d.unsigned_abs()),
+            ),
+            Rational::Big(b) => nearest_f64(
+                b.is_negative(),
+                b.numer().magnitude(),
+                b.denom().magnitude(),
+            ),
         }
     }
     /// Absolute value.
