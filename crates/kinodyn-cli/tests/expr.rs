@@ -218,3 +218,35 @@ fn eval_off_the_domain_or_overflowing_is_an_error() {
     // next to the edge of the domain the value is printed
     assert_eq!(last_line(&["expr", "eval", "log(x)", "x=1"]), "0");
 }
+
+#[test]
+fn eval_reads_seventeen_digit_decimals_as_the_nearest_double() {
+    // 0.45931089285988813 has a 56-bit numerator over 10^17: dividing the numerator
+    // rounded to a double by 10^17 gives the double above, 0.4593108928598882
+    let text = "0.45931089285988813";
+    let want: f64 = text.parse().expect("a decimal");
+    assert_eq!(want.to_bits(), 0x3FDD_6559_83E1_E7E8);
+    let binding = format!("x={text}");
+    assert_eq!(last_line(&["expr", "eval", "x", &binding]), text);
+    // the JSON numbers are read as text: serde_json's default float parser is not
+    // correctly rounded either (it can read this one as the double above)
+    let line = last_line(&["expr", "eval", "x", &binding, "--json"]);
+    let j: Value = serde_json::from_str(&line).expect("one JSON object");
+    assert!(
+        j["result"].is_number() && j["bindings"]["x"].is_number(),
+        "{line}"
+    );
+    for key in ["\"x\":", "\"result\":"] {
+        let at = line.find(key).expect("the key") + key.len();
+        let number: String = line[at..]
+            .chars()
+            .take_while(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '-' | '+'))
+            .collect();
+        assert_eq!(
+            number.parse::<f64>().map(f64::to_bits),
+            Ok(want.to_bits()),
+            "{line}"
+        );
+    }
+    assert_eq!(last_line(&["expr", "eval", text]), text);
+}
