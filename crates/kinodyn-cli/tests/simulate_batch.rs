@@ -281,3 +281,58 @@ fn dynamic_extension_batch_sets_the_wheelbase_of_each_run() {
         close(&[last(run, "theta")], &[2.0 * 0.3f64.tan() / l], 1e-9);
     }
 }
+
+#[test]
+fn seed_7_draws_what_it_always_drew() {
+    // xoshiro256** seeded by SplitMix64 from 7; run k takes outputs 2k, 2k + 1 as
+    // q = -0.5 + (out >> 11) 2^-53 and l = 0.5 + 1.5 (out >> 11) 2^-53 (recorded
+    // from the batches before the generator came from rand_xoshiro, and
+    // recomputed in Python from the published algorithms)
+    let want = [
+        (0.2005764821796896, 0.9181268442106765),
+        (0.3396274618764198, 1.9716465875224025),
+        (0.49086027883306826, 1.809160908117698),
+    ];
+    let path = temp("seed7.json");
+    let csv = temp("seed7.csv");
+    for out in [&path, &csv] {
+        let run = kinodyn(&[
+            "simulate",
+            "pendulum",
+            "--x0",
+            "0.5,0",
+            "--tf",
+            "0.5",
+            "--dt",
+            "0.25",
+            "--batch",
+            "3",
+            "--seed",
+            "7",
+            "--vary",
+            "q=-0.5..0.5",
+            "--vary",
+            "l=0.5..2",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(run.status.success());
+    }
+    let runs: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let _ = (std::fs::remove_file(&path), std::fs::remove_file(&csv));
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(rows[0], "run,t,q,q_dot,tau,energy");
+    for (k, (q, l)) in want.into_iter().enumerate() {
+        let r = &runs[k];
+        assert_eq!(numbers(&r["x0"]), [q, 0.0], "run {k}");
+        assert_eq!(r["params"]["l"].as_f64(), Some(l), "run {k}");
+        // the CSV's first row of the run holds the same q, printed to read back
+        let first: Vec<&str> = rows[1 + 3 * k].split(',').collect();
+        assert_eq!(
+            first[..4],
+            [k.to_string().as_str(), "0", &q.to_string(), "0"]
+        );
+        assert_eq!(first[2].parse::<f64>(), Ok(q));
+    }
+}

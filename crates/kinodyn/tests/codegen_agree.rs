@@ -21,7 +21,7 @@ mod unicycle;
 
 use kinodyn::compiled::{CompiledDynamics, CompiledKinematics};
 use kinodyn::model::Model;
-use kinodyn::sim::xoshiro::Xoshiro256StarStar;
+use kinodyn::sim::xoshiro::{SeedableRng, Uniform, Xoshiro256StarStar};
 
 /// max_i |a_i − b_i| ≤ 1e-12 · max(1, max_i |b_i|).
 fn assert_close(a: &[f64], b: &[f64], what: &str) {

@@ -2,7 +2,7 @@
 //! their ranges; the generator against its published reference outputs.
 
 use kinodyn::sim::batch::{self, BatchError, BatchSpec, Nominal, Vary};
-use kinodyn::sim::xoshiro::{SplitMix64, Xoshiro256StarStar};
+use kinodyn::sim::xoshiro::{Rng, SeedableRng, SplitMix64, Uniform, Xoshiro256StarStar};
 use kinodyn::sim::{Dopri5Options, FnSystem, Input, Method, Options, Status, System, simulate};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -112,19 +112,143 @@ fn unknown_names_and_bad_ranges_are_errors() {
     );
 }
 
+/// The first outputs of xoshiro256** seeded by SplitMix64 from a few seeds,
+/// recorded from the generator the batches used before (a hand-written
+/// xoshiro256**) and recomputed independently in Python from the published
+/// algorithms (Blackman & Vigna 2018; Steele, Lea & Flood 2014):
+///
+/// ```text
+/// M = 2**64 - 1; rotl = lambda x, k: ((x << k) | (x >> (64 - k))) & M
+/// splitmix: x = (x + 0x9E3779B97F4A7C15) & M; z = x
+///           z = ((z ^ z >> 30) * 0xBF58476D1CE4E5B9) & M
+///           z = ((z ^ z >> 27) * 0x94D049BB133111EB) & M; out z ^ z >> 31
+/// xoshiro:  out rotl(s1 * 5 & M, 7) * 9 & M; t = s1 << 17 & M
+///           s2 ^= s0; s3 ^= s1; s1 ^= s2; s0 ^= s3; s2 ^= t; s3 = rotl(s3, 45)
+/// ```
+///
+/// Seeds must keep drawing what they drew: a batch's runs are named by its seed.
+const SEEDED_STREAMS: [(u64, [u64; 4]); 4] = [
+    (
+        0,
+        [
+            11091344671253066420,
+            13793997310169335082,
+            1900383378846508768,
+            7684712102626143532,
+        ],
+    ),
+    (
+        1,
+        [
+            12966619160104079557,
+            9600361134598540522,
+            10590380919521690900,
+            7218738570589545383,
+        ],
+    ),
+    (
+        7,
+        [
+            12923355070828475994,
+            5142052590334782674,
+            15488392906492639638,
+            18098058644649177664,
+        ],
+    ),
+    (
+        42,
+        [
+            1546998764402558742,
+            6990951692964543102,
+            12544586762248559009,
+            17057574109182124193,
+        ],
+    ),
+];
+
+#[test]
+fn seeds_draw_the_streams_they_always_drew() {
+    for (seed, want) in SEEDED_STREAMS {
+        let mut g = Xoshiro256StarStar::seed_from_u64(seed);
+        let got: [u64; 4] = std::array::from_fn(|_| g.next_u64());
+        assert_eq!(got, want, "seed {seed}");
+    }
+}
+
+#[test]
+fn batch_draws_are_those_recorded_for_their_seed() {
+    // the spec of `setup`: seed 42, theta in [-1, 1), l in [0.5, 2), theta_dot = 0.3
+    // held; draw k takes outputs 2k and 2k + 1: lo + (hi - lo) (out >> 11) 2^-53
+    // (the same Python as above)
+    let (spec, nominal, _, _) = setup();
+    let d = batch::draws(&spec, &nominal).unwrap();
+    let want = [
+        (-0.8322740578802357, 1.0684703759940029),
+        (0.36008682205627873, 1.8870394179880814),
+        (0.9836078285642056, 1.6546091906513638),
+    ];
+    for (k, (theta, l)) in want.into_iter().enumerate() {
+        assert_eq!(d[k].x0, [theta, 0.3], "run {k}");
+        assert_eq!(d[k].params, [("l".to_string(), l)], "run {k}");
+    }
+}
+
+/// The seed bytes of the xoshiro256** state (s₀, s₁, s₂, s₃): the words
+/// little-endian, in order (how `rand_xoshiro` reads its seed).
+fn state_bytes(s: [u64; 4]) -> [u8; 32] {
+    let mut seed = [0; 32];
+    for (chunk, w) in seed.chunks_exact_mut(8).zip(s) {
+        chunk.copy_from_slice(&w.to_le_bytes());
+    }
+    seed
+}
+
 #[test]
 fn generators_match_their_reference_outputs() {
-    // xoshiro256** from the state (1, 2, 3, 4): the reference implementation's outputs
-    let mut x = Xoshiro256StarStar::from_state([1, 2, 3, 4]);
-    let out: Vec<u64> = (0..4).map(|_| x.next_u64()).collect();
-    assert_eq!(out, [11520, 0, 1509978240, 1215971899390074240]);
-    // SplitMix64 from 0
-    let mut s = SplitMix64::new(0);
-    assert_eq!(s.next_u64(), 0xE220_A839_7B1D_CDAF);
-    // uniform numbers lie in [0, 1) with mean ≈ 1/2
+    // xoshiro256** from the state (1, 2, 3, 4), by hand: the output rotl(5 s₁, 7) 9
+    // is rotl(10, 7) 9 = 1280 · 9 = 11520; the update gives s = (7, 0, 262146,
+    // rotl(6, 45)), so the next output is 0; the next update gives s₁ = 262146 ^ 7
+    // = 262149, and the output rotl(5 · 262149, 7) 9 = 1310745 · 128 · 9 =
+    // 1509978240. The next three by the Python of `SEEDED_STREAMS`.
+    let mut x = Xoshiro256StarStar::from_seed(state_bytes([1, 2, 3, 4]));
+    let out: Vec<u64> = (0..6).map(|_| x.next_u64()).collect();
+    assert_eq!(
+        out,
+        [
+            11520,
+            0,
+            1509978240,
+            1215971899390074240,
+            1216172134540287360,
+            607988272756665600
+        ]
+    );
+    // SplitMix64 from 0, and the state it seeds xoshiro256** with: its next four
+    // outputs (the Python again)
+    let mut s = SplitMix64::seed_from_u64(0);
+    let words: [u64; 4] = std::array::from_fn(|_| s.next_u64());
+    assert_eq!(
+        words,
+        [
+            0xE220_A839_7B1D_CDAF,
+            0x6E78_9E6A_A1B9_65F4,
+            0x06C4_5D18_8009_454F,
+            0xF88B_B8A8_724C_81EC
+        ]
+    );
+    let (mut a, mut b) = (
+        Xoshiro256StarStar::seed_from_u64(0),
+        Xoshiro256StarStar::from_seed(state_bytes(words)),
+    );
+    assert!((0..100).all(|_| a.next_u64() == b.next_u64()));
+    // uniform numbers lie in [0, 1) with mean ≈ 1/2, and are the top 53 bits of
+    // the outputs
     let mut g = Xoshiro256StarStar::seed_from_u64(7);
     let v: Vec<f64> = (0..10_000).map(|_| g.next_f64()).collect();
     assert!(v.iter().all(|u| (0.0..1.0).contains(u)));
     let mean = v.iter().sum::<f64>() / v.len() as f64;
     assert!((mean - 0.5).abs() < 0.01, "{mean}");
+    let mut g = Xoshiro256StarStar::seed_from_u64(7);
+    let first = SEEDED_STREAMS[2].1[0];
+    assert_eq!(g.next_f64(), (first >> 11) as f64 / 2f64.powi(53));
 }

@@ -13,7 +13,7 @@ use kinodyn::plan::{
     pose_error, simulate_plan,
 };
 use kinodyn::sim::Trajectory;
-use kinodyn::sim::xoshiro::Xoshiro256StarStar;
+use kinodyn::sim::xoshiro::{SeedableRng, Uniform, Xoshiro256StarStar};
 use kinodyn::sym::{Symbol, compile};
 use std::f64::consts::PI;
 

@@ -1,8 +1,8 @@
 //! Batches: N runs from initial states or parameters drawn uniformly from given
 //! ranges (`NAME=LO..HI`), reproducible from a seed, on all cores.
 //!
-//! The draws are made in order from one [`Xoshiro256StarStar`] generator seeded
-//! with the seed, as the runs are taken: draw i (and so run i) depends only on
+//! The draws are made in order from one [`Xoshiro256StarStar`] generator
+//! (`rand_xoshiro`) seeded with the seed (SplitMix64), as the runs are taken: draw i (and so run i) depends only on
 //! the seed and i, whatever the number of threads. For each run, the varied names
 //! in the order given take one uniform value each in [LO, HI). A name that is a
 //! state sets that component of x₀; any other name is a parameter handed to the
@@ -15,7 +15,7 @@
 
 mod ordered;
 
-use super::xoshiro::Xoshiro256StarStar;
+use super::xoshiro::{SeedableRng, Uniform, Xoshiro256StarStar};
 use super::{Input, Options, SimError, Status, System, Trajectory, simulate};
 use ordered::ordered_map;
 use serde::Serialize;

@@ -1,75 +1,38 @@
-//! xoshiro256** (Blackman & Vigna, 2018), seeded by SplitMix64: a small, fast,
-//! reproducible generator for sampling batch runs (not for cryptography).
+//! The generator of batch draws: xoshiro256** (Blackman & Vigna, 2018) seeded by
+//! SplitMix64 (Steele, Lea & Flood, 2014), as the `rand_xoshiro` crate implements
+//! them, and the map of its outputs to uniform numbers in [lo, hi).
+//!
+//! A small, fast, reproducible generator (not for cryptography):
+//! `Xoshiro256StarStar::seed_from_u64(seed)` takes the four next outputs of
+//! SplitMix64 from `seed` as its state (s₀, s₁, s₂, s₃), and each output is
+//! rotl(5·s₁, 7)·9 (mod 2⁶⁴) before the state update. A seed draws the same
+//! numbers as with the xoshiro256** kinodyn implemented before, so batches keep
+//! their draws.
+//!
+//! ```
+//! use kinodyn::sim::xoshiro::{Rng, SeedableRng, Uniform, Xoshiro256StarStar};
+//! let mut g = Xoshiro256StarStar::seed_from_u64(7);
+//! assert_eq!(g.next_u64(), 12923355070828475994);
+//! let u = g.uniform(-1.0, 1.0);
+//! assert!((-1.0..1.0).contains(&u));
+//! ```
 
-/// SplitMix64 (Steele, Lea & Flood, 2014): x += 0x9E3779B97F4A7C15, then a
-/// mixing of x; used to expand one 64-bit seed into xoshiro's state.
-#[derive(Clone, Debug)]
-pub struct SplitMix64(u64);
+pub use rand_core::{Rng, SeedableRng};
+pub use rand_xoshiro::{SplitMix64, Xoshiro256StarStar};
 
-impl SplitMix64 {
-    /// The generator with state `seed`.
-    pub fn new(seed: u64) -> Self {
-        SplitMix64(seed)
-    }
-
-    /// The next 64-bit output.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-}
-
-/// xoshiro256**: 256 bits of state, period 2²⁵⁶ − 1.
-#[derive(Clone, Debug)]
-pub struct Xoshiro256StarStar {
-    s: [u64; 4],
-}
-
-impl Xoshiro256StarStar {
-    /// The generator whose state is four outputs of SplitMix64 from `seed`.
-    pub fn seed_from_u64(seed: u64) -> Self {
-        let mut sm = SplitMix64::new(seed);
-        Xoshiro256StarStar {
-            s: std::array::from_fn(|_| sm.next_u64()),
-        }
-    }
-
-    /// The generator with the given state (not all zero).
-    ///
-    /// # Panics
-    /// If the state is all zero (programmer misuse).
-    pub fn from_state(s: [u64; 4]) -> Self {
-        assert!(
-            s != [0; 4],
-            "xoshiro256**: the all-zero state is not allowed"
-        );
-        Xoshiro256StarStar { s }
-    }
-
-    /// The next 64-bit output: rotl(s₁·5, 7)·9, then the state update.
-    pub fn next_u64(&mut self) -> u64 {
-        let s = &mut self.s;
-        let result = s[1].wrapping_mul(5).rotate_left(7).wrapping_mul(9);
-        let t = s[1] << 17;
-        s[2] ^= s[0];
-        s[3] ^= s[1];
-        s[1] ^= s[2];
-        s[0] ^= s[3];
-        s[2] ^= t;
-        s[3] = s[3].rotate_left(45);
-        result
-    }
-
-    /// A uniform number in [0, 1): the top 53 bits of an output, times 2⁻⁵³.
-    pub fn next_f64(&mut self) -> f64 {
+/// Uniform numbers from the 64-bit outputs of a generator.
+pub trait Uniform: Rng {
+    /// A uniform number in [0, 1): the top 53 bits of an output, times 2⁻⁵³
+    /// (every multiple of 2⁻⁵³ in [0, 1) equally likely).
+    fn next_f64(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
-    /// A uniform number in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+    /// A uniform number in [lo, hi): lo + (hi − lo)·u with u from
+    /// [`next_f64`](Uniform::next_f64).
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.next_f64()
     }
 }
+
+impl<R: Rng + ?Sized> Uniform for R {}
