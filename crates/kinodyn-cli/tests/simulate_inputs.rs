@@ -122,3 +122,43 @@ fn table_inputs_are_interpolated_or_held() {
         "{stderr}"
     );
 }
+
+#[test]
+fn a_malformed_table_is_refused_at_its_line() {
+    // line 1 a comment, 3 empty, 5 a quoted field; line 6 has two fields of three:
+    // the line counts every line of the file, the column is the first one missing
+    let table = temp("ragged.csv");
+    let path = table.to_str().unwrap();
+    std::fs::write(
+        &table,
+        "# a ramp in v\nt,v,omega\n\n0,0,0\n1,\"1\",0\n2,2\n",
+    )
+    .unwrap();
+    let args = [
+        "simulate",
+        "unicycle",
+        "--x0",
+        "0,0,0",
+        "--u-table",
+        path,
+        "--tf",
+        "1",
+    ];
+    let (code, stderr) = failure(&args);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains(&format!("--u-table {path}:6:3: expected 3 fields, found 2")),
+        "{stderr}"
+    );
+    // a number that is not one names its line and column the same way
+    std::fs::write(&table, "t,v,omega\r\n0,0,0\r\n\r\n1,0,1e\r\n").unwrap();
+    let (code, stderr) = failure(&args);
+    std::fs::remove_file(&table).ok();
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains(&format!(
+            "--u-table {path}:4:3: `1e` is not a finite number"
+        )),
+        "{stderr}"
+    );
+}

@@ -381,11 +381,22 @@ struct Writer {
 
 /// Precedence: 1 sum, 2 product, 3 unary minus, 5 atom or call.
 impl Writer {
+    /// The source literal of `v`: the shortest decimal that reads back to the same
+    /// f64 (Ryū, by the `ryu` crate: `0.5`, `2.0`, `1e300`, `-1.5e-7`), valid Rust
+    /// and C alike; ±∞ (a rational beyond the f64 range) as the language's
+    /// infinity, its sign kept.
     fn literal(&self, v: f64) -> String {
-        match (self.lang, v.is_finite()) {
-            (_, true) => format!("{v:?}"),
-            (Lang::Rust, false) => "f64::INFINITY".to_string(),
-            (Lang::C, false) => "INFINITY".to_string(),
+        if v.is_finite() {
+            return ryu::Buffer::new().format_finite(v).to_string();
+        }
+        let infinity = match self.lang {
+            Lang::Rust => "f64::INFINITY",
+            Lang::C => "INFINITY",
+        };
+        if v < 0.0 {
+            format!("-{infinity}")
+        } else {
+            infinity.to_string()
         }
     }
 
@@ -968,6 +979,39 @@ mod tests {
     fn c(inputs: &[&str], exprs: &[&str]) -> Vec<String> {
         let outs = vec![("y", exprs.iter().map(|s| p(s)).collect())];
         body(&c_function("f", &syms(inputs), &outs).expect("generates"))
+    }
+
+    #[test]
+    fn literals_read_back_to_their_f64() {
+        for lang in [Lang::Rust, Lang::C] {
+            let w = Writer {
+                lang,
+                names: FxHashMap::default(),
+            };
+            // ryu's shortest forms: a float literal in Rust and C alike (`2.0`, not
+            // the integer `2`; an exponent makes `1e300` a float literal)
+            for (v, want) in [
+                (2.0, "2.0"),
+                (0.1, "0.1"),
+                (1.0 / 3.0, "0.3333333333333333"),
+                (1e300, "1e300"),
+                (1e-7, "1e-7"),
+                (-1.5e-7, "-1.5e-7"),
+                (1e16, "1e16"),
+                (-0.0, "-0.0"),
+            ] {
+                let s = w.literal(v);
+                assert_eq!(s, want);
+                assert_eq!(s.parse::<f64>().unwrap().to_bits(), f64::to_bits(v));
+            }
+            let inf = if lang == Lang::Rust {
+                "f64::INFINITY"
+            } else {
+                "INFINITY"
+            };
+            assert_eq!(w.literal(f64::INFINITY), inf);
+            assert_eq!(w.literal(f64::NEG_INFINITY), format!("-{inf}"));
+        }
     }
 
     #[test]

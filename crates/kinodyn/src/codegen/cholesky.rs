@@ -69,7 +69,11 @@ pub fn solve(target: Target, m: &[Vec<Term>], f: &[Term]) -> (Vec<String>, Vec<T
     bind(
         &mut lines,
         "tol",
-        &format!("{scale} * {:?} * {:?}", n as f64, f64::EPSILON),
+        &format!(
+            "{scale} * {} * {}",
+            ryu::Buffer::new().format_finite(n as f64),
+            ryu::Buffer::new().format_finite(f64::EPSILON)
+        ),
     );
     if n == 2 && m[0][1].is_some() {
         let z = cramer2(rust, m, f, &mut lines);

@@ -58,9 +58,13 @@ struct PlannedStep {
     z0: Vec<f64>,
 }
 
-/// A number as an expression, parenthesized.
+/// A number as an expression, parenthesized, in the shortest decimal form that
+/// reads back to the same f64.
 fn num(x: f64) -> String {
-    format!("({x})")
+    format!(
+        "({})",
+        crate::shortest::shortest(&mut ryu::Buffer::new(), x)
+    )
 }
 
 impl PlannedStep {

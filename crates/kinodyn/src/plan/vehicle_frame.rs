@@ -129,6 +129,7 @@ fn combination(c: &[f64; 2], w: &[String]) -> String {
             if *c == 1.0 {
                 format!("({w})")
             } else {
+                let c = crate::shortest::shortest(&mut ryu::Buffer::new(), *c).to_string();
                 format!("({c})*({w})")
             }
         })

@@ -87,29 +87,31 @@ impl Data {
         Data::new(names, columns)
     }
 
-    /// The columns of a CSV text: a header row of names, then rows of numbers (Rust's
-    /// float syntax). Blank lines, a leading byte-order mark and CRLF line ends are
-    /// skipped.
+    /// The columns of a CSV text (read by the `csv` crate): a header row of names,
+    /// then rows of numbers (Rust's float syntax), fields trimmed of whitespace and
+    /// possibly quoted. Empty lines, a leading byte-order mark and CR LF line ends
+    /// are skipped.
     ///
     /// Fails on an empty text, an empty or repeated name, a row with another number
     /// of fields than the header, or a field that is not a finite number: a
     /// trajectory file with `NaN` or `inf` is refused where the value stands
     /// (`Data::new` takes such values, and the pictures break their curves there).
     pub fn from_csv(text: &str) -> Result<Data, CsvError> {
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
-            .filter(|(_, l)| !l.trim().is_empty());
-        let Some((hline, header)) = lines.next() else {
+        let mut records = crate::csv_rows::records(text, false).map(|r| {
+            r.map_err(|e| CsvError {
+                line: e.line,
+                field: e.field,
+                message: e.message,
+            })
+        });
+        let Some((hline, header)) = records.next().transpose()? else {
             return Err(CsvError {
                 line: 1,
                 field: 1,
                 message: "empty file: expected a header row of column names".into(),
             });
         };
-        let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+        let names: Vec<String> = header.iter().map(String::from).collect();
         for (i, n) in names.iter().enumerate() {
             let bad = |message: String| CsvError {
                 line: hline,
@@ -129,8 +131,8 @@ impl Data {
             }
         }
         let mut columns = vec![Vec::new(); names.len()];
-        for (line, row) in lines {
-            let fields: Vec<&str> = row.split(',').collect();
+        for record in records {
+            let (line, fields) = record?;
             if fields.len() != names.len() {
                 return Err(CsvError {
                     line,
@@ -139,19 +141,18 @@ impl Data {
                 });
             }
             for (i, f) in fields.iter().enumerate() {
-                let v: f64 = f.trim().parse().map_err(|_| CsvError {
+                let v: f64 = f.parse().map_err(|_| CsvError {
                     line,
                     field: i + 1,
-                    message: format!("`{}` is not a number (column `{}`)", f.trim(), names[i]),
+                    message: format!("`{f}` is not a number (column `{}`)", names[i]),
                 })?;
                 if !v.is_finite() {
                     return Err(CsvError {
                         line,
                         field: i + 1,
                         message: format!(
-                            "`{}` is not a finite number (column `{}`); no point can be drawn \
+                            "`{f}` is not a finite number (column `{}`); no point can be drawn \
                              for it",
-                            f.trim(),
                             names[i]
                         ),
                     });
@@ -230,6 +231,13 @@ mod tests {
         let d = Data::from_csv("\u{feff}t,x\r\n0,1\r\n0.5,2\r\n").unwrap();
         assert_eq!(d.column("t").unwrap(), [0.0, 0.5]);
         assert_eq!(d.column("x").unwrap(), [1.0, 2.0]);
+        // quoted fields are read as CSV reads them, and lines are those of the
+        // text: the empty line 2 counts
+        let d = Data::from_csv("\"t\", x\n\n0,\"1\"\n").unwrap();
+        assert_eq!(d.names(), ["t", "x"]);
+        assert_eq!(d.column("x").unwrap(), [1.0]);
+        let e = Data::from_csv("t,x\n\n0,1\n\"0.5\",oops\n").unwrap_err();
+        assert_eq!((e.line, e.field), (4, 2));
     }
 
     #[test]

@@ -2,8 +2,8 @@
 //! the run ended.
 
 use super::samples::Samples;
+use crate::shortest::shortest;
 use serde::Serialize;
-use std::fmt::Write as _;
 use std::io::{self, Write};
 
 /// How a simulation ended (the `status` of the JSON output).
@@ -161,8 +161,10 @@ impl Trajectory {
         Some((*self.t.last()?, self.x.last()?))
     }
 
-    /// The CSV text: a header `t,STATE...,INPUT...[,energy][,constraint_residual]`
-    /// and one row per sample, numbers in Rust's shortest round-trip form
+    /// The CSV text (written by the `csv` crate): a header
+    /// `t,STATE...,INPUT...[,energy][,constraint_residual]` and one row per sample,
+    /// each number in the shortest decimal form that reads back to the same f64
+    /// (Ryū, by the `ryu` crate; `1` for 1.0, `1e300`, and `NaN`, `inf`, `-inf`)
     /// ([`write_csv`](Trajectory::write_csv) into a string).
     ///
     /// # Panics
@@ -190,17 +192,34 @@ impl Trajectory {
         states: &[S],
         inputs: &[T],
     ) -> io::Result<()> {
-        writeln!(w, "{}", self.csv_header(states, inputs))?;
-        self.write_csv_rows(w, "")
+        let mut out = csv::Writer::from_writer(w);
+        out.write_record(self.csv_names(states, inputs))?;
+        self.write_records(&mut out, &[])?;
+        out.flush()
     }
 
     /// The CSV header row (no line break): `t`, the state names, the input
-    /// names, then `energy` and `constraint_residual` where recorded.
+    /// names, then `energy` and `constraint_residual` where recorded (a name
+    /// quoted where CSV needs it, e.g. one holding a comma).
     ///
     /// # Panics
     /// If there are samples and the numbers of names differ from n or m
     /// (programmer misuse).
     pub fn csv_header<S: AsRef<str>, T: AsRef<str>>(&self, states: &[S], inputs: &[T]) -> String {
+        let mut out = csv::Writer::from_writer(Vec::new());
+        out.write_record(self.csv_names(states, inputs))
+            .expect("writing to memory does not fail");
+        let mut row = out.into_inner().expect("writing to memory does not fail");
+        row.pop(); // the line break
+        String::from_utf8(row).expect("the names are UTF-8")
+    }
+
+    /// The column names of the CSV header.
+    fn csv_names<'a, S: AsRef<str>, T: AsRef<str>>(
+        &self,
+        states: &'a [S],
+        inputs: &'a [T],
+    ) -> Vec<&'a str> {
         if let (Some(x), Some(u)) = (self.x.first(), self.u.first()) {
             assert_eq!(x.len(), states.len(), "to_csv: state names");
             assert_eq!(u.len(), inputs.len(), "to_csv: input names");
@@ -214,18 +233,30 @@ impl Trajectory {
         if self.constraint_residual.is_some() {
             header.push("constraint_residual");
         }
-        header.join(",")
+        header
     }
 
-    /// Writes the CSV rows (no header), each preceded by `prefix` (`""`, or a
-    /// batch's `"7,"`), one row of numbers per sample.
+    /// Writes the CSV rows (no header), one row of numbers per sample, each
+    /// preceded by the fields `leading` (none, or a batch's run number `["7"]`).
     ///
     /// # Errors
     /// The writer's.
     ///
     /// # Panics
     /// If the columns have different lengths (programmer misuse).
-    pub fn write_csv_rows<W: Write + ?Sized>(&self, w: &mut W, prefix: &str) -> io::Result<()> {
+    pub fn write_csv_rows<W: Write + ?Sized>(&self, w: &mut W, leading: &[&str]) -> io::Result<()> {
+        let mut out = csv::Writer::from_writer(w);
+        self.write_records(&mut out, leading)?;
+        out.flush()
+    }
+
+    /// The rows of [`write_csv_rows`](Trajectory::write_csv_rows) into a CSV
+    /// writer.
+    fn write_records<W: Write>(
+        &self,
+        out: &mut csv::Writer<W>,
+        leading: &[&str],
+    ) -> csv::Result<()> {
         let rows = self.t.len();
         assert!(
             self.x.len() == rows
@@ -237,21 +268,21 @@ impl Trajectory {
                     .is_none_or(|r| r.len() == rows),
             "to_csv: columns of equal length"
         );
-        let mut line = String::new();
+        let mut number = ryu::Buffer::new();
         for k in 0..rows {
-            line.clear();
-            line.push_str(prefix);
-            let _ = write!(line, "{}", self.t[k]);
+            for field in leading {
+                out.write_field(field)?;
+            }
+            out.write_field(shortest(&mut number, self.t[k]))?;
             let diagnostics = [&self.energy, &self.constraint_residual];
             let values = self.x[k]
                 .iter()
                 .chain(&self.u[k])
                 .chain(diagnostics.into_iter().flatten().map(|d| &d[k]));
-            for v in values {
-                let _ = write!(line, ",{v}");
+            for &v in values {
+                out.write_field(shortest(&mut number, v))?;
             }
-            line.push('\n');
-            w.write_all(line.as_bytes())?;
+            out.write_record(None::<&[u8]>)?;
         }
         Ok(())
     }

@@ -137,7 +137,7 @@ impl Writer<'_> {
                     let header = traj.csv_header(self.names.states, self.names.inputs);
                     writeln!(self.w, "run,{header}")?;
                 }
-                traj.write_csv_rows(self.w, &format!("{i},"))
+                traj.write_csv_rows(self.w, &[&i.to_string()])
             }
             OutFormat::Json => {
                 self.w.write_all(if i == 0 { b"[" } else { b"," })?;

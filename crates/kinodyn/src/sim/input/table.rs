@@ -95,34 +95,33 @@ impl Table {
         })
     }
 
-    /// The table of a CSV text: a header `t,NAME,...` and then rows of numbers.
-    /// Blank lines, lines starting with `#` and a leading byte-order mark are
-    /// skipped.
+    /// The table of a CSV text (read by the `csv` crate): a header `t,NAME,...`
+    /// and then rows of numbers, fields trimmed of whitespace and possibly quoted.
+    /// Empty lines, lines whose first byte is `#`, a leading byte-order mark and
+    /// CR LF line ends are skipped.
     ///
     /// Fails with the line and column of the first bad field.
     pub fn from_csv(text: &str, interpolation: Interpolation) -> Result<Self, TableError> {
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| (i + 1, l.trim()))
-            .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-        let (hline, header) = lines.next().ok_or_else(|| err(1, 1, "empty table"))?;
-        let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-        if cols[0] != "t" {
+        let mut records = crate::csv_rows::records(text, true)
+            .map(|r| r.map_err(|e| err(e.line, e.field, e.message)));
+        let (hline, header) = records
+            .next()
+            .transpose()?
+            .ok_or_else(|| err(1, 1, "empty table"))?;
+        if &header[0] != "t" {
             return Err(err(hline, 1, "the first column must be `t`"));
         }
-        let names: Vec<String> = cols[1..].iter().map(|s| s.to_string()).collect();
+        let names: Vec<String> = header.iter().skip(1).map(String::from).collect();
         let mut times = Vec::new();
         let mut values = Vec::new();
         let mut last_t = f64::NEG_INFINITY;
-        for (ln, line) in lines {
-            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-            if fields.len() != cols.len() {
+        for record in records {
+            let (ln, fields) = record?;
+            if fields.len() != header.len() {
                 return Err(err(
                     ln,
-                    fields.len().min(cols.len()) + 1,
-                    format!("expected {} fields, found {}", cols.len(), fields.len()),
+                    fields.len().min(header.len()) + 1,
+                    format!("expected {} fields, found {}", header.len(), fields.len()),
                 ));
             }
             let mut row = Vec::with_capacity(names.len());
