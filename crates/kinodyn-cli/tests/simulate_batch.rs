@@ -318,15 +318,16 @@ fn seed_7_draws_what_it_always_drew() {
         ]);
         assert!(run.status.success());
     }
-    let runs: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    // the JSON's text, not serde_json's reading of it (without its
+    // `float_roundtrip` feature it may read the last digit 1 ulp off)
+    let json = std::fs::read_to_string(&path).unwrap();
     let text = std::fs::read_to_string(&csv).unwrap();
     let _ = (std::fs::remove_file(&path), std::fs::remove_file(&csv));
     let rows: Vec<&str> = text.lines().collect();
     assert_eq!(rows[0], "run,t,q,q_dot,tau,energy");
     for (k, (q, l)) in want.into_iter().enumerate() {
-        let r = &runs[k];
-        assert_eq!(numbers(&r["x0"]), [q, 0.0], "run {k}");
-        assert_eq!(r["params"]["l"].as_f64(), Some(l), "run {k}");
+        let drawn = format!("{{\"run\":{k},\"x0\":[{q:?},0.0],\"params\":{{\"l\":{l:?}}}");
+        assert!(json.contains(&drawn), "run {k}: {drawn} in {json}");
         // the CSV's first row of the run holds the same q, printed to read back
         let first: Vec<&str> = rows[1 + 3 * k].split(',').collect();
         assert_eq!(
