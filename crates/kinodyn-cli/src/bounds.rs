@@ -5,10 +5,12 @@
 //! bounds a data file likewise (`simulate --u-table`, `--segments`, `plot`'s CSV).
 //! `--max-terms`, `--max-degree` and `--max-products` are the size limits of the
 //! normal form ([`kinodyn_sym::limits`]): an expression or a derivation that would
-//! go over one is bad input too (exit 2), reported with the expression that hit it.
+//! go over one is bad input too (exit 2), reported with the expression that hit it
+//! and the flag that raises the limit ([`size_limit`], [`limit_flag`]).
 //! The values are set once, by `main`, before any command runs.
 
 use clap::Args;
+use kinodyn_sym::limits::LimitKind;
 use std::sync::OnceLock;
 
 /// The global bound flags.
@@ -70,25 +72,56 @@ pub fn set(b: BoundArgs) {
     let _ = BOUNDS.set(b);
 }
 
-/// Whether `err` is a size limit of the normal form, however it was wrapped.
-pub fn is_size_limit(err: &anyhow::Error) -> bool {
-    err.chain().any(|e| {
-        e.is::<kinodyn_sym::SizeLimit>()
-            || matches!(
-                e.downcast_ref::<kinodyn::mechanics::MechanicsError>(),
-                Some(kinodyn::mechanics::MechanicsError::SizeLimit(_))
-            )
-            || matches!(
-                e.downcast_ref::<kinodyn::analysis::AnalysisError>(),
-                Some(kinodyn::analysis::AnalysisError::SizeLimit(_))
-            )
-            || matches!(
-                e.downcast_ref::<kinodyn::derive::DeriveError>(),
-                Some(kinodyn::derive::DeriveError::Mechanics(
-                    kinodyn::mechanics::MechanicsError::SizeLimit(_)
-                ))
-            )
+/// The normal form's size limit `err` reports, however it was wrapped: a
+/// [`kinodyn_sym::SizeLimit`] anywhere in its chain, or inside the library's errors
+/// that carry one (the derivation's, the analysis's, a system's, a model file's
+/// expression).
+pub fn size_limit(err: &anyhow::Error) -> Option<LimitKind> {
+    use kinodyn::analysis::AnalysisError;
+    use kinodyn::compiled::CompiledSystemError;
+    use kinodyn::derive::DeriveError;
+    use kinodyn::mechanics::MechanicsError;
+    let mechanics = |e: &MechanicsError| match e {
+        MechanicsError::SizeLimit(l) => Some(l.kind),
+        _ => None,
+    };
+    let derive = |e: &DeriveError| match e {
+        DeriveError::Mechanics(m) => mechanics(m),
+        _ => None,
+    };
+    err.chain().find_map(|e| {
+        if let Some(l) = e.downcast_ref::<kinodyn_sym::SizeLimit>() {
+            return Some(l.kind);
+        }
+        if let Some(m) = e.downcast_ref::<kinodyn::model::ModelError>() {
+            return m.size_limit();
+        }
+        if let Some(m) = e.downcast_ref::<MechanicsError>() {
+            return mechanics(m);
+        }
+        if let Some(d) = e.downcast_ref::<DeriveError>() {
+            return derive(d);
+        }
+        match e.downcast_ref::<AnalysisError>() {
+            Some(AnalysisError::SizeLimit(l)) => return Some(l.kind),
+            Some(_) => return None,
+            None => {}
+        }
+        match e.downcast_ref::<CompiledSystemError>()? {
+            CompiledSystemError::Mechanics(m) => mechanics(m),
+            CompiledSystemError::Derive(d) => derive(d),
+            _ => None,
+        }
     })
+}
+
+/// The flag that raises the size limit `kind` ([`BoundArgs`]).
+pub fn limit_flag(kind: LimitKind) -> &'static str {
+    match kind {
+        LimitKind::Terms => "--max-terms",
+        LimitKind::Degree => "--max-degree",
+        LimitKind::Products | LimitKind::Coefficients => "--max-products",
+    }
 }
 
 /// The longest model file read, in bytes.

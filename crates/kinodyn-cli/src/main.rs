@@ -92,12 +92,23 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
+            let limit = bounds::size_limit(&err);
             if let Some(e) = err.downcast_ref::<kinodyn::model::ModelError>() {
                 eprintln!("{}", model_error_report(e));
+                if e.kind() == kinodyn::model::ErrorKind::TooLarge {
+                    // The file's length, or an expression over a limit of the normal form.
+                    let flag = limit.map_or("--max-file-bytes BYTES".to_string(), |k| {
+                        format!("{} N", bounds::limit_flag(k))
+                    });
+                    eprintln!("  help: raise the limit with {flag}");
+                }
                 return ExitCode::from(2);
             }
-            eprintln!("error: {err:#}");
-            if err.downcast_ref::<input::BadInput>().is_some() || bounds::is_size_limit(&err) {
+            match limit {
+                Some(k) => eprintln!("error: {err:#}; raise it with {} N", bounds::limit_flag(k)),
+                None => eprintln!("error: {err:#}"),
+            }
+            if err.downcast_ref::<input::BadInput>().is_some() || limit.is_some() {
                 ExitCode::from(2)
             } else {
                 ExitCode::FAILURE

@@ -45,6 +45,7 @@ fn a_model_file_over_the_size_limit_is_refused_and_the_limit_can_be_raised() {
     let e = unwrapped(&e);
     assert_eq!(code, 2, "{e}");
     assert!(e.contains("longer than 4194304 bytes"), "{e}");
+    assert!(e.contains("--max-file-bytes"), "{e}");
     let raised = kinodyn(&["show", p, "--max-file-bytes", "8000000", "--json"]);
     assert!(
         raised.status.success(),
@@ -147,6 +148,7 @@ fn a_model_whose_potential_is_too_large_is_refused_by_every_command() {
         assert!(e.contains("dynamics.potential"), "{args:?}: {e}");
         assert!(e.contains(":33:13:"), "the line of the key: {e}");
         assert!(e.contains("term products"), "{args:?}: {e}");
+        assert!(e.contains("--max-products N"), "the flag raising it: {e}");
     }
     let _ = std::fs::remove_file(&path);
 }

@@ -92,12 +92,12 @@ pub enum LimitKind {
 }
 
 impl LimitKind {
-    /// The command-line flag that raises this limit.
-    pub fn flag(self) -> &'static str {
+    /// The field of [`Limits`] that bounds this size, and that raising lifts it.
+    pub fn field(self) -> &'static str {
         match self {
-            LimitKind::Terms => "--max-terms",
-            LimitKind::Degree => "--max-degree",
-            LimitKind::Products | LimitKind::Coefficients => "--max-products",
+            LimitKind::Terms => "max_terms",
+            LimitKind::Degree => "max_degree",
+            LimitKind::Products | LimitKind::Coefficients => "max_products",
         }
     }
 }
@@ -123,14 +123,13 @@ impl SizeLimit {
 
     fn what(&self) -> String {
         let n = group(self.needed);
-        let l = group(self.limit);
+        let l = format!("the limit {} is {}", self.kind.field(), group(self.limit));
         match self.kind {
-            LimitKind::Terms => format!("would have {n} terms (the limit is {l})"),
-            LimitKind::Degree => format!("would have degree {n} (the limit is {l})"),
-            LimitKind::Products => format!("would take {n} term products (the limit is {l})"),
+            LimitKind::Terms => format!("would have {n} terms ({l})"),
+            LimitKind::Degree => format!("would have degree {n} ({l})"),
+            LimitKind::Products => format!("would take {n} term products ({l})"),
             LimitKind::Coefficients => format!(
-                "would take {n} term products weighted by the size of their coefficients \
-                 (the limit is {l})"
+                "would take {n} term products weighted by the size of their coefficients ({l})"
             ),
         }
     }
@@ -139,10 +138,9 @@ impl SizeLimit {
 impl fmt::Display for SizeLimit {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.expr {
-            Some(e) => write!(f, "the normal form of `{e}` {}", self.what())?,
-            None => write!(f, "a normal form {}", self.what())?,
+            Some(e) => write!(f, "the normal form of `{e}` {}", self.what()),
+            None => write!(f, "a normal form {}", self.what()),
         }
-        write!(f, "; raise it with {} N", self.kind.flag())
     }
 }
 

@@ -22,7 +22,11 @@ fn alphabet_sum_to_the_eighth_is_a_size_error_within_a_second() {
     let text = err.to_string();
     assert!(text.contains("(a + b + c"), "{text}");
     assert!(text.contains(")^8"), "{text}");
-    assert!(text.contains("--max-products"), "{text}");
+    assert!(
+        text.contains("the limit max_products is 50,000,000"),
+        "{text}"
+    );
+    assert!(!text.contains("--"), "no command-line flag: {text}");
 }
 
 #[test]

@@ -4,6 +4,7 @@
 //! command line's) it prints the offending line with the span underlined; its plain
 //! `Display` is `origin:line:column: message`.
 
+use kinodyn_sym::limits::LimitKind;
 use miette::{Diagnostic, LabeledSpan, NamedSource, SourceSpan};
 use std::fmt;
 use std::ops::Range;
@@ -61,6 +62,7 @@ struct Inner {
     line_col: Option<(usize, usize)>,
     source_code: NamedSource<Arc<str>>,
     span: Option<SourceSpan>,
+    size_limit: Option<LimitKind>,
 }
 
 impl fmt::Display for ModelError {
@@ -103,7 +105,14 @@ impl ModelError {
             span: span.map(|r| SourceSpan::from(r.start..r.end)),
             source_code: NamedSource::new(origin, text.clone()),
             origin: origin.to_string(),
+            size_limit: None,
         }))
+    }
+
+    /// The error with `kind` recorded as the normal form's size limit it reports.
+    pub(crate) fn with_size_limit(mut self, kind: LimitKind) -> ModelError {
+        self.0.size_limit = Some(kind);
+        self
     }
 
     /// What kind of mistake this is.
@@ -124,6 +133,14 @@ impl ModelError {
     /// 1-based line and column (in characters) where the error starts, if it has a place.
     pub fn line_col(&self) -> Option<(usize, usize)> {
         self.0.line_col
+    }
+
+    /// Which of the normal form's size limits ([`kinodyn_sym::Limits`]) an expression
+    /// of the file went over, for an [`ErrorKind::TooLarge`] error about an expression
+    /// (`None` for a file longer than the limit of a model file, and for every other
+    /// kind).
+    pub fn size_limit(&self) -> Option<LimitKind> {
+        self.0.size_limit
     }
 }
 

@@ -92,8 +92,10 @@ pub(crate) fn expr(
     scope.check(ctx, &e, raw, allowed, what)?;
     // Every expression of a model is brought to normal form by the derivations: one
     // whose normal form is over the size limits is bad input, refused here, at its key.
-    kinodyn_sym::checked(|| kinodyn_sym::normal::convert::from_expr(&e))
-        .map_err(|limit| ctx.err(ErrorKind::TooLarge, Some(span), format!("{what}: {limit}")))?;
+    kinodyn_sym::checked(|| kinodyn_sym::normal::convert::from_expr(&e)).map_err(|limit| {
+        ctx.err(ErrorKind::TooLarge, Some(span), format!("{what}: {limit}"))
+            .with_size_limit(limit.kind)
+    })?;
     Ok(e)
 }
 

@@ -204,8 +204,7 @@ impl Model {
             ReadError::TooLarge => fail(
                 ErrorKind::TooLarge,
                 format!(
-                    "the model file is longer than {max_bytes} bytes, the limit of a model \
-                     file (raise it with --max-file-bytes)"
+                    "the model file is longer than {max_bytes} bytes, the limit of a model file"
                 ),
             ),
             ReadError::NotText(at) => fail(

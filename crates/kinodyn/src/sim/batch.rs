@@ -35,9 +35,9 @@ pub struct Vary {
     pub hi: f64,
 }
 
-/// A `--vary` value that is not `NAME=LO..HI` with LO ≤ HI finite.
+/// A range that is not `NAME=LO..HI` with LO ≤ HI finite.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("--vary `{text}`: {message}")]
+#[error("the range `{text}` to draw from: {message}")]
 pub struct VaryError {
     /// The text given.
     pub text: String,
@@ -126,7 +126,7 @@ pub struct Draw {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BatchError {
     /// A varied name is neither a state nor a parameter.
-    #[error("--vary: `{0}` is neither a state nor a parameter")]
+    #[error("the varied quantity `{0}` is neither a state nor a parameter")]
     UnknownName(String),
     /// The runs cannot start.
     #[error(transparent)]

@@ -208,8 +208,10 @@ pub enum SimError {
         /// The number of state names of the expressions.
         got: usize,
     },
-    /// An option is out of its range (its name and the reason).
-    #[error("--{0}: {1}")]
+    /// An option is out of its range: the name of its field of [`Options`] (`tf`,
+    /// `rtol`, `atol`, `h0`, `h_max`, `dt` for the step of RK4 or the spacing of the
+    /// output, `max_steps`, `max_samples`) and the reason.
+    #[error("the option `{0}`: {1}")]
     Option(&'static str, String),
 }
 
@@ -253,7 +255,7 @@ fn check(opts: &Options) -> Result<(), SimError> {
                 return bad("h0", "must be positive");
             }
             if o.h_max.is_some_and(|h| h.is_nan() || h <= 0.0) {
-                return bad("h-max", "must be positive");
+                return bad("h_max", "must be positive");
             }
         }
         Method::Rk4 { .. } => {}
@@ -264,10 +266,10 @@ fn check(opts: &Options) -> Result<(), SimError> {
         }
     }
     if opts.budget.max_steps == 0 {
-        return bad("max-steps", "the step budget must be at least 1");
+        return bad("max_steps", "the step budget must be at least 1");
     }
     if opts.budget.max_samples == 0 {
-        return bad("max-samples", "the sample budget must be at least 1");
+        return bad("max_samples", "the sample budget must be at least 1");
     }
     Ok(())
 }

@@ -26,7 +26,7 @@ use crate::input::BadInput;
 use crate::report::Element;
 use kinodyn::model::Model;
 use kinodyn::sim::Trajectory;
-use kinodyn::sim::batch::{self, BatchError, BatchSpec, Draw, Nominal, Summary, Vary};
+use kinodyn::sim::batch::{self, BatchError, BatchSpec, Draw, Nominal, Summary, Vary, VaryError};
 use serde_json::{Map, Value, json};
 use std::fmt::Write as _;
 use std::io::{self, Write};
@@ -63,7 +63,9 @@ pub fn spec(
     }
     let mut ranges: Vec<Vary> = Vec::with_capacity(vary.len());
     for text in vary {
-        let v: Vary = text.parse().map_err(|e| BadInput(format!("{e}")))?;
+        let v: Vary = text
+            .parse()
+            .map_err(|e: VaryError| BadInput(format!("--vary `{}`: {}", e.text, e.message)))?;
         if ranges.iter().any(|r| r.name == v.name) {
             return Err(BadInput(format!(
                 "--vary {text}: `{}` is varied more than once",

@@ -383,10 +383,13 @@ fn check_initial_configuration(
     })
 }
 
-/// A setup the simulator rejects: its options are user input, named by flag.
+/// A setup the simulator rejects: its options are user input, named by flag (the
+/// option's field of `Options` in kebab case: `max_steps` is `--max-steps`).
 fn sim_error(e: SimError) -> anyhow::Error {
     match e {
-        SimError::Option(..) => BadInput(e.to_string()).into(),
+        SimError::Option(field, why) => {
+            BadInput(format!("--{}: {why}", field.replace('_', "-"))).into()
+        }
         _ => anyhow::anyhow!("{e}"),
     }
 }
