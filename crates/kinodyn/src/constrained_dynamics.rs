@@ -36,7 +36,7 @@ use crate::constraints::gaussian_elimination::{null_space, to_frac};
 use crate::constraints::pfaffian::constraint_rows;
 use crate::lie::generic_rank::{SAMPLE_COUNT, SamplePoints};
 use crate::mechanics::{EquationsOfMotion, MechanicsError, equations_of_motion};
-use crate::model::{Model, ModelKind};
+use crate::model::{Model, ModelKind, WrongKind};
 use crate::nonholonomic_reduction::{
     ConstrainedSystem, ReducedModel, ReductionError, multipliers, reduce,
 };
@@ -48,15 +48,8 @@ use rustc_hash::FxHashMap;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConstrainedDynamicsError {
     /// The model is not a nonholonomic dynamic model (constraints and dynamics).
-    #[error(
-        "model `{name}` is {kind}: constrained dynamics need [dynamics] and [constraints] (or [kinematics] G)"
-    )]
-    NotConstrained {
-        /// The model's name.
-        name: String,
-        /// Its kind.
-        kind: &'static str,
-    },
+    #[error(transparent)]
+    WrongKind(#[from] WrongKind),
     /// The Euler-Lagrange derivation failed.
     #[error(transparent)]
     Mechanics(#[from] MechanicsError),
@@ -106,10 +99,12 @@ impl ConstrainedDynamics {
     /// The constrained model of a nonholonomic dynamic model file.
     pub fn from_model(model: &Model) -> Result<ConstrainedDynamics, ConstrainedDynamicsError> {
         if model.kind() != ModelKind::NonholonomicDynamic {
-            return Err(ConstrainedDynamicsError::NotConstrained {
-                name: model.name().to_string(),
-                kind: model.kind().as_str(),
-            });
+            return Err(WrongKind::new(
+                model,
+                "constrained dynamics (from [dynamics] and [constraints], or [kinematics] G)",
+                &[ModelKind::NonholonomicDynamic],
+            )
+            .into());
         }
         let eom = equations_of_motion(model)?;
         let q = eom.q.clone();

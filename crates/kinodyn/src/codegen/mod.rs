@@ -55,6 +55,7 @@ pub use kinematic::{Kinematics, kinematic_xdot_function};
 pub use xdot::xdot_function;
 
 use crate::mechanics::MechanicsError;
+use crate::model::WrongKind;
 use kinodyn_sym::Symbol;
 use kinodyn_sym::print::CodeError;
 
@@ -86,11 +87,10 @@ pub enum Parameters<'a> {
 /// Why code could not be generated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CodegenError {
-    /// ẋ = (q̇, M⁻¹(Bu − b)) is the dynamics of an unconstrained dynamic model only.
-    #[error(
-        "xdot code is generated for dynamic models without constraints (this one is {0}); a nonholonomic model's M^-1(Bu - b) misses the constraint forces"
-    )]
-    NotDynamic(&'static str),
+    /// ẋ = (q̇, M⁻¹(Bu − b)) is the dynamics of an unconstrained dynamic model only
+    /// (a nonholonomic model's M⁻¹(Bu − b) misses the constraint forces).
+    #[error(transparent)]
+    WrongKind(#[from] WrongKind),
     /// The matrices given do not have the model's sizes.
     #[error("{0}")]
     Shape(String),

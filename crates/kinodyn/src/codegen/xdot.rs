@@ -6,7 +6,7 @@ use super::prelude::{Function, bind, function_text, parameter_argument, prelude,
 use super::{CodegenError, Parameters, Target};
 use crate::compiled::fold;
 use crate::mechanics::EquationsOfMotion;
-use crate::model::ModelKind;
+use crate::model::{ModelKind, WrongKind};
 use kinodyn_sym::{Expr, Symbol};
 
 /// The text of a function `name` computing ẋ = (q̇, q̈), M(q) q̈ = B(q)u − b(q, q̇),
@@ -27,7 +27,14 @@ pub fn xdot_function(
     name: &str,
 ) -> Result<String, CodegenError> {
     if eom.kind != ModelKind::Dynamic {
-        return Err(CodegenError::NotDynamic(eom.kind.as_str()));
+        return Err(WrongKind {
+            model: eom.model.clone(),
+            kind: eom.kind,
+            what: "the functions of x_dot = (q_dot, M^-1 (B u - b)), which miss the \
+                   constraint forces of a nonholonomic model,",
+            needed: &[ModelKind::Dynamic],
+        }
+        .into());
     }
     let rust = target.is_rust();
     if !kinodyn_sym::print::is_function_name(rust, name) {

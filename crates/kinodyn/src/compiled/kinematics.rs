@@ -1,6 +1,8 @@
 //! Numeric evaluation of a kinematic model q̇ = G(q)v.
 
+use super::CompiledSystemError;
 use super::constants::fold;
+use crate::derive::kinematics;
 use crate::mechanics::MechanicsError;
 use crate::model::Model;
 use kinodyn_sym::compile::{Workspace, compile, compile_with_jacobian};
@@ -54,15 +56,18 @@ impl std::fmt::Debug for CompiledKinematics {
 }
 
 impl CompiledKinematics {
-    /// The model's G(q) with its current parameter values. Fails when the model
-    /// gives no G (derive it from the constraints first, then use
-    /// [`CompiledKinematics::new`]).
-    pub fn from_model(model: &Model) -> Result<CompiledKinematics, MechanicsError> {
-        let g = model
-            .kinematics_g()
-            .ok_or_else(|| MechanicsError::NoKinematics(model.name().to_string()))?;
+    /// The model's G(q) ([`crate::derive::kinematics`]: the file's, or derived from
+    /// its constraints) with its current parameter values. Fails with
+    /// [`CompiledSystemError::Derive`] for a model without one (an unconstrained
+    /// dynamic model: [`crate::model::WrongKind`]).
+    pub fn from_model(model: &Model) -> Result<CompiledKinematics, CompiledSystemError> {
+        let k = kinematics(model)?;
         let values = model.parameter_bindings();
-        CompiledKinematics::new(&model.coordinate_symbols(), g, &values)
+        Ok(CompiledKinematics::new(
+            &model.coordinate_symbols(),
+            &k.g,
+            &values,
+        )?)
     }
 
     /// G(q) (n × m) in the coordinates `q`, with the symbols of `values` folded in.

@@ -6,7 +6,7 @@
 //! - [`KinematicSystem`]: x = q ∈ ℝⁿ, ẋ = G(q)v, the inputs being the
 //!   pseudo-velocities v ∈ ℝᵐ.
 
-use super::{CompiledDynamics, CompiledKinematics};
+use super::{CompiledDynamics, CompiledKinematics, CompiledSystemError};
 use crate::mechanics::MechanicsError;
 use crate::model::Model;
 use crate::sim::{System, SystemError};
@@ -124,23 +124,23 @@ pub struct KinematicSystem {
 }
 
 impl KinematicSystem {
-    /// The model's G(q) compiled with its current parameter values; fails when the
-    /// file gives no G.
-    pub fn from_model(model: &Model) -> Result<KinematicSystem, MechanicsError> {
-        let kinematics = CompiledKinematics::from_model(model)?;
+    /// The model's G(q) ([`crate::derive::kinematics`]: the file's, or derived from
+    /// its constraints) compiled with its current parameter values, its inputs the
+    /// pseudo-velocities; fails for a model without one.
+    pub fn from_model(model: &Model) -> Result<KinematicSystem, CompiledSystemError> {
+        let k = crate::derive::kinematics(model)?;
+        let compiled = CompiledKinematics::new(
+            &model.coordinate_symbols(),
+            &k.g,
+            &model.parameter_bindings(),
+        )?;
         let state_names: Vec<String> = model
             .coordinate_names()
             .iter()
             .map(|s| s.to_string())
             .collect();
-        let m = model
-            .kinematics_g()
-            .map_or(0, |g| g.first().map_or(0, Vec::len));
-        let input_names = match model.kinematics_inputs() {
-            Some(names) => names.to_vec(),
-            None => (1..=m).map(|i| format!("v{i}")).collect(),
-        };
-        Ok(KinematicSystem::new(kinematics, state_names, input_names))
+        let input_names = k.inputs.iter().map(|v| v.to_string()).collect();
+        Ok(KinematicSystem::new(compiled, state_names, input_names))
     }
 
     /// Wraps a compiled G(q) with the names of its n coordinates and m

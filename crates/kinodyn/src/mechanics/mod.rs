@@ -65,9 +65,6 @@ pub enum MechanicsError {
     /// The determinant is identically zero.
     #[error("the matrix is singular: its determinant is identically 0")]
     SingularMatrix,
-    /// The model has no kinematic model q̇ = G(q)v.
-    #[error("model `{0}` gives no kinematic model G(q)")]
-    NoKinematics(String),
     /// A parameter value given for folding is not finite.
     #[error("parameter `{name}` = {value} is not finite")]
     NonFiniteParameter {
@@ -91,6 +88,8 @@ pub enum MechanicsError {
 /// b, ∇V and f_ext in N (or N m), T and V in J.
 #[derive(Debug, Clone)]
 pub struct EquationsOfMotion {
+    /// The name of the model this comes from.
+    pub model: String,
     /// What kind of model this comes from (dynamic or nonholonomic dynamic).
     pub kind: ModelKind,
     /// The coordinates q (n).
@@ -177,6 +176,7 @@ fn derive_equations_of_motion(model: &Model) -> Result<EquationsOfMotion, Mechan
     let mass_matrix = kinetic_energy::symmetric_to_exprs(&m, &mut out);
     let coriolis = CoriolisMatrix::new(dm, qdot.clone());
     Ok(EquationsOfMotion {
+        model: model.name().to_string(),
         kind: model.kind(),
         q,
         qdot,
