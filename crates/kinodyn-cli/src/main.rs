@@ -19,13 +19,11 @@
 mod args;
 mod bounds;
 mod cmd;
-mod dynamic_code;
 mod files;
 mod input;
 mod plot_units;
 mod report;
 mod stdout;
-mod xdot_code;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -7,22 +7,22 @@
 //!
 //! The objects are `kinodyn::derive`'s. A dynamic model's f and g are printed
 //! factored, f = (q̇, −M⁻¹b), g = (0, M⁻¹B) (see [`crate::report::Factored`]);
-//! `--explicit-inverse` writes M⁻¹ out (n ≤ 3). Its code
-//! adds the derivatives of M, b and B that ∂ẋ/∂x needs ([`crate::dynamic_code`]) and
-//! `xdot_cholesky`, ẋ by an unrolled Cholesky solve ([`crate::xdot_code`];
-//! `--fold-parameters` folds the parameter values in). Every generated function's
+//! `--explicit-inverse` writes M⁻¹ out (n ≤ 3). Its code adds the functions of
+//! [`kinodyn::codegen::derivation`]: a dynamic model's derivatives of M, b and B that
+//! ∂ẋ/∂x needs and `xdot_cholesky`, ẋ by an unrolled Cholesky solve, or a kinematic
+//! model's `xdot_kinematic` (`--fold-parameters` folds the parameter values into ẋ;
+//! without it the `--param` values are substituted and the other parameters are read
+//! from `p`). Every generated function's
 //! name starts with the model's prefix (`--prefix`, else
 //! [`kinodyn::codegen::names::function_prefix`] of the model's name).
 
 use crate::args::ModelArgs;
-use crate::dynamic_code::{derivative_blocks, functions};
 use crate::input::BadInput;
 use crate::report::{self, Factored, Language};
-use crate::xdot_code::xdot_code;
 use clap::{Args, ValueEnum};
+use kinodyn::codegen::Target;
+use kinodyn::codegen::derivation::{derivative_functions, xdot_functions};
 use kinodyn::codegen::names::function_prefix;
-use kinodyn::derive::Derivation;
-use kinodyn::model::ModelKind;
 use kinodyn_sym::Symbol;
 
 /// How `derive` prints.
@@ -118,15 +118,19 @@ pub fn run(args: DeriveArgs) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| function_prefix(loaded.model.name()));
     let code = |lang: Language| -> anyhow::Result<String> {
-        let rust = lang == Language::Rust;
+        let target = if lang == Language::Rust {
+            Target::Rust
+        } else {
+            Target::C
+        };
         Ok(report::code(
             &d.report,
             lang,
             &names(&d.parameters),
             &names(&d.accelerations),
             &prefix,
-        )? + &derivative_code(&d, rust, &prefix)?
-            + &xdot_code(&d, &loaded, rust, args.fold_parameters, &prefix)?)
+        )? + &derivative_functions(&d, target, &prefix)?
+            + &xdot_functions(&d, &loaded.model, target, args.fold_parameters, &prefix)?)
     };
     let out = match format {
         Format::Text => {
@@ -154,21 +158,4 @@ pub fn run(args: DeriveArgs) -> anyhow::Result<()> {
 /// The names of `symbols`.
 fn names(symbols: &[Symbol]) -> Vec<String> {
     symbols.iter().map(Symbol::to_string).collect()
-}
-
-/// The functions `{prefix}_dmass_dq`, `_db_dx`, `_dinput_matrix_dq` of a dynamic model
-/// (∂M/∂q, ∂b/∂x, ∂B/∂q from `kinodyn::derive::dynamics_derivatives`), reading the
-/// state then the parameters left symbolic; empty for the other kinds.
-fn derivative_code(d: &Derivation, rust: bool, prefix: &str) -> anyhow::Result<String> {
-    let Some(eom) = d
-        .equations
-        .as_ref()
-        .filter(|e| e.kind == ModelKind::Dynamic)
-    else {
-        return Ok(String::new());
-    };
-    let blocks = derivative_blocks(eom, &d.bindings);
-    let mut args: Vec<Symbol> = d.report.state.iter().map(|s| Symbol::new(s)).collect();
-    args.extend(d.parameters.iter().copied());
-    Ok(functions(&blocks, &args, rust, prefix)?)
 }

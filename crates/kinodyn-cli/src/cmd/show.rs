@@ -11,7 +11,7 @@
 
 use crate::args::ModelArgs;
 use clap::Args;
-use kinodyn::model::{CoordinateKind, Model, ModelKind};
+use kinodyn::model::{CoordinateKind, Model};
 use serde_json::{Map, Value, json};
 
 /// Arguments of `kinodyn show`.
@@ -61,17 +61,6 @@ pub fn run(args: ShowArgs) -> anyhow::Result<()> {
     crate::stdout::print(&text)
 }
 
-/// The inputs a user gives the model: pseudo-velocities of a kinematic model, else
-/// the `[inputs] names`.
-pub fn input_names(m: &Model) -> Vec<String> {
-    match m.kind() {
-        ModelKind::Kinematic => m
-            .kinematics_inputs()
-            .map_or_else(Vec::new, <[String]>::to_vec),
-        _ => m.inputs().to_vec(),
-    }
-}
-
 fn as_json(m: &Model) -> Value {
     let with_extras = |mut o: Map<String, Value>, unit: &Option<String>, doc: &Option<String>| {
         if let Some(u) = unit {
@@ -117,7 +106,7 @@ fn as_json(m: &Model) -> Value {
     }
     obj["coordinates"] = Value::from(coordinates);
     obj["parameters"] = Value::from(parameters);
-    obj["inputs"] = Value::from(input_names(m));
+    obj["inputs"] = Value::from(m.driven_inputs());
     obj["text"] = Value::from(m.text());
     if m.variant().is_some() || !m.parameter_overrides().is_empty() {
         obj["merged"] = Value::from(m.merged_text());

@@ -27,7 +27,6 @@
 //! for a car `wheelbase`).
 
 use crate::args::{ModelArgs, numbers};
-use crate::cmd::show::input_names;
 use crate::cmd::steer_sim;
 use crate::input::BadInput;
 use crate::report::Element;
@@ -261,7 +260,7 @@ pub fn run(args: SteerArgs) -> anyhow::Result<()> {
             structure: frame.structure,
             steered: &steered,
             plan: &model_plan,
-            inputs: &input_names(m),
+            inputs: &m.driven_inputs(),
             coordinates: &names,
         };
         let mut out = report.text(&reached_pose, phi, error, status, tolerance);

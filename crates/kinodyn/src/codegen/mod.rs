@@ -16,6 +16,8 @@
 //! - [`xdot_function`]: the text of the function, for [`Target::Rust`] or [`Target::C`].
 //! - [`kinematic_xdot_function`]: ẋ = G(q)v of a kinematic model, the same way
 //!   (no solve).
+//! - [`derivation`]: the ẋ function a derivation has (of its kind, with its bindings
+//!   or its parameters folded) and a dynamic model's derivatives of M, b and B.
 //! - [`names`]: how inputs are named in the text (`q1_`), and the prefix of a
 //!   model's functions.
 //! - [`cholesky`]: the unrolled factorisation and substitutions.
@@ -45,6 +47,7 @@
 //! ```
 
 pub mod cholesky;
+pub mod derivation;
 mod kinematic;
 pub mod names;
 mod prelude;

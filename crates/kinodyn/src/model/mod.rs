@@ -431,6 +431,18 @@ impl Model {
     pub fn kinematics_inputs(&self) -> Option<&[String]> {
         self.kinematics_inputs.as_deref()
     }
+    /// The inputs a user drives the model with: the pseudo-velocities v of a
+    /// kinematic model (as the file names them; none when it gives constraints only,
+    /// see [`crate::derive::kinematics`] for the derived names), else the inputs u
+    /// ([`Model::inputs`]).
+    pub fn driven_inputs(&self) -> Vec<String> {
+        match self.kind() {
+            ModelKind::Kinematic => self
+                .kinematics_inputs()
+                .map_or_else(Vec::new, <[String]>::to_vec),
+            _ => self.inputs().to_vec(),
+        }
+    }
 }
 
 fn list_or_none(names: &[&str]) -> String {
