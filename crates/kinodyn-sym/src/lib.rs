@@ -40,8 +40,8 @@ pub use compile::{Tape, compile};
 pub use diff::{diff, jacobian};
 pub use eval::{Bindings, UnboundSymbol, eval};
 pub use expr::{Expr, Func, Node};
-pub use limits::{Limits, SizeLimit, checked, try_normal};
-pub use normal::{equivalent, normal};
+pub use limits::{Limits, SizeLimit, checked};
+pub use normal::{equivalent, normal, try_normal};
 
 pub use parse::{ParseError, parse};
 pub use print::{c_function, latex, latex_matrix, rust_function};

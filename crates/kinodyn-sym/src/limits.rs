@@ -25,8 +25,8 @@
 //! that would be too large stays unexpanded, an atom of the normal form (its value is
 //! unchanged, but identities through it are no longer decided), and the first limit
 //! hit is recorded for the thread as a [`SizeLimit`]. [`checked`] runs a computation
-//! and returns that record as an error; [`try_normal`] is [`normal`](fn@crate::normal)
-//! under [`checked`]. Inside [`checked`], once a limit is hit, the rest of the
+//! and returns that record as an error; [`crate::normal::try_normal`] is
+//! [`normal`](fn@crate::normal) under [`checked`]. Inside [`checked`], once a limit is hit, the rest of the
 //! computation converts each expression to a single atom without expanding
 //! anything, so that it ends quickly; its result is discarded.
 //!
@@ -35,7 +35,8 @@
 //! that a program sets them once and every thread follows.
 //!
 //! ```
-//! use kinodyn_sym::limits::{Limits, SizeLimit, try_normal};
+//! use kinodyn_sym::limits::{Limits, SizeLimit};
+//! use kinodyn_sym::try_normal;
 //! use kinodyn_sym::parse;
 //! let e = parse("(a+b+c+d+e+f+g+h+i+j+k+l+m+n+o+p+q+r+s+t+u+v+w+x+y+z)^8").unwrap();
 //! let err: SizeLimit = try_normal(&e, &Limits::default()).unwrap_err();
@@ -259,11 +260,6 @@ pub fn checked_as<R>(what: &str, f: impl FnOnce() -> R) -> Result<R, SizeLimit> 
         }
         limit
     })
-}
-
-/// `normal(e)` under the limits `l`: the normal form, or the limit it hits.
-pub fn try_normal(e: &Expr, l: &Limits) -> Result<Expr, SizeLimit> {
-    with_limits(*l, || checked(|| crate::normal::normal(e)))
 }
 
 /// Records that `kind` was hit (size `needed` against `limit`); the first record of a

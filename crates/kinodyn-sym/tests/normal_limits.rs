@@ -2,7 +2,8 @@
 //! quickly with a typed error naming the expression, never an abort; inputs whose
 //! expansion is small are computed, quickly.
 
-use kinodyn_sym::limits::{LimitKind, Limits, checked, try_normal, with_limits};
+use kinodyn_sym::limits::{LimitKind, Limits, checked, with_limits};
+use kinodyn_sym::try_normal;
 use kinodyn_sym::{Expr, Symbol, diff, eval, normal, parse};
 use std::time::{Duration, Instant};
 

@@ -23,7 +23,7 @@
 //!   where two of sin(x), cos(x), tan(x) occur; sin(a + b), cos(a + b) from the
 //!   sines and cosines of a and b where those are computed anyway.
 
-use super::CompileError;
+use super::error::CompileError;
 use super::instr::{Instr, Reg};
 use crate::expr::{Expr, Func, Node};
 use crate::rational::Rational;

@@ -63,6 +63,7 @@
 //! assert!((out[1] - 2.0 * 0.5f64.cos()).abs() < 1e-15);
 //! ```
 
+mod error;
 mod exec;
 mod factor;
 mod fuse;
@@ -76,28 +77,13 @@ mod scalar;
 mod tape;
 mod trig;
 
+pub use error::CompileError;
 pub use instr::{Instr, Reg};
 pub use scalar::Scalar;
 pub use tape::{Tape, Workspace};
 
 use crate::expr::Expr;
 use crate::symbol::Symbol;
-
-/// Why a list of expressions could not be compiled.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum CompileError {
-    /// A symbol of an expression is not among the inputs.
-    #[error("symbol `{symbol}` in expression {index} is not among the inputs")]
-    UnboundSymbol {
-        /// The symbol's name.
-        symbol: String,
-        /// Index (0-based) of the first expression containing it.
-        index: usize,
-    },
-    /// A symbol is listed twice among the inputs.
-    #[error("input `{0}` is listed more than once")]
-    DuplicateInput(String),
-}
 
 /// The tape computing `exprs` (outputs, in order) from `inputs` (in order).
 ///

@@ -8,10 +8,8 @@
 //! terms, so exp(a)·exp(b) = exp(a + b); every other function is an atom of its
 //! normalised arguments.
 //!
-//! Out of the normal form: a sum of terms c · x^e · {cos, sin}(k·θ) over a common
-//! denominator, built with the expression constructors (structural order, so the same
-//! normal form always prints the same way), with each trigonometric argument's sign
-//! chosen by that order.
+//! Out of the normal form: [`to_expr`] and [`poly_to_expr`], through
+//! [`super::output::ExprBuilder`].
 
 use super::frac::Frac;
 use super::generator::{self, Gen};
@@ -37,6 +35,7 @@ struct Memo {
 
 /// The normal form of `e`.
 pub fn from_expr(e: &Expr) -> Frac {
+    super::frac::register_radicand_form(from_expr);
     let mut memo = Memo {
         index: FxHashMap::with_capacity_and_hasher(32, Default::default()),
         ..Memo::default()
@@ -48,15 +47,7 @@ pub fn from_expr(e: &Expr) -> Frac {
 fn atom(e: Expr) -> Frac {
     match e.node() {
         Node::Num(r) => Frac::constant(r.clone()),
-        _ => Frac::poly(atom_poly(e)),
-    }
-}
-
-/// The polynomial that is the one generator `e`, an atom (a constant stays a constant).
-pub(super) fn atom_poly(e: Expr) -> Poly {
-    match e.node() {
-        Node::Num(r) => Poly::constant(r.clone()),
-        _ => Poly::generator(generator::id_of(Gen::Atom(e))),
+        _ => Frac::poly(Poly::atom(e)),
     }
 }
 
@@ -306,56 +297,4 @@ pub fn to_expr(f: &Frac) -> Expr {
 /// The expression of a polynomial.
 pub fn poly_to_expr(p: &Poly) -> Expr {
     ExprBuilder::new().poly(p)
-}
-
-/// The expression of a polynomial through the general constructors: the reference
-/// that [`ExprBuilder`] reproduces, and its route for atoms.
-pub(super) fn poly_to_expr_general(p: &Poly) -> Expr {
-    Expr::add_all(p.terms.iter().map(term_to_expr))
-}
-
-fn term_to_expr(t: &Term) -> Expr {
-    let mono = t.mono.factors();
-    let mut factors = Vec::with_capacity(mono.len() + 2);
-    let mut coef = t.coef.clone();
-    for &(g, e) in mono {
-        factors.push(generator::to_expr(g).powi(i64::from(e)));
-    }
-    if !t.trig.is_one() {
-        let (trig, flip) = trig_expr(t.trig);
-        if flip && t.trig.is_sin() {
-            coef = -coef;
-        }
-        factors.push(trig);
-    }
-    factors.push(Expr::num(coef));
-    Expr::mul_all(factors)
-}
-
-/// cos(k·θ) or sin(k·θ) as an expression, and whether the argument was negated (so
-/// that its first term in structural order is positive; sin then changes sign).
-pub(super) fn trig_expr(trig: TrigId) -> (Expr, bool) {
-    let mut arg = freq_expr(trig.freq());
-    let flip = leading_negative(&arg);
-    if flip {
-        arg = -arg;
-    }
-    let e = if trig.is_sin() { arg.sin() } else { arg.cos() };
-    (e, flip)
-}
-
-fn freq_expr(freq: &[(u32, Rational)]) -> Expr {
-    Expr::add_all(
-        freq.iter()
-            .map(|(g, k)| Expr::num(k.clone()) * generator::to_expr(*g)),
-    )
-}
-
-/// Whether the first term of `arg`, in structural order, has a negative coefficient.
-fn leading_negative(arg: &Expr) -> bool {
-    let first = match arg.node() {
-        Node::Add(xs) => xs[0].clone(),
-        _ => arg.clone(),
-    };
-    first.split_coefficient().1.is_negative()
 }

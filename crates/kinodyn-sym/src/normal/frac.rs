@@ -11,7 +11,20 @@ use super::laurent;
 use super::monomial::{Mono, MonoId};
 use super::poly::Poly;
 use super::trig::TrigId;
+use crate::expr::Expr;
 use crate::rational::Rational;
+use std::sync::OnceLock;
+
+/// The normal form of a radicand a, for (a^(1/q))^q = a in products. Bringing an
+/// expression to normal form ([`super::convert::from_expr`]) multiplies the fractions
+/// here, so the conversion is handed in rather than called from here: it registers
+/// itself before it converts anything, and a root atom only comes out of a conversion.
+static RADICAND_FORM: OnceLock<fn(&Expr) -> Frac> = OnceLock::new();
+
+/// Makes `form` the normal form of radicands (the first registration stays).
+pub(super) fn register_radicand_form(form: fn(&Expr) -> Frac) {
+    let _ = RADICAND_FORM.set(form);
+}
 
 /// N/D, D ≠ 0.
 #[derive(Clone, PartialEq, Eq, Hash, Debug)]
@@ -162,8 +175,11 @@ impl Frac {
         if !needs(&self.num) && !needs(&self.den) {
             return self;
         }
-        let num = reduce_poly(&self.num);
-        let den = reduce_poly(&self.den);
+        let Some(&form) = RADICAND_FORM.get() else {
+            return self;
+        };
+        let num = reduce_poly(&self.num, form);
+        let den = reduce_poly(&self.den, form);
         match den.recip() {
             Some(inv) => num.mul(&inv),
             // A denominator such as (0^(1/3))^100 vanishes once reduced: the quotient is
@@ -173,7 +189,8 @@ impl Frac {
     }
 }
 
-fn reduce_poly(p: &Poly) -> Frac {
+/// `p` with (a^(1/q))^q = a applied, `form` giving the normal form of a radicand a.
+fn reduce_poly(p: &Poly, form: fn(&Expr) -> Frac) -> Frac {
     let mut acc = Frac::constant(Rational::ZERO);
     // Structural order, so that generators met on the way get ids in a fixed order.
     for t in p.structural_terms() {
@@ -182,12 +199,12 @@ fn reduce_poly(p: &Poly) -> Frac {
         for &(g, e) in t.mono.factors() {
             match generator::root(g) {
                 Some((q, radicand)) if e >= q => {
-                    let a = super::convert::from_expr(&radicand);
+                    let a = form(&radicand);
                     let k = i64::from(e / q);
                     // a^k, k ≥ 1; past a size limit, the atom (a)^k of the same value.
                     let ak = a
                         .powi(k)
-                        .unwrap_or_else(|| Frac::poly(super::convert::atom_poly(radicand.powi(k))));
+                        .unwrap_or_else(|| Frac::poly(Poly::atom(radicand.powi(k))));
                     factor = factor.mul(&ak);
                     if e % q > 0 {
                         mono.push((g, e % q));

@@ -19,21 +19,29 @@
 pub mod convert;
 pub mod derivative;
 pub mod frac;
+pub mod general;
 pub mod generator;
 pub mod intern;
 pub mod laurent;
 pub mod monomial;
 pub mod output;
 pub mod poly;
+pub mod term;
 pub mod trig;
 
 use crate::expr::Expr;
+use crate::limits::{Limits, SizeLimit, checked, with_limits};
 pub use frac::Frac;
 
 /// The normal form of `e`, as an expression (deterministic: the same value in normal
 /// form always gives the same expression).
 pub fn normal(e: &Expr) -> Expr {
     convert::to_expr(&convert::from_expr(e))
+}
+
+/// `normal(e)` under the limits `l`: the normal form, or the limit it hits.
+pub fn try_normal(e: &Expr, l: &Limits) -> Result<Expr, SizeLimit> {
+    with_limits(*l, || checked(|| normal(e)))
 }
 
 /// Whether `a` and `b` are the same function, decided exactly in normal form by

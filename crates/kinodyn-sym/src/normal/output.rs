@@ -17,8 +17,8 @@
 //! A polynomial with an atom among its monomials' generators (√a, exp a, …, whose
 //! powers can merge with other factors) goes through the general constructors.
 
-use super::convert::{poly_to_expr_general, trig_expr};
 use super::frac::Frac;
+use super::general::{terms_to_expr, trig_expr};
 use super::generator::{self, Gen};
 use super::monomial::MonoId;
 use super::poly::{Poly, Term};
@@ -71,7 +71,7 @@ impl ExprBuilder {
         for t in &p.terms {
             match self.term(t) {
                 Some(e) => terms.push(e),
-                None => return poly_to_expr_general(p),
+                None => return terms_to_expr(&p.terms),
             }
         }
         match terms.len() {
@@ -196,9 +196,9 @@ mod tests {
         for s in cases {
             let f = from_expr(&parse(s).unwrap());
             let mut b = ExprBuilder::new();
-            assert_eq!(b.poly(&f.num), poly_to_expr_general(&f.num), "{s}");
+            assert_eq!(b.poly(&f.num), terms_to_expr(&f.num.terms), "{s}");
             // Again through the warm caches.
-            assert_eq!(b.poly(&f.num), poly_to_expr_general(&f.num), "{s} (cached)");
+            assert_eq!(b.poly(&f.num), terms_to_expr(&f.num.terms), "{s} (cached)");
         }
     }
 }

@@ -7,51 +7,22 @@
 //! (the leading term that normalises a denominator), the structural order of
 //! [`Term::structural_cmp`] is used instead.
 
-use super::convert::poly_to_expr;
+use super::general::terms_to_expr;
+use super::generator::{self, Gen};
 use super::monomial::MonoId;
+use super::term::key;
 use super::trig::{self, TrigId};
-use crate::expr::Expr;
+use crate::expr::{Expr, Node};
 use crate::limits;
 use crate::rational::Rational;
 use std::cmp::Ordering;
 
 pub use super::monomial::Mono;
-
-/// One term c · x^e · trig.
-#[derive(Clone, PartialEq, Eq, Hash, Debug)]
-pub struct Term {
-    /// The rational coefficient, nonzero.
-    pub coef: Rational,
-    /// The monomial x^e.
-    pub mono: MonoId,
-    /// The trigonometric part (cos 0 = 1 when absent).
-    pub trig: TrigId,
-}
-
-impl Term {
-    /// The sort key: monomial id, then trigonometric id.
-    pub fn key(&self) -> u64 {
-        key(self.mono, self.trig)
-    }
-
-    /// The structural order: by the monomial's factors, then sin after cos, then the
-    /// frequency vector (independent of id creation order for the same generators).
-    pub fn structural_cmp(&self, other: &Term) -> Ordering {
-        (self.mono.factors(), self.trig.is_sin(), self.trig.freq()).cmp(&(
-            other.mono.factors(),
-            other.trig.is_sin(),
-            other.trig.freq(),
-        ))
-    }
-}
+pub use super::term::Term;
 
 /// The maximal runs of terms with the same monomial.
 fn mono_runs(terms: &[Term]) -> Vec<&[Term]> {
     terms.chunk_by(|a, b| a.mono == b.mono).collect()
-}
-
-fn key(m: MonoId, t: TrigId) -> u64 {
-    (u64::from(m.index()) << 32) | u64::from(t.index())
 }
 
 /// A sum of terms in canonical order.
@@ -65,6 +36,15 @@ impl Poly {
     /// 0
     pub fn zero() -> Poly {
         Poly::default()
+    }
+
+    /// The polynomial that is the one generator `e`, an atom (a constant stays a
+    /// constant).
+    pub fn atom(e: Expr) -> Poly {
+        match e.node() {
+            Node::Num(r) => Poly::constant(r.clone()),
+            _ => Poly::generator(generator::id_of(Gen::Atom(e))),
+        }
     }
 
     /// The constant c.
@@ -218,7 +198,9 @@ impl Poly {
     pub fn mul(&self, other: &Poly) -> Poly {
         match self.try_mul(other) {
             Some(p) => p,
-            None => Poly::unexpanded(|| Expr::mul_all([poly_to_expr(self), poly_to_expr(other)])),
+            None => Poly::unexpanded(|| {
+                Expr::mul_all([terms_to_expr(&self.terms), terms_to_expr(&other.terms)])
+            }),
         }
     }
 
@@ -227,9 +209,9 @@ impl Poly {
     /// is discarded, so the atom is a placeholder and `e` is not built.
     fn unexpanded(e: impl FnOnce() -> Expr) -> Poly {
         if limits::tripped() {
-            return super::convert::atom_poly(limits::placeholder());
+            return Poly::atom(limits::placeholder());
         }
-        super::convert::atom_poly(e())
+        Poly::atom(e())
     }
 
     /// self · other, or `None` (the limit recorded) when the product would break a
@@ -340,7 +322,7 @@ impl Poly {
     /// (see [`Poly::mul`]).
     pub fn powu(&self, n: u32) -> Poly {
         self.try_powu(n).unwrap_or_else(|| {
-            Poly::unexpanded(|| Expr::pow(poly_to_expr(self), Expr::int(i64::from(n))))
+            Poly::unexpanded(|| Expr::pow(terms_to_expr(&self.terms), Expr::int(i64::from(n))))
         })
     }
 
