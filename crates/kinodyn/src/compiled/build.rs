@@ -6,6 +6,7 @@
 //! folded in as exact constants. [`super::family`] builds the systems of one model
 //! that differ only in parameter values.
 
+use super::names::{coordinate_names, symbol_names};
 use super::{
     CompiledKinematics, CompiledSystem, CompiledSystemError, DynamicSystem, ExtendedSystem, Form,
     KinematicSystem, MultiplierSystem, PseudoAccelerationSystem, ReducedSystem, SystemSpec,
@@ -79,18 +80,4 @@ fn kinematic_system(model: &Model) -> Result<KinematicSystem, CompiledSystemErro
         coordinate_names(model),
         symbol_names(&k.inputs),
     ))
-}
-
-/// The names of symbols, owned.
-pub(super) fn symbol_names(symbols: &[kinodyn_sym::Symbol]) -> Vec<String> {
-    symbols.iter().map(|s| s.name().to_string()).collect()
-}
-
-/// The names of the n coordinates q, owned.
-pub(super) fn coordinate_names(model: &Model) -> Vec<String> {
-    model
-        .coordinate_names()
-        .iter()
-        .map(|s| s.to_string())
-        .collect()
 }

@@ -8,7 +8,7 @@
 //! The symbolic ẋ = f(x) + g(x)a is [`crate::dynamic_extension`]'s; this is the
 //! one a simulation runs.
 
-use super::build::symbol_names;
+use super::names::symbol_names;
 use super::{CompiledKinematics, CompiledSystemError, Form};
 use crate::derive::kinematics;
 use crate::model::Model;

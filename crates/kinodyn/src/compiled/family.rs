@@ -16,7 +16,8 @@
 //!   [`CompiledSystem::InvalidDraw`]: a run of it ends with the status `non_finite`
 //!   and the reason, and the other runs go on.
 
-use super::build::{applicable_form, coordinate_names, symbol_names};
+use super::build::applicable_form;
+use super::names::{coordinate_names, symbol_names};
 use super::{
     CompiledDynamics, CompiledSystem, CompiledSystemError, DynamicSystem, Form, InvalidDraw,
     MultiplierSystem, ParametricKinematicSystem, ReducedSystem, SystemSpec, dynamic_state_names,

@@ -46,6 +46,7 @@ mod form;
 mod kinematics;
 pub mod lu;
 mod multipliers;
+mod names;
 mod parametric_kinematics;
 mod reduced;
 mod system;

@@ -11,8 +11,9 @@
 //! M⁻¹ = adj(M)/det(M) written out in normal form: `f`, `g`, `xdot` and, with the
 //! Jacobians, `dfdx`, `dfdu`.
 
+use super::DeriveError;
+use super::parts::{Factored, Parts, Velocities};
 use super::state_form::{jacobians, state_derivative};
-use super::{DeriveError, Factored, Parts, Velocities};
 use crate::derive::report::{Entry, Key, Report, Value};
 use crate::mechanics::{EquationsOfMotion, MechanicsError, control_form, equations_of_motion};
 use crate::model::Model;

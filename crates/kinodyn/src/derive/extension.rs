@@ -3,8 +3,10 @@
 //! ẋ = f(x) + g(x)a with f = (G(q)v, 0), g = (0, I): `G`, `A` (where the model has
 //! constraints), `f`, `g`, `xdot` and, on request, ∂ẋ/∂x and ∂ẋ/∂a.
 
+use super::constraints::constraint_matrix;
+use super::parts::{Parts, Velocities};
 use super::state_form::jacobians;
-use super::{DeriveError, Parts, Velocities, constraint_matrix, kinematics};
+use super::{DeriveError, kinematics};
 use crate::derive::report::{Entry, Key, Report, Value};
 use crate::model::Model;
 use crate::nonholonomic_reduction::dynamic_extension;

@@ -3,8 +3,10 @@
 //! driftless control form f(x) = 0, g(x) = G(q), ẋ = G(q)v and, on request, the
 //! Jacobians ∂ẋ/∂q and ∂ẋ/∂v.
 
+use super::constraints::constraint_matrix;
+use super::parts::{Parts, Velocities};
 use super::state_form::{jacobians, shorter_normal, state_derivative};
-use super::{DeriveError, Kinematics, Parts, Velocities, constraint_matrix, kinematics};
+use super::{DeriveError, Kinematics, kinematics};
 use crate::derive::report::{Entry, Key, Report, Value};
 use crate::model::Model;
 use kinodyn_sym::{Expr, Symbol};

@@ -46,6 +46,7 @@
 //! ```
 
 mod bindings;
+mod constraints;
 pub mod control_system;
 pub mod derivatives;
 mod dynamic;
@@ -53,20 +54,22 @@ mod error;
 mod extension;
 mod kinematic;
 pub mod kinematics;
+mod parts;
 mod reduced;
 pub mod report;
 mod state_form;
 
 pub use bindings::Bindings;
+pub use constraints::constraint_matrix;
 pub use control_system::{FieldsMethod, control_system};
 pub use derivatives::{DynamicsDerivatives, dynamics_derivatives};
 pub use dynamic::acceleration_symbols;
 pub use error::DeriveError;
 pub use kinematics::{Kinematics, kinematics};
+pub use parts::{Factored, Velocities};
 pub use report::{Depends, Entry, Key, Report, Value};
 pub use state_form::state_derivative;
 
-use crate::constraints::pfaffian::gradient;
 use crate::mechanics::EquationsOfMotion;
 use crate::model::{Model, ModelKind, WrongKind};
 use kinodyn_sym::{Expr, Symbol};
@@ -81,29 +84,6 @@ pub struct DeriveOptions {
     /// A dynamic model (n ≤ 3): f, g, ẋ with M⁻¹ = adj(M)/det(M) written out, instead
     /// of the factored form.
     pub explicit_inverse: bool,
-}
-
-/// The velocity part of the state, after q.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Velocities {
-    /// None: the state is q (a kinematic model).
-    None,
-    /// The velocities q̇ of the coordinates (a dynamic model, x = (q, q̇)).
-    Coordinates(Vec<Symbol>),
-    /// The pseudo-velocities v (x = (q, v): a nonholonomic dynamic model, a dynamic
-    /// extension).
-    Pseudo(Vec<Symbol>),
-}
-
-/// The control form of a dynamic model left factored, as the lecture writes it:
-/// x = (q, q̇), f(x) = (q̇, −M(q)⁻¹b(q, q̇)), g(x) = (0, M(q)⁻¹B(q)), naming M, b and B
-/// (entries of the report) instead of writing M⁻¹ out.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Factored {
-    /// q̇ (n), the upper half of f.
-    pub velocities: Vec<Symbol>,
-    /// u (m), the columns of g.
-    pub inputs: Vec<Symbol>,
 }
 
 /// Everything derived from a model (see the module docs).
@@ -132,16 +112,6 @@ pub struct Derivation {
     pub bindings: Bindings,
     /// Whether the Jacobians were asked for.
     pub jacobians: bool,
-}
-
-/// What a kind's module derives, before binding.
-struct Parts {
-    report: Report<Expr>,
-    velocities: Velocities,
-    accelerations: Vec<Symbol>,
-    kinematics: Option<Kinematics>,
-    equations: Option<EquationsOfMotion>,
-    factored: Option<Factored>,
 }
 
 /// The objects of `model` (see the module docs), with `options.overrides` bound.
@@ -190,13 +160,4 @@ pub fn derive(model: &Model, options: &DeriveOptions) -> Result<Derivation, Deri
         bindings,
         jacobians,
     })
-}
-
-/// A(q), n × k, of a model: one column per Pfaffian row (as written), then ∇hᵢ for
-/// each holonomic hᵢ(q) = 0; `None` without constraints.
-pub fn constraint_matrix(model: &Model) -> Option<Vec<Vec<Expr>>> {
-    let q = model.coordinate_symbols();
-    let mut rows: Vec<Vec<Expr>> = model.pfaffian().to_vec();
-    rows.extend(model.holonomic().iter().map(|h| gradient(h, &q)));
-    (!rows.is_empty()).then(|| state_form::constraint_columns(&rows, q.len()))
 }

@@ -13,8 +13,9 @@
 //!   pseudo-accelerations `<v>_dot`;
 //! - with the Jacobians, `dfdx` = ∂ẋ/∂x and `dfdu` = g.
 
+use super::parts::{Parts, Velocities};
 use super::state_form::{constraint_columns, state_derivative};
-use super::{DeriveError, Kinematics, Parts, Velocities};
+use super::{DeriveError, Kinematics};
 use crate::constrained_dynamics::ConstrainedDynamics;
 use crate::derive::report::{Entry, Key, Report, Value};
 use crate::model::Model;

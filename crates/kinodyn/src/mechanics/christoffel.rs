@@ -5,7 +5,7 @@
 //! (Ṁ − 2C = ∂M/∂q · q̇ − 2C has entries Σₖ (∂Mⱼₖ/∂qᵢ − ∂Mᵢₖ/∂qⱼ) q̇ₖ).
 
 use super::accumulate::{Sum, monomial1, monomial2};
-use super::euler_lagrange::{MassDerivatives, mass_derivatives};
+use super::mass_derivatives::{MassDerivatives, mass_derivatives};
 use kinodyn_sym::normal::Frac;
 use kinodyn_sym::normal::convert::{from_expr, to_expr};
 use kinodyn_sym::normal::generator::sym_id;

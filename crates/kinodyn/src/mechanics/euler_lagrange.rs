@@ -8,41 +8,10 @@
 //! where (Ṁq̇)ᵢ = Σⱼₖ ∂Mᵢⱼ/∂qₖ q̇ₖ q̇ⱼ and ½∇ᵢ(q̇ᵀMq̇) = ½ Σⱼₖ ∂Mⱼₖ/∂qᵢ q̇ⱼ q̇ₖ: the
 //! velocity product terms (Coriolis and centrifugal forces, N or N m).
 
-use super::derivative::derivative;
+use super::mass_derivatives::mass_derivatives;
 use kinodyn_sym::normal::Frac;
 use kinodyn_sym::normal::convert::{from_expr, to_expr};
 use kinodyn_sym::{Expr, Symbol};
-
-/// ∂M/∂q of a symmetric M (n × n), kept sparse: the derivatives ∂Mᵢⱼ/∂qₖ (i ≤ j)
-/// that are not identically 0, each computed once. Memory grows with their number,
-/// not as n³: a 400-coordinate diagonal M has 400 entries and at most 160 000
-/// derivatives to try, of which a constant M keeps none.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct MassDerivatives {
-    /// (i, j, k, ∂Mᵢⱼ/∂qₖ) with i ≤ j and the derivative ≢ 0.
-    pub(crate) entries: Vec<(usize, usize, usize, Frac)>,
-}
-
-/// ∂Mᵢⱼ/∂qₖ for all i ≤ j and k, skipping the entries that are 0 and the derivatives
-/// that vanish.
-pub(crate) fn mass_derivatives(m: &[Vec<Frac>], q: &[Symbol]) -> MassDerivatives {
-    let n = m.len();
-    let mut entries = Vec::new();
-    for i in 0..n {
-        for j in i..n {
-            if m[i][j].is_zero() {
-                continue;
-            }
-            for (k, &qk) in q.iter().enumerate() {
-                let d = derivative(&m[i][j], qk);
-                if !d.is_zero() {
-                    entries.push((i, j, k, d));
-                }
-            }
-        }
-    }
-    MassDerivatives { entries }
-}
 
 /// Ṁq̇ − ½∇_q(q̇ᵀMq̇) (n entries) for a symmetric M(q) (n × n) in the coordinates q
 /// with velocities q̇, in normal form. Serves M of a dynamic model and K(q) of a

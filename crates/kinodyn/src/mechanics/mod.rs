@@ -30,6 +30,7 @@ pub mod derivative;
 pub mod dissipation;
 pub mod euler_lagrange;
 pub mod kinetic_energy;
+mod mass_derivatives;
 pub mod potential;
 
 mod accumulate;
@@ -157,7 +158,7 @@ fn derive_equations_of_motion(model: &Model) -> Result<EquationsOfMotion, Mechan
     let v = potential::potential_frac(model.bodies(), model.gravity(), model.potential());
     let grad_v: Vec<Frac> = q.iter().map(|&s| derivative::derivative(&v, s)).collect();
     let external = dissipation::external_forces_frac(model.forces(), model.dissipation(), &qdot);
-    let dm = euler_lagrange::mass_derivatives(&m, &q);
+    let dm = mass_derivatives::mass_derivatives(&m, &q);
     let velocity = christoffel::velocity_terms(&dm, &qdot);
     let b = euler_lagrange::bias(&velocity, &grad_v, &external);
     let t = kinetic_energy::kinetic_energy_frac(&m, &qdot);

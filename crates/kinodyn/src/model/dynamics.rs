@@ -7,13 +7,12 @@
 //! `potential` V(q); `forces` f_ext(q, q̇) (n entries); `dissipation` R(q, q̇);
 //! `input_matrix` B(q), n × m, required when there are m > 0 inputs.
 
-use super::Dynamics;
+use super::context::Ctx;
 use super::error::{ErrorKind, ModelError};
-use super::expression::{Ctx, Dim, expr, matrix, vector};
-use super::file::{RawBody, RawModel};
-use super::load::section_span;
+use super::expression::{Dim, expr, matrix, vector};
+use super::file::{RawBody, RawModel, section_span};
 use super::scope::{Allowed, Scope};
-use super::types::Body;
+use super::types::{Body, Dynamics};
 use kinodyn_sym::{Expr, equivalent};
 
 /// The dynamics of `raw`, for n coordinates and m inputs.

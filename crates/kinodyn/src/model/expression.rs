@@ -5,48 +5,12 @@
 //! the string's span, plus one for the opening quote (three for `"""`), plus the
 //! parser's offset; a string with escapes is placed at its start.
 
+use super::context::Ctx;
 use super::error::{ErrorKind, ModelError};
 use super::file::{Matrix, RawExpr, Row};
 use super::scope::{Allowed, Scope};
 use kinodyn_sym::{Expr, Rational, parse};
-use std::ops::Range;
-use std::sync::Arc;
 use toml::Spanned;
-
-/// Where errors go: the file's name and text.
-pub(crate) struct Ctx<'a> {
-    pub origin: &'a str,
-    pub text: &'a Arc<str>,
-}
-
-impl Ctx<'_> {
-    /// An error of `kind` at `span`.
-    pub fn err(
-        &self,
-        kind: ErrorKind,
-        span: Option<Range<usize>>,
-        message: impl Into<String>,
-    ) -> ModelError {
-        ModelError::at(kind, self.origin, self.text, span, message)
-    }
-
-    /// The file offset of byte `offset` inside the string value `value` written at `span`;
-    /// the start of `span` when the written text is not the value verbatim.
-    pub fn inner_offset(&self, span: &Range<usize>, value: &str, offset: usize) -> usize {
-        let Some(written) = self.text.get(span.clone()) else {
-            return span.start;
-        };
-        let quote = if written.starts_with("\"\"\"") || written.starts_with("'''") {
-            3
-        } else {
-            1
-        };
-        match written.get(quote..quote + value.len()) {
-            Some(inner) if inner == value => span.start + quote + offset,
-            _ => span.start,
-        }
-    }
-}
 
 /// A size the file must match: `n` things, one per `what`.
 #[derive(Clone, Copy)]

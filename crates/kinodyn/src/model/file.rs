@@ -8,6 +8,7 @@ use serde::Deserialize;
 use serde::de::{self, Deserializer, MapAccess, Visitor};
 use std::fmt;
 use std::marker::PhantomData;
+use std::ops::Range;
 use toml::Spanned;
 
 /// A list of spanned expressions (one row of a matrix, a gravity vector, …).
@@ -234,4 +235,23 @@ pub(crate) struct RawModel {
     pub constraints: Option<RawConstraints>,
     pub kinematics: Option<RawKinematics>,
     pub variants: Option<OrderedMap<RawVariant>>,
+}
+
+/// The span of the header `[name]` / `[[name]]`, or of the first line `name.…`, if any.
+pub(crate) fn section_span(text: &str, name: &str) -> Option<Range<usize>> {
+    let heads = [
+        format!("[{name}]"),
+        format!("[[{name}]]"),
+        format!("{name}."),
+    ];
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let t = line.trim_start();
+        let start = offset + line.len() - t.len();
+        if heads.iter().any(|h| t.starts_with(h.as_str())) {
+            return Some(start..start + t.trim_end().len());
+        }
+        offset += line.len();
+    }
+    None
 }

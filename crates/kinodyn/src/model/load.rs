@@ -6,10 +6,11 @@
 //! (satisfiable holonomic constraints, a mass matrix with det ≢ 0, a given G that fits
 //! the constraints: see `semantics.rs`). The first mistake found is reported.
 
+use super::context::Ctx;
 use super::dynamics::dynamics;
 use super::error::{ErrorKind, ModelError};
-use super::expression::{Ctx, Dim, matrix, vector};
-use super::file::{RawKind, RawModel};
+use super::expression::{Dim, matrix, vector};
+use super::file::{RawKind, RawModel, section_span};
 use super::scope::{Allowed, Role, Scope};
 use super::types::{Coordinate, CoordinateKind, Extension, Parameter};
 use super::{Model, semantics, variant};
@@ -376,23 +377,4 @@ fn declare_names(
 fn stem(origin: &str) -> String {
     let base = origin.rsplit(['/', '\\']).next().unwrap_or(origin);
     base.strip_suffix(".toml").unwrap_or(base).to_string()
-}
-
-/// The span of the header `[name]` / `[[name]]`, or of the first line `name.…`, if any.
-pub(crate) fn section_span(text: &str, name: &str) -> Option<Range<usize>> {
-    let heads = [
-        format!("[{name}]"),
-        format!("[[{name}]]"),
-        format!("{name}."),
-    ];
-    let mut offset = 0;
-    for line in text.split_inclusive('\n') {
-        let t = line.trim_start();
-        let start = offset + line.len() - t.len();
-        if heads.iter().any(|h| t.starts_with(h.as_str())) {
-            return Some(start..start + t.trim_end().len());
-        }
-        offset += line.len();
-    }
-    None
 }

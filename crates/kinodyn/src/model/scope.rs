@@ -7,8 +7,8 @@
 //! `dynamics.forces` and `dynamics.dissipation`; inputs, pseudo-velocities, body names
 //! and time `t` in none.
 
+use super::context::Ctx;
 use super::error::{ErrorKind, ModelError};
-use super::expression::Ctx;
 use super::file::RawExpr;
 use kinodyn_sym::{Expr, Func};
 use std::collections::HashMap;

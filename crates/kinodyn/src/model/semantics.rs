@@ -18,8 +18,8 @@
 //!   ([`crate::constraints::check_feasible_directions`]) and rank G = n − rank A at
 //!   random points, so that G spans all the feasible directions and no others.
 
+use super::context::Ctx;
 use super::error::{ErrorKind, ModelError};
-use super::expression::Ctx;
 use super::{Model, Parameter};
 use crate::constraints::bareiss;
 use crate::constraints::feasible_directions::check_feasible_directions;

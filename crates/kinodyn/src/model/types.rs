@@ -105,3 +105,16 @@ impl ModelKind {
         }
     }
 }
+
+/// The symbolic dynamics of a model: T = ½ q̇ᵀM(q)q̇ (given or from bodies), V(q),
+/// f_ext(q, q̇), R(q, q̇) and B(q).
+#[derive(Debug, Clone)]
+pub(crate) struct Dynamics {
+    pub mass_matrix: Option<Vec<Vec<Expr>>>,
+    pub bodies: Vec<Body>,
+    pub gravity: Option<Vec<Expr>>,
+    pub potential: Option<Expr>,
+    pub forces: Option<Vec<Expr>>,
+    pub dissipation: Option<Expr>,
+    pub input_matrix: Vec<Vec<Expr>>,
+}

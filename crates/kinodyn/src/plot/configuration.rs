@@ -6,9 +6,9 @@
 //! Each axis has its own scale (x, y in m and θ in rad are not comparable); the box
 //! is 1 × 1 × 0.85 in those scaled units.
 
-use super::PlotError;
 use super::axes::{self, TICK_FONT, TITLE_FONT};
 use super::data::Data;
+use super::error::PlotError;
 use super::svg::{Anchor, GRID, INK, PALETTE, Panel, Style, Svg};
 
 /// Azimuth of the viewer (rad), measured from the x axis.

@@ -45,6 +45,7 @@
 mod axes;
 pub mod configuration;
 mod data;
+mod error;
 pub mod labels;
 pub mod model_vehicle;
 pub mod path;
@@ -52,36 +53,12 @@ mod svg;
 pub mod time_series;
 
 pub use data::{CsvError, Data};
+pub use error::PlotError;
 pub use model_vehicle::model_trajectory_options;
 pub use path::{PathOptions, Vehicle};
 
 use serde::Serialize;
 use svg::{Anchor, INK, Panel, Svg};
-
-/// Why a picture could not be drawn.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum PlotError {
-    /// A column the picture needs is not in the data.
-    #[error("no column `{name}` for the {role} picture; the data has {available}")]
-    UnknownColumn {
-        /// The picture asking: "xy" (path), "config" or "series".
-        role: &'static str,
-        /// The missing name.
-        name: String,
-        /// The columns there are, comma separated.
-        available: String,
-    },
-}
-
-impl PlotError {
-    fn unknown(role: &'static str, name: &str, data: &Data) -> PlotError {
-        PlotError::UnknownColumn {
-            role,
-            name: name.to_string(),
-            available: data.names().join(", "),
-        }
-    }
-}
 
 /// The path in the plane as an SVG document.
 ///

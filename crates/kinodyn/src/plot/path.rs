@@ -7,9 +7,9 @@
 //! wheels at the steering angle φ where the data has it); a [`Vehicle::Arrow`] is a
 //! triangle of 6 % of the path's extent.
 
-use super::PlotError;
 use super::axes::{self, AxisSpec, Rect, Scale};
 use super::data::Data;
+use super::error::PlotError;
 use super::svg::{Anchor, INK, PALETTE, Panel, Style, Svg};
 
 /// How the vehicle is drawn along a path.

@@ -1,9 +1,9 @@
 //! Time series: one panel per series, stacked, all on the same time axis (s); the
 //! time's tick labels and title under the lowest panel only.
 
-use super::PlotError;
 use super::axes::{self, AxisSpec, Rect, Scale, TITLE_FONT};
 use super::data::Data;
+use super::error::PlotError;
 use super::svg::{Anchor, INK, PALETTE, Panel, Style, Svg};
 
 /// Margins (px): left (tick labels), right, top (the picture's title).

@@ -30,7 +30,7 @@
 //!   recorded (non-finite, or over `max_samples`) it ends with the recorder's
 //!   status.
 
-use super::Options;
+use super::options::Options;
 use super::record::Recorder;
 use super::rhs::Rhs;
 use super::step_factor::Power;

@@ -34,33 +34,6 @@
 use super::dop853_tableau::{A, B, BHH, C, D, ER};
 use super::lanes::Lanes;
 
-/// Tolerances and step limits of DOP853 (the fields of
-/// [`Dopri5Options`](super::Dopri5Options), in a type of its own so that a
-/// method's options name the method).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Dop853Options {
-    /// Relative tolerance (> 0).
-    pub rtol: f64,
-    /// Absolute tolerance (> 0), in the units of each state.
-    pub atol: f64,
-    /// Initial step (s); estimated (HINIT) when `None`.
-    pub h0: Option<f64>,
-    /// Largest step (s); t_f − t₀ when `None`.
-    pub h_max: Option<f64>,
-}
-
-impl Default for Dop853Options {
-    /// rtol = 1e-6, atol = 1e-9 (as DOPRI5's).
-    fn default() -> Self {
-        Dop853Options {
-            rtol: 1e-6,
-            atol: 1e-9,
-            h0: None,
-            h_max: None,
-        }
-    }
-}
-
 /// The stages of one DOP853 step for n states, with the step's solution, error
 /// estimate and dense output (allocated once per run).
 #[derive(Clone, Debug)]

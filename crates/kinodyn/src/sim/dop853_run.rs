@@ -5,10 +5,11 @@
 //! The stepper is compiled for each n ≤ 8 with its stages in arrays `[f64; n]`
 //! (and once for any n, in vectors), as DOPRI5's.
 
-use super::Options;
 use super::adaptive::{Control, EmbeddedPair, Tolerances};
-use super::dop853::{Dop853Options, Stages};
+use super::dop853::Stages;
 use super::lanes::{self, Lanes, SizedPair};
+use super::options::Dop853Options;
+use super::options::Options;
 use super::rhs::Rhs;
 use super::system::System;
 use super::trajectory::{Status, Trajectory};

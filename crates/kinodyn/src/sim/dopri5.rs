@@ -65,31 +65,6 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Tolerances and step limits of DOPRI5.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Dopri5Options {
-    /// Relative tolerance (> 0).
-    pub rtol: f64,
-    /// Absolute tolerance (> 0), in the units of each state.
-    pub atol: f64,
-    /// Initial step (s); estimated (HINIT) when `None`.
-    pub h0: Option<f64>,
-    /// Largest step (s); t_f − t₀ when `None`.
-    pub h_max: Option<f64>,
-}
-
-impl Default for Dopri5Options {
-    /// rtol = 1e-6, atol = 1e-9.
-    fn default() -> Self {
-        Dopri5Options {
-            rtol: 1e-6,
-            atol: 1e-9,
-            h0: None,
-            h_max: None,
-        }
-    }
-}
-
 /// The stages of one DOPRI5 step for n states, with the step's solution, error
 /// estimate and dense output (allocated once per run).
 #[derive(Clone, Debug)]

@@ -6,10 +6,11 @@
 //! (and once for any n, in vectors), so that the stage sums and the error norm
 //! over the states unroll and need no bounds checks.
 
-use super::Options;
 use super::adaptive::{Control, EmbeddedPair, Tolerances};
-use super::dopri5::{Dopri5Options, Stages};
+use super::dopri5::Stages;
 use super::lanes::{self, Lanes, SizedPair};
+use super::options::Dopri5Options;
+use super::options::Options;
 use super::rhs::Rhs;
 use super::system::System;
 use super::trajectory::{Status, Trajectory};

@@ -2,8 +2,8 @@
 //! `[f64; n]` for n ≤ 8, known at compile time so that the loops over the states
 //! unroll and need no bounds checks, and vectors above.
 
-use super::Options;
 use super::adaptive::{self, EmbeddedPair, Tolerances};
+use super::options::Options;
 use super::rhs::Rhs;
 use super::system::System;
 use super::trajectory::Trajectory;

@@ -9,10 +9,10 @@
 //! each step.
 
 use super::event::Watch;
+use super::options::{Method, Options, Output};
 use super::rhs::{Rhs, all_finite, check_finite};
 use super::system::System;
 use super::trajectory::{Status, Trajectory};
-use super::{Method, Options, Output};
 
 /// A guess at the number of samples of a run, to reserve their storage at once
 /// rather than grow it step by step: the grid's size, RK4's steps, or 1,024 for

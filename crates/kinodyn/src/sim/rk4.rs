@@ -9,7 +9,7 @@
 //! only where needed). The run ends with `step_budget` once it has taken the
 //! budget's `max_steps` steps.
 
-use super::Options;
+use super::options::Options;
 use super::record::Recorder;
 use super::rhs::{Rhs, check_finite};
 use super::system::System;

@@ -1,6 +1,6 @@
 //! Tabulated inputs: samples (tᵢ, uᵢ) read from CSV, interpolated in t.
 
-use super::Side;
+use super::side::Side;
 
 /// How a [`Table`] fills in between its times.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
