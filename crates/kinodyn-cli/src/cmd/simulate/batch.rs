@@ -18,9 +18,9 @@
 //!
 //! The batch exits with code 1 when any run ended in a failure status.
 
-use super::Setup;
-use super::output::{self, Names, OutFormat, RunJson, energy_drift};
+use super::output::{self, OutFormat, RunJson, energy_drift};
 use super::progress::Progress;
+use super::setup::{Names, Setup, sim_error};
 use crate::files::AtomicFile;
 use crate::input::BadInput;
 use crate::report::Element;
@@ -270,7 +270,7 @@ fn batch_error(e: BatchError, s: &Setup) -> anyhow::Error {
             ))
             .into()
         }
-        BatchError::Sim(e) => super::sim_error(e),
+        BatchError::Sim(e) => sim_error(e),
     }
 }
 

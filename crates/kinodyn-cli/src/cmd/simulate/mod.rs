@@ -24,48 +24,28 @@ mod inputs;
 mod output;
 mod picture;
 mod progress;
+mod setup;
 mod system;
 
 use crate::args::{ModelArgs, numbers};
 use crate::files::Paths;
 use crate::input::BadInput;
-use clap::{Args, ValueEnum};
-use kinodyn::compiled::{Baumgarte, SystemFamily};
+use clap::Args;
+use kinodyn::compiled::Baumgarte;
 use kinodyn::constraints::{HOLONOMIC_TOLERANCE, check_holonomic};
 use kinodyn::model::Model;
 use kinodyn::sim::{
-    Budget, Dop853Options, Dopri5Options, Input, Method, Options, Output, SimError, Status, System,
-    Trajectory, simulate,
+    Budget, Dop853Options, Dopri5Options, Method, Options, Output, Status, System, Trajectory,
+    simulate,
 };
 use output::{OutFormat, RunJson};
+use setup::{MethodArg, Setup, sim_error};
 use std::cell::Cell;
 use std::path::{Path, PathBuf};
 use system::FormArg;
 
 /// The default relative and absolute tolerances of `--method dopri5` and `dop853`.
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
-
-/// The integrators `simulate` offers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum MethodArg {
-    /// Classical Runge–Kutta of order 4 at the fixed step `--dt`.
-    Rk4,
-    /// Dormand–Prince 5(4), adaptive (`--rtol`, `--atol`).
-    Dopri5,
-    /// Dormand–Prince 8(5,3) (Hairer's DOP853), adaptive (`--rtol`, `--atol`):
-    /// order 8, fewer evaluations than dopri5 at tight tolerances.
-    Dop853,
-}
-
-impl MethodArg {
-    fn name(self) -> &'static str {
-        match self {
-            MethodArg::Rk4 => "rk4",
-            MethodArg::Dopri5 => "dopri5",
-            MethodArg::Dop853 => "dop853",
-        }
-    }
-}
 
 /// Arguments of `kinodyn simulate`.
 #[derive(Debug, Args)]
@@ -160,19 +140,6 @@ pub struct SimulateArgs {
     json: bool,
 }
 
-/// What every run of the command shares: the systems, names, initial state, input
-/// and options.
-struct Setup {
-    model: Model,
-    family: SystemFamily,
-    states: Vec<String>,
-    inputs: Vec<String>,
-    x0: Vec<f64>,
-    input: Input,
-    opts: Options,
-    method: MethodArg,
-}
-
 /// The files of the command: the model file (when MODEL is a path), `--u-table` and
 /// `--segments` read; `--out` and `--plot` written.
 fn paths(args: &SimulateArgs) -> Paths {
@@ -192,17 +159,6 @@ fn paths(args: &SimulateArgs) -> Paths {
         }
     }
     paths
-}
-
-impl Setup {
-    /// The names a run's JSON lists.
-    fn names(&self) -> output::Names<'_> {
-        output::Names {
-            states: &self.states,
-            inputs: &self.inputs,
-            method: self.method.name(),
-        }
-    }
 }
 
 /// Runs `kinodyn simulate`.
@@ -381,17 +337,6 @@ fn check_initial_configuration(
             args.x0
         ))
     })
-}
-
-/// A setup the simulator rejects: its options are user input, named by flag (the
-/// option's field of `Options` in kebab case: `max_steps` is `--max-steps`).
-fn sim_error(e: SimError) -> anyhow::Error {
-    match e {
-        SimError::Option(field, why) => {
-            BadInput(format!("--{}: {why}", field.replace('_', "-"))).into()
-        }
-        _ => anyhow::anyhow!("{e}"),
-    }
 }
 
 /// The one number of the flag `--flag`.

@@ -5,7 +5,7 @@
 //! buffer, never built in memory first: a run of N samples needs the memory of
 //! its samples (8 bytes a value) and a fixed buffer, not that of its text.
 
-use super::Setup;
+use super::setup::{Names, Setup};
 use crate::input::BadInput;
 use crate::report::Element;
 use kinodyn::sim::Trajectory;
@@ -115,17 +115,6 @@ impl Serialize for Params<'_> {
         }
         map.end()
     }
-}
-
-/// The names a run's JSON lists: its states, inputs and method.
-#[derive(Clone, Copy, Debug)]
-pub struct Names<'a> {
-    /// The state names (n).
-    pub states: &'a [String],
-    /// The input names (m).
-    pub inputs: &'a [String],
-    /// The method's name.
-    pub method: &'static str,
 }
 
 impl<'a> RunJson<'a> {
