@@ -56,7 +56,7 @@ impl std::fmt::Debug for CompiledKinematics {
 }
 
 impl CompiledKinematics {
-    /// The model's G(q) ([`crate::derive::kinematics`]: the file's, or derived from
+    /// The model's G(q) ([`crate::derive::kinematics()`]: the file's, or derived from
     /// its constraints) with its current parameter values. Fails with
     /// [`CompiledSystemError::Derive`] for a model without one (an unconstrained
     /// dynamic model: [`crate::model::WrongKind`]).

@@ -124,7 +124,7 @@ pub struct KinematicSystem {
 }
 
 impl KinematicSystem {
-    /// The model's G(q) ([`crate::derive::kinematics`]: the file's, or derived from
+    /// The model's G(q) ([`crate::derive::kinematics()`]: the file's, or derived from
     /// its constraints) compiled with its current parameter values, its inputs the
     /// pseudo-velocities; fails for a model without one.
     pub fn from_model(model: &Model) -> Result<KinematicSystem, CompiledSystemError> {

@@ -297,7 +297,7 @@ impl Model {
     }
     /// The inputs a user drives the model with: the pseudo-velocities v of a
     /// kinematic model (as the file names them; none when it gives constraints only,
-    /// see [`crate::derive::kinematics`] for the derived names), else the inputs u
+    /// see [`crate::derive::kinematics()`] for the derived names), else the inputs u
     /// ([`Model::inputs`]).
     pub fn driven_inputs(&self) -> Vec<String> {
         match self.kind() {

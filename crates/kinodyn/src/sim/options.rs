@@ -30,7 +30,7 @@ pub enum Output {
 /// The most work one run may do: steps taken and samples recorded.
 ///
 /// A run that would exceed either ends with the status
-/// [`StepBudget`](Status::StepBudget) or [`SampleBudget`](Status::SampleBudget)
+/// [`StepBudget`](super::Status::StepBudget) or [`SampleBudget`](super::Status::SampleBudget)
 /// and the trajectory so far, so that no input (a stiff system, a tiny output
 /// spacing) can make a run take unbounded time or memory. The defaults allow
 /// 10⁷ of each: a few seconds of work for a compiled model, and at most
