@@ -26,6 +26,7 @@ pub mod laurent;
 pub mod monomial;
 pub mod output;
 pub mod poly;
+mod product;
 pub mod term;
 pub mod trig;
 

@@ -217,6 +217,8 @@ impl Poly {
     /// self · other, or `None` (the limit recorded) when the product would break a
     /// size limit: too many term products or too high a degree (checked before any
     /// allocation), or too many terms in the result (checked as it is collected).
+    /// The products are taken on packed exponents and integer coefficients (the
+    /// module `normal::product`) where the exponents fit in 96 bits.
     pub fn try_mul(&self, other: &Poly) -> Option<Poly> {
         if self.is_zero() || other.is_zero() {
             return Some(Poly::zero());
@@ -244,9 +246,12 @@ impl Poly {
                 return Some(long.mul_monomial(&t.coef, t.mono));
             }
         }
-        // The products of a block of A's runs are collected, sorted and merged into the
-        // result, a block at a time, so that the scratch stays within CHUNK entries
-        // whatever |A|·|B| is.
+        if let Some(product) = super::product::packed_product(&self.terms, &other.terms) {
+            return product.map(|terms| Poly { terms });
+        }
+        // Monomials too wide to pack (over 96 bits of exponents): the products of a
+        // block of A's runs are collected, sorted and merged into the result, a block
+        // at a time, so that the scratch stays within CHUNK entries whatever |A|·|B| is.
         const CHUNK: usize = 1 << 20;
         let runs_a = mono_runs(&self.terms);
         let runs_b = mono_runs(&other.terms);
