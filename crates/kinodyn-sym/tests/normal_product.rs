@@ -1,7 +1,8 @@
 //! Products of polynomials on packed exponents and integer coefficients: each way of
 //! summing the products (machine integers, 256-bit sums, exact integers) against the
-//! binomial theorem, products with trigonometric parts against numeric evaluation, and
-//! the power of a sum with fractional coefficients that once took ten seconds.
+//! binomial theorem, products with trigonometric parts against numeric evaluation; the
+//! power of a sum with fractional coefficients that once took ten seconds, and the
+//! reduction of the roots of a large sum, that once took four.
 
 use kinodyn_sym::{Expr, eval, normal, parse};
 use num_bigint::BigInt;
@@ -95,5 +96,37 @@ fn a_sixth_power_of_a_sum_with_halves_is_expanded_in_seconds() {
         let direct = (std::f64::consts::PI + (l + theta + x + 0.5f64).powi(8) + x + 0.5).powi(6);
         let v = eval(&n, &at).unwrap();
         assert!((v - direct).abs() <= 1e-9 * direct.abs(), "{v} vs {direct}");
+    }
+}
+
+#[test]
+fn a_large_sum_with_a_square_root_reduces_its_roots_in_one_merge() {
+    // ∂/∂l of (A^4 + √x + (l + 1/2)^4)^7 holds (√x)^k up to k = 6: (√x)² = x is applied
+    // to every one of its tens of thousands of terms, which were summed one by one
+    // (5.7 s of CPU in the test profile); each term's reduced product is now merged
+    // once (0.8 s).
+    let e = parse("((q2 + 0.5 + 11 + y + q1)^4 + sqrt(x) + (l + 0.5)^4)^7").unwrap();
+    let d = kinodyn_sym::diff(&e, kinodyn_sym::Symbol::new("l"));
+    let start = thread_cpu_time();
+    let n = normal(&d);
+    if let (Some(a), Some(b)) = (start, thread_cpu_time()) {
+        assert!(b - a < Duration::from_millis(2500), "{:?} of CPU", b - a);
+    }
+    assert!(
+        !n.to_string().contains("sqrt(x)^2"),
+        "the roots are reduced"
+    );
+    let points: [(f64, f64, f64, f64, f64); 2] =
+        [(0.37, 0.66, 0.95, 1.24, 1.53), (-0.3, 0.2, -0.1, 0.04, 0.7)];
+    for (l, q1, q2, x, y) in points {
+        let at = [("l", l), ("q1", q1), ("q2", q2), ("x", x), ("y", y)];
+        // The closed form 7 (A^4 + √x + (l + 1/2)^4)^6 · 4 (l + 1/2)^3.
+        let a = (q2 + 0.5 + 11.0 + y + q1).powi(4) + x.sqrt() + (l + 0.5).powi(4);
+        let direct = 28.0 * a.powi(6) * (l + 0.5).powi(3);
+        let v = eval(&n, &at).unwrap();
+        assert!(
+            (v - direct).abs() <= 1e-9 * direct.abs(),
+            "{v} vs {direct} at {at:?}"
+        );
     }
 }

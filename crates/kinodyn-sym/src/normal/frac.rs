@@ -10,6 +10,7 @@ use super::generator;
 use super::laurent;
 use super::monomial::{Mono, MonoId};
 use super::poly::Poly;
+use super::term::Term;
 use super::trig::TrigId;
 use crate::expr::Expr;
 use crate::rational::Rational;
@@ -189,9 +190,13 @@ impl Frac {
     }
 }
 
-/// `p` with (a^(1/q))^q = a applied, `form` giving the normal form of a radicand a.
+/// `p` with (a^(1/q))^q = a applied, `form` giving the normal form of a radicand a:
+/// the terms that stay polynomials are collected and merged once (a sum term by term
+/// would copy the growing sum at every term, quadratic in the terms), the quotients
+/// added.
 fn reduce_poly(p: &Poly, form: fn(&Expr) -> Frac) -> Frac {
-    let mut acc = Frac::constant(Rational::ZERO);
+    let mut polynomial: Vec<Term> = Vec::with_capacity(p.terms.len());
+    let mut quotients = Frac::constant(Rational::ZERO);
     // Structural order, so that generators met on the way get ids in a fixed order.
     for t in p.structural_terms() {
         let mut mono = Mono::new();
@@ -214,7 +219,12 @@ fn reduce_poly(p: &Poly, form: fn(&Expr) -> Frac) -> Frac {
             }
         }
         let term = Frac::poly(Poly::term(t.coef.clone(), MonoId::new(&mono), t.trig));
-        acc = acc.add(&term.mul(&factor));
+        let reduced = term.mul(&factor);
+        if reduced.is_poly() {
+            polynomial.extend(reduced.num.terms);
+        } else {
+            quotients = quotients.add(&reduced);
+        }
     }
-    acc
+    Frac::poly(Poly::from_terms(polynomial)).add(&quotients)
 }
