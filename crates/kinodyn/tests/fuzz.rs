@@ -5,19 +5,25 @@
 //!
 //! The seeds are fixed, so a run is the same every time and its time predictable.
 //! `KINODYN_FUZZ_CASES=N` sets the number of cases of each target (default below);
-//! a longer search is `KINODYN_FUZZ_CASES=20000 cargo test --release -p kinodyn --test
-//! fuzz`. The corpus of inputs that once broke something is
+//! `KINODYN_FUZZ_SLOW_MS=N` prints every case that takes N ms or more, with its time
+//! and target, and `KINODYN_FUZZ_TRACE=1` each expression before it is run (the last
+//! one printed is the one that hangs). The time of a case is the CPU time of its
+//! thread where Linux keeps it, so that other work on a loaded machine does not count
+//! against [`CASE_BOUND`]. The corpus of inputs that once broke something is
 //! `tests/data/fuzz/expressions.txt` and `tests/data/fuzz/models/`: each is run on
 //! every test run.
 //!
-//! Under `cargo test` (256 cases a target, debug) the six tests take some 45 s on two
-//! cores; the slowest case some 8 s. A run at ten times that,
+//! Under `cargo test` (256 cases a target, the test profile at opt-level 1) the six
+//! tests take some 30 s on a loaded two-core machine; the slowest case is a corpus
+//! entry, 4.8 s of CPU. At ten times the count,
 //! `KINODYN_FUZZ_CASES=2560 cargo test --release -p kinodyn --test fuzz -- --nocapture`
-//! on a loaded two-core machine: `mutated_expressions` and `mutated_model_files`
-//! passed, no panic or abort, the slowest case 16.9 s (a fifth power of a sum of
-//! powers in m, π, q1, q2 and atan2(6.27, 17)); `expressions_from_the_grammar` had
-//! not finished after 20 minutes, so its 2,560 cases are still to be searched for a
-//! case slower than the bound.
+//! passes, no panic, abort or case over the bound: 78 s of wall time on a loaded
+//! two-core machine (27 s of CPU). The slowest case of each target, in CPU time:
+//! `expressions_from_the_grammar` 4.1 s (a ninth power of a sum holding a sixth power
+//! of a sum with halves, refused by the weighted count of term products after the
+//! sixth power is expanded, for the expression and again for its derivative),
+//! `mutated_expressions` 2.6 s (a fifth power of a sum of powers in m, π, q1, q2 and
+//! atan2(6.27, 17)), `mutated_model_files` 61 ms, the corpus 3.9 s.
 
 use kinodyn::codegen::names::function_prefix;
 use kinodyn::codegen::{Kinematics, Parameters, Target, kinematic_xdot_function, xdot_function};
@@ -29,13 +35,14 @@ use kinodyn_sym::{
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use std::cell::RefCell;
 use std::collections::HashSet;
-use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 /// Cases of each target per `cargo test` run.
 const DEFAULT_CASES: u32 = 256;
-/// The most one case may take (a debug-profile bound, well above what any case takes).
+/// The most one case may take ([`CaseClock`]: CPU time where Linux keeps it), well
+/// above what any case takes in either profile.
 const CASE_BOUND: Duration = Duration::from_secs(20);
 
 fn cases() -> u32 {
@@ -58,32 +65,84 @@ fn runner(seed: u8) -> TestRunner {
     )
 }
 
-/// The slowest case so far of this test binary, and its input.
-static SLOWEST: Mutex<(Duration, String)> = Mutex::new((Duration::ZERO, String::new()));
+thread_local! {
+    /// The slowest case so far of this thread's target (each test runs in its own
+    /// thread), and its input.
+    static SLOWEST: RefCell<(Duration, String)> =
+        const { RefCell::new((Duration::ZERO, String::new())) };
+}
 
-/// Fails a case that took longer than [`CASE_BOUND`]; keeps the slowest case, which
-/// [`report_slowest`] prints.
-fn timed(start: Instant, input: &str) -> Result<(), TestCaseError> {
+/// The time a case has taken: the CPU time of this thread where the system keeps it
+/// (`/proc/thread-self/schedstat`), so that other work on a loaded machine does not
+/// count, and wall time elsewhere.
+#[derive(Clone, Copy)]
+struct CaseClock {
+    wall: Instant,
+    cpu: Option<Duration>,
+}
+
+impl CaseClock {
+    fn start() -> CaseClock {
+        CaseClock {
+            wall: Instant::now(),
+            cpu: thread_cpu_time(),
+        }
+    }
+
+    fn elapsed(&self) -> Duration {
+        match (self.cpu, thread_cpu_time()) {
+            (Some(a), Some(b)) => b.saturating_sub(a),
+            _ => self.wall.elapsed(),
+        }
+    }
+}
+
+/// The CPU time this thread has run, in nanoseconds the first field of its schedstat.
+fn thread_cpu_time() -> Option<Duration> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(Duration::from_nanos(ns))
+}
+
+/// Fails a case that took longer than [`CASE_BOUND`] ([`CaseClock`]); keeps the
+/// slowest case, which [`report_slowest`] prints.
+fn timed(start: CaseClock, input: &str) -> Result<(), TestCaseError> {
     let took = start.elapsed();
-    if let Ok(mut slowest) = SLOWEST.lock() {
+    if slow_threshold().is_some_and(|t| took >= t) {
+        let target = std::thread::current().name().unwrap_or("").to_string();
+        eprintln!(
+            "{target}: slow case {took:?}: {}",
+            input.replace('\n', "\\n")
+        );
+    }
+    SLOWEST.with_borrow_mut(|slowest| {
         if took > slowest.0 {
             *slowest = (took, input.to_string());
         }
-    }
+    });
     prop_assert!(took < CASE_BOUND, "took {took:?}:\n{input}");
     Ok(())
 }
 
-/// Prints the slowest case yet (seen with `--nocapture`), at the end of a target.
+/// `KINODYN_FUZZ_SLOW_MS=N`: every case that takes N ms or longer is printed with its
+/// time (seen with `--nocapture`), to find the slow shapes of a long search.
+fn slow_threshold() -> Option<Duration> {
+    std::env::var("KINODYN_FUZZ_SLOW_MS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .map(Duration::from_millis)
+}
+
+/// Prints the target's slowest case (seen with `--nocapture`), at its end.
 fn report_slowest(target: &str) {
-    if let Ok(slowest) = SLOWEST.lock() {
+    SLOWEST.with_borrow(|slowest| {
         eprintln!(
-            "{target}: {} cases; slowest case so far {:?}: {}",
+            "{target}: {} cases; slowest case {:?}: {}",
             cases(),
             slowest.0,
             slowest.1.lines().next().unwrap_or("")
         );
-    }
+    });
 }
 
 fn corpus(file: &str) -> String {
@@ -222,7 +281,7 @@ fn large_angle(e: &Expr, point: &[(String, f64)], seen: &mut HashSet<usize>) -> 
 /// LaTeX printing, the tape; the normal form and the tape must agree with `eval` of
 /// the parsed tree where that is finite and moderate.
 fn run_expression(src: &str) -> Result<(), TestCaseError> {
-    let start = Instant::now();
+    let start = CaseClock::start();
     if std::env::var_os("KINODYN_FUZZ_TRACE").is_some() {
         eprintln!("case: {src}");
     }
@@ -332,7 +391,7 @@ fn the_expression_corpus() {
 
 /// A model file through the loader and the derivation of its objects.
 fn run_model(text: &str) -> Result<(), TestCaseError> {
-    let start = Instant::now();
+    let start = CaseClock::start();
     let Ok(model) = Model::from_str(text, "fuzz.toml") else {
         return Ok(());
     };
