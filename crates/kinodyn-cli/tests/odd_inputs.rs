@@ -125,3 +125,44 @@ fn a_parameter_that_makes_a_denominator_zero_is_bad_input() {
         assert!(!e.contains("tan(phi)/0"), "{e}");
     }
 }
+
+/// A model of one coordinate x with V = (1 + 2x)^n, written to a temporary file.
+fn power_potential(n: u32) -> std::path::PathBuf {
+    let path = common::temp(&format!("power_potential_{n}.toml"));
+    let text = format!(
+        "format = 1\nname = \"power{n}\"\n\n[coordinates]\nx = {{ kind = \"length\", unit = \"m\" }}\n\n\
+         [inputs]\nnames = [\"f\"]\n\n[dynamics]\nmass_matrix = [[\"1\"]]\n\
+         potential = \"(1 + 2*x)^{n}\"\ninput_matrix = [[1]]\n"
+    );
+    std::fs::write(&path, text).expect("a temporary model file");
+    path
+}
+
+#[test]
+fn eval_and_simulate_report_an_expanded_power_whose_coefficients_overflow() {
+    // b = ∂V/∂x = 2n (1 + 2x)^(n−1), expanded: at n = 100 its coefficients C(99, k) 2^k
+    // stay below 3^99 and the value is 200 · 1.2^99 at x = 0.1.
+    let moderate = power_potential(100);
+    let j = common::json(&["eval", moderate.to_str().unwrap(), "--q", "0.1"]);
+    let b = common::numbers(&j["b"])[0];
+    let exact = 200.0 * 1.2f64.powi(99);
+    assert!((b - exact).abs() <= 1e-9 * exact, "{b} vs {exact}");
+    // At n = 800 the coefficients C(799, k) 2^k pass 10^308: the expanded b is not a
+    // number in floating point, though 1600 · 1.2^799 is. eval refuses it, naming the
+    // object, with exit 1 ...
+    let large = power_potential(800);
+    let path = large.to_str().unwrap();
+    for x in ["0", "0.1", "-0.1"] {
+        let (code, e) = failure(&["eval", path, "--q", x]);
+        assert_eq!(code, 1, "{e}");
+        assert!(e.contains("`b` is not finite at this point"), "{e}");
+    }
+    // ... and simulate ends its run with the status non_finite, also exit 1.
+    let out = common::kinodyn(&["simulate", path, "--x0", "0.1,0", "--tf", "1"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("non_finite"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let _ = std::fs::remove_file(&moderate);
+    let _ = std::fs::remove_file(&large);
+}
