@@ -39,6 +39,8 @@ use crate::nonholonomic_reduction::dynamic_extension;
 use kinodyn_sym::{Expr, Symbol, UnboundSymbol};
 use rustc_hash::FxHashMap;
 
+pub mod report;
+
 /// The seed of the random points of every generic-rank decision (fixed: the same
 /// model always gives the same report).
 pub const SEED: u64 = 0x6b69_6e6f;

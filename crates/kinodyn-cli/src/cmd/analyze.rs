@@ -4,23 +4,19 @@
 //! condition), and for a system with drift ẋ = f(x) + g(x)u its accessibility and, at
 //! `--at`, the linearisation δẋ = A δx + B δu with its Kalman rank.
 //!
-//! The mathematics is `kinodyn::analysis`; a dynamic model's control form comes from
-//! `kinodyn::derive::control_system` (x = (q, q̇)): with M⁻¹ written out for n ≤ 3,
-//! and applied by Gaussian elimination on expressions beyond; the JSON's
-//! `accessibility_method` says which, and how ranks are decided.
+//! The report, with its JSON, is `kinodyn::analysis::report`; this command reads the
+//! arguments and lays the report out as text.
 
 use crate::args::{ModelArgs, split_list};
 use crate::input::{self, BadInput};
 use clap::Args;
-use kinodyn::analysis::{Analysis, AnalysisError, analyze_with};
-use kinodyn::constraints::pfaffian::ConstraintSource;
-use kinodyn::derive::{FieldsMethod, control_system};
-use kinodyn::gaussian_control_form::RANK_TOLERANCE;
+use kinodyn::analysis::report::{ReportError, report, source};
+use kinodyn::analysis::{Analysis, AnalysisError};
+use kinodyn::derive::FieldsMethod;
 use kinodyn::lie::accessibility::{POINT_FIELD_LIMIT, PointRank, PointRankStatus};
 use kinodyn::lie::generic_rank::SAMPLE_COUNT;
 use kinodyn::model::Model;
-use kinodyn_sym::{Expr, Symbol};
-use serde_json::{Value as Json, json};
+use kinodyn_sym::Symbol;
 use std::fmt::Write as _;
 
 /// Arguments of `kinodyn analyze`.
@@ -42,45 +38,26 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
     let loaded = args.model.load()?;
     let model = &loaded.model;
     let at = point(&args.at)?;
-    let control = control_system(model)?;
-    let analysis = analyze_with(model, control.as_ref().map(|c| &c.0), at.as_deref()).map_err(
-        |e| match e {
-            AnalysisError::UnknownPointSymbol { .. } | AnalysisError::NonFinite { .. } => {
-                anyhow::Error::new(BadInput(format!("--at: {e}")))
-            }
-            _ => anyhow::Error::new(e),
-        },
-    )?;
-    if let Some(l) = analysis
-        .drift
-        .as_ref()
-        .and_then(|d| d.linearization.as_ref())
-    {
-        let finite = |m: &[Vec<f64>]| m.iter().flatten().all(|x| x.is_finite());
-        if !finite(&l.a) || !finite(&l.b) {
-            anyhow::bail!(
-                "the linearization at --at {} is not finite (an entry of A or B is NaN or \
-                 infinite): the point is off the domain of the model's functions, or the \
-                 values overflow",
-                args.at.join(",")
-            );
-        }
-    }
-    let method = control.map_or(FieldsMethod::Explicit, |c| c.1);
+    let report = report(model, at.as_deref()).map_err(|e| match e {
+        ReportError::Analysis(
+            e @ (AnalysisError::UnknownPointSymbol { .. } | AnalysisError::NonFinite { .. }),
+        ) => anyhow::Error::new(BadInput(format!("--at: {e}"))),
+        ReportError::Analysis(e) => anyhow::Error::new(e),
+        ReportError::Derive(e) => anyhow::Error::new(e),
+        ReportError::NonFiniteLinearization => anyhow::anyhow!(
+            "the linearization at --at {} is not finite (an entry of A or B is NaN or \
+             infinite): the point is off the domain of the model's functions, or the \
+             values overflow",
+            args.at.join(",")
+        ),
+    })?;
     if args.json {
-        let mut j = to_json(&analysis);
-        if analysis.drift.is_some() {
-            j["accessibility_method"] = json!({
-                "fields": method.as_str(),
-                "rank": "numeric",
-                "points": SAMPLE_COUNT,
-                "rank_tolerance": RANK_TOLERANCE,
-            });
-        }
-        crate::stdout::println(&j.to_string())
+        crate::stdout::println(&serde_json::to_string(&report)?)
     } else {
-        let mut text = to_text(model, &analysis);
-        if analysis.drift.is_some() && method == FieldsMethod::GaussianElimination {
+        let mut text = to_text(model, &report.analysis);
+        if report.analysis.drift.is_some()
+            && report.fields_method == FieldsMethod::GaussianElimination
+        {
             text.push_str(&format!(
                 "  (f and g with M^-1 applied by Gaussian elimination, n > 3; ranks numeric at {SAMPLE_COUNT} random points)\n"
             ));
@@ -107,82 +84,6 @@ fn point(at: &[String]) -> Result<Option<Vec<(Symbol, f64)>>, BadInput> {
         })
         .collect::<Result<Vec<_>, _>>()
         .map(Some)
-}
-
-/// Where a constraint row comes from, as a person reads it (rows from 1).
-fn source(s: ConstraintSource) -> (&'static str, usize) {
-    match s {
-        ConstraintSource::Pfaffian(i) => ("pfaffian", i + 1),
-        ConstraintSource::Holonomic(i) => ("holonomic", i + 1),
-    }
-}
-
-fn strings(v: &[Expr]) -> Vec<String> {
-    v.iter().map(Expr::to_string).collect()
-}
-
-/// The analysis as one JSON object (the keys of `analyze --json` in docs/cli.md).
-fn to_json(a: &Analysis) -> Json {
-    let constraints: Vec<Json> = a
-        .constraints
-        .iter()
-        .map(|c| {
-            let (from, row) = source(c.source);
-            let mut o = json!({
-                "source": from,
-                "row": row,
-                "class": c.class.as_str(),
-                "a": strings(&c.a),
-            });
-            if let Some(h) = &c.h {
-                o["h"] = Json::from(h.to_string());
-            }
-            o
-        })
-        .collect();
-    let mut o = json!({
-        "kind": a.kind.as_str(),
-        "coordinates": names(&a.coordinates),
-        "constraints": constraints,
-        "holonomic_count": a.holonomic_count,
-        "nonholonomic_count": a.nonholonomic_count,
-        "growth_vector": a.growth_vector,
-        "degree_of_nonholonomy": a.degree_of_nonholonomy,
-        "controllable": a.controllable,
-    });
-    if let Some(p) = &a.at_point {
-        o["at"] = point_rank(p);
-    }
-    if let Some(d) = &a.drift {
-        o["state"] = json!(names(&d.system.state));
-        o["inputs"] = json!(names(&d.system.inputs));
-        o["accessible"] = Json::from(d.accessible);
-        o["accessibility_growth_vector"] = json!(d.accessibility.growth_vector);
-        if let Some(p) = &d.accessibility.at_point {
-            o["accessibility_at"] = point_rank(p);
-        }
-        if let Some(l) = &d.linearization {
-            o["linearization"] = json!({
-                "A": l.a,
-                "B": l.b,
-                "rank": l.rank,
-                "controllable": l.controllable,
-                "equilibrium": l.equilibrium,
-                "residual": l.residual,
-            });
-        }
-    }
-    o
-}
-
-/// The rank at the point `--at`, beside the generic rank, as JSON.
-fn point_rank(p: &PointRank) -> Json {
-    json!({
-        "rank": p.rank,
-        "generic_rank": p.generic_rank,
-        "singular": p.singular(),
-        "status": p.status.name(),
-    })
 }
 
 /// The rank at the point `--at` as one line of text: `rank 3 (generic 3), regular`,
@@ -253,7 +154,8 @@ fn to_text(model: &Model, a: &Analysis) -> String {
         for c in &a.constraints {
             let (from, row) = source(c.source);
             let _ = writeln!(out, "  {from} {row}: {}", c.class.as_str());
-            let _ = writeln!(out, "    a = [{}]", strings(&c.a).join(", "));
+            let a: Vec<String> = c.a.iter().map(ToString::to_string).collect();
+            let _ = writeln!(out, "    a = [{}]", a.join(", "));
             if let Some(h) = &c.h {
                 let _ = writeln!(out, "    h = {h}");
             }
