@@ -461,6 +461,163 @@ fn a_raised_holonomic_tolerance_lets_an_initial_state_off_the_constraint_run() {
 }
 
 #[test]
+fn a_batch_whose_draw_leaves_a_holonomic_constraint_is_refused_before_any_run() {
+    // the reduced state (x, y, phi_dot) on the unit circle; x drawn on its own, or
+    // the radius l, leaves it: refused naming the run, the draw and the residual,
+    // and no output is written
+    let out = temp("refused_batch.csv");
+    let _ = std::fs::remove_file(&out);
+    for (vary, drawn) in [("x=0.5..0.55", "x = 0.5"), ("l=1.1..1.2", "l = 1.1")] {
+        let (code, e) = failure(&[
+            "simulate",
+            POINT_PENDULUM,
+            "--x0",
+            "0.6,-0.8,0.5",
+            "--tf",
+            "1",
+            "--batch",
+            "3",
+            "--vary",
+            vary,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{e}");
+        assert!(e.contains("--vary: run 0 (") && e.contains(drawn), "{e}");
+        assert!(
+            e.contains("point_pendulum.toml:27:14: holonomic constraint 1")
+                && e.contains("h(q) = "),
+            "{e}"
+        );
+        assert!(e.contains("--holonomic-tolerance"), "{e}");
+        assert!(!out.exists(), "{e}");
+    }
+    // the run index is the first drawn off: x in [0.6, 0.6 + 1e-12) stays within
+    // τ = 1e-9 of the circle at y = -0.8 (|h| ≤ 2·0.6·1e-12)
+    let text = common::stdout(&[
+        "simulate",
+        POINT_PENDULUM,
+        "--x0",
+        "0.6,-0.8,0.5",
+        "--tf",
+        "0.1",
+        "--batch",
+        "2",
+        "--vary",
+        "x=0.6..0.600000000001",
+    ]);
+    assert!(text.contains("finished 2"), "{text}");
+    // the pseudo-velocity is free: every draw is on the constraints
+    let text = common::stdout(&[
+        "simulate",
+        POINT_PENDULUM,
+        "--x0",
+        "0.6,-0.8,0.5",
+        "--tf",
+        "0.1",
+        "--batch",
+        "3",
+        "--vary",
+        "phi_dot=-1..1",
+    ]);
+    assert!(text.contains("finished 3"), "{text}");
+}
+
+#[test]
+fn multiplier_form_velocities_off_the_constraints_are_refused_with_their_residual() {
+    // ∇h = (2x, 2y) = (1.2, −1.6) at (0.6, −0.8): q̇ = (1, 0) gives ∇hᵀq̇ = 1.2
+    let base = [
+        "simulate",
+        POINT_PENDULUM,
+        "--form",
+        "multipliers",
+        "--x0",
+        "0.6,-0.8,1,0",
+        "--tf",
+        "0.1",
+    ];
+    let (code, e) = failure(&base);
+    assert_eq!(code, 2, "{e}");
+    assert!(
+        e.contains("--x0 0.6,-0.8,1,0: ")
+            && e.contains("holonomic constraint 1 (`x^2 + y^2 - l^2` = 0) at velocity level")
+            && e.contains("= 1.2e0")
+            && e.contains("--velocity-tolerance"),
+        "{e}"
+    );
+    // the scale is max(1, |1.2·1| + |−1.6·0|) = 1.2: τ = 2 lets it run
+    common::stdout(&[&base[..], &["--velocity-tolerance", "2"]].concat());
+    let (code, e) = failure(&[&base[..], &["--velocity-tolerance", "-1"]].concat());
+    assert_eq!(code, 2, "{e}");
+    assert!(e.contains("--velocity-tolerance -1: must be"), "{e}");
+    // tangent to the circle, q̇ = (0.8, 0.6): it runs
+    common::stdout(&[
+        "simulate",
+        POINT_PENDULUM,
+        "--form",
+        "multipliers",
+        "--x0",
+        "0.6,-0.8,0.8,0.6",
+        "--tf",
+        "0.1",
+    ]);
+    // the unicycle's Pfaffian row sin θ ẋ − cos θ ẏ = 0 at θ = 0: a slip ẏ = 0.5
+    let (code, e) = failure(&[
+        "simulate",
+        "unicycle_dynamic",
+        "--form",
+        "multipliers",
+        "--x0",
+        "0,0,0,1,0.5,0",
+        "--tf",
+        "1",
+    ]);
+    assert_eq!(code, 2, "{e}");
+    assert!(
+        e.contains("Pfaffian constraint 1") && e.contains("a(q)ᵀq̇ = -5e-1"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_batch_drawing_multiplier_form_velocities_off_the_constraints_is_refused() {
+    let run = |vary: &str| {
+        kinodyn(&[
+            "simulate",
+            "unicycle_dynamic",
+            "--form",
+            "multipliers",
+            "--x0",
+            "0,0,0,1,0,0",
+            "--tf",
+            "0.1",
+            "--batch",
+            "2",
+            "--vary",
+            vary,
+        ])
+    };
+    // a side velocity, or a heading that turns the row away from q̇ = (1, 0, 0)
+    for vary in ["y_dot=0.1..0.2", "theta=0.1..0.2"] {
+        let out = run(vary);
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{e}");
+        assert!(
+            e.contains("--vary: run 0 (") && e.contains("Pfaffian constraint 1"),
+            "{e}"
+        );
+        assert!(e.contains("--velocity-tolerance"), "{e}");
+    }
+    // the position is free
+    let out = run("x=-1..1");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
 fn an_unsatisfiable_holonomic_constraint_is_refused_at_its_entry() {
     let text = std::fs::read_to_string(POINT_PENDULUM).unwrap();
     let line = 1 + text

@@ -86,6 +86,9 @@ fn baumgarte_removes_a_side_slip_that_persists_without_it() {
             gains,
             "--x0",
             "0,0,0,1,0.001,0",
+            // a slip of 1e-3 m/s is off A(q)ᵀq̇ = 0 on purpose: let it start
+            "--velocity-tolerance",
+            "1e-2",
             "--tf",
             "2",
         ])

@@ -1,11 +1,16 @@
 //! The holonomic check of an initial configuration: hᵢ(q) and its scale against
 //! closed forms, the relative tolerance, the first violated row named with its
-//! place, and a constant constraint refused when the model is read.
+//! place, and a constant constraint refused when the model is read; the check of
+//! initial velocities against A(q)ᵀq̇ = 0; a batch's draws checked with their
+//! parameters.
 
 use kinodyn::constraints::{
-    HOLONOMIC_TOLERANCE, HolonomicError, check_holonomic, holonomic_residuals, holonomic_scales,
+    ConstraintSource, HOLONOMIC_TOLERANCE, HolonomicError, InitialStateCheck, InitialStateError,
+    Tolerances, VELOCITY_TOLERANCE, VelocityError, check_holonomic, check_velocities,
+    holonomic_residuals, holonomic_scales,
 };
 use kinodyn::model::{ErrorKind, Model};
+use kinodyn::sim::batch::{BatchSpec, Nominal, check_draws};
 
 fn point_pendulum() -> Model {
     let path = concat!(
@@ -98,4 +103,110 @@ fn a_constant_constraint_is_refused_when_the_model_is_read() {
         assert_eq!(e.line_col(), Some((4, 14)), "{e}");
         assert!(e.to_string().contains(why), "{e}");
     }
+}
+
+#[test]
+fn velocities_are_checked_against_every_constraint_row() {
+    // the unicycle's Pfaffian row sin θ ẋ − cos θ ẏ = 0
+    let uni = Model::load("unicycle_dynamic").unwrap();
+    for theta in [0.0f64, 0.4, 2.5, -1.2] {
+        let q = [0.3, -0.7, theta];
+        let rolling = [2.0 * theta.cos(), 2.0 * theta.sin(), 0.7];
+        assert!(check_velocities(&uni, &q, &rolling, VELOCITY_TOLERANCE).is_ok());
+        // a slip of 0.1 m/s across the heading: e = sin θ·(−0.1 sin θ) − cos θ·(0.1 cos θ)
+        let slip = [
+            rolling[0] - 0.1 * theta.sin(),
+            rolling[1] + 0.1 * theta.cos(),
+            0.7,
+        ];
+        match check_velocities(&uni, &q, &slip, VELOCITY_TOLERANCE) {
+            Err(VelocityError::Violated {
+                residual,
+                constraint,
+                scale,
+                ..
+            }) => {
+                assert!((residual + 0.1).abs() < 1e-14, "{residual}");
+                assert_eq!(constraint, ConstraintSource::Pfaffian(0));
+                // s = max(1, |sin θ ẋ| + |cos θ ẏ|)
+                let s = (theta.sin() * slip[0]).abs() + (theta.cos() * slip[1]).abs();
+                assert!((scale - s.max(1.0)).abs() < 1e-15, "{scale}");
+            }
+            other => panic!("{theta}: {other:?}"),
+        }
+    }
+    // a holonomic row at velocity level, ∇hᵀq̇ = 2x ẋ + 2y ẏ, named at its entry
+    let m = point_pendulum();
+    let q = [0.6, -0.8];
+    assert!(check_velocities(&m, &q, &[0.8, 0.6], VELOCITY_TOLERANCE).is_ok());
+    match check_velocities(&m, &q, &[1.0, 0.0], VELOCITY_TOLERANCE) {
+        Err(VelocityError::Violated {
+            at,
+            residual,
+            constraint,
+            ..
+        }) => {
+            assert!((residual - 1.2).abs() < 1e-15, "{residual}");
+            assert_eq!(constraint, ConstraintSource::Holonomic(0));
+            assert!(at.ends_with("point_pendulum.toml:27:14: "), "{at}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        check_velocities(&m, &q, &[1.0], VELOCITY_TOLERANCE),
+        Err(VelocityError::Length {
+            expected: 2,
+            got: 1
+        })
+    ));
+}
+
+#[test]
+fn a_batch_check_finds_the_first_draw_off_the_constraints_with_its_parameters() {
+    // the point pendulum at (0.6, −0.8), the radius l drawn in [0.99, 1.01): only a
+    // draw within τ·s = 10⁻⁹·(1 + l²) of l = 1 passes, so run 0 is refused, and the
+    // check evaluates h with that run's l
+    let m = point_pendulum();
+    let check = InitialStateCheck::new(&m, Tolerances::default());
+    let nominal = Nominal {
+        states: vec!["x".into(), "y".into(), "phi_dot".into()],
+        x0: vec![0.6, -0.8, 0.5],
+        params: vec!["m".into(), "l".into(), "g".into()],
+    };
+    let spec = |vary: &str, runs| BatchSpec {
+        runs,
+        seed: 7,
+        vary: vec![vary.parse().unwrap()],
+    };
+    let refused = check_draws(&spec("l=0.99..1.01", 5), &nominal, |d| {
+        check.check(&d.x0[..2], None, &d.params)
+    })
+    .unwrap()
+    .expect("a draw off the circle");
+    assert_eq!(refused.run, 0);
+    let l = refused.draw.params[0].1;
+    match refused.error {
+        InitialStateError::Holonomic(HolonomicError::Violated { residual, .. }) => {
+            assert!(
+                (residual - (1.0 - l * l)).abs() < 1e-15,
+                "{residual} at l = {l}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    // drawing the mass leaves the circle alone: every draw passes
+    let none = check_draws(&spec("m=1..2", 50), &nominal, |d| {
+        check.check(&d.x0[..2], None, &d.params)
+    })
+    .unwrap();
+    assert!(none.is_none(), "{none:?}");
+    // the first refused run in run order, with the batch's own draw of it
+    let all = kinodyn::sim::batch::draws(&spec("m=1..2", 50), &nominal).unwrap();
+    let first = all.iter().position(|d| d.params[0].1 > 1.8).unwrap();
+    let refused = check_draws(&spec("m=1..2", 50), &nominal, |d| {
+        if d.params[0].1 > 1.8 { Err(()) } else { Ok(()) }
+    })
+    .unwrap()
+    .expect("a mass over 1.8 kg");
+    assert_eq!((refused.run, &refused.draw), (first, &all[first]));
 }

@@ -78,6 +78,17 @@ impl System for InvalidDraw {
 }
 
 impl CompiledSystem {
+    /// Whether the state is (q, q̇), the coordinates and their velocities (the
+    /// unconstrained and the multiplier form), so that its second half is the q̇
+    /// that the constraints A(q)ᵀq̇ = 0 apply to; the other forms hold q alone, or
+    /// (q, v) with q̇ = G(q)v.
+    pub fn holds_coordinate_velocities(&self) -> bool {
+        matches!(
+            self,
+            CompiledSystem::Unconstrained(_) | CompiledSystem::Multipliers(_)
+        )
+    }
+
     fn inner(&self) -> &dyn System {
         match self {
             CompiledSystem::Kinematic(s) => s,

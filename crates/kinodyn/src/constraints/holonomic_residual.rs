@@ -92,11 +92,15 @@ pub fn holonomic_residuals(model: &Model, q: &[f64]) -> Vec<f64> {
         model.coordinates().len(),
         "holonomic_residuals: n coordinates"
     );
-    let values = bindings(model, q);
+    residuals_at(model, &bindings(model, q))
+}
+
+/// hᵢ at the values of the coordinates and parameters by symbol.
+fn residuals_at(model: &Model, values: &HashMap<Symbol, f64>) -> Vec<f64> {
     model
         .holonomic()
         .iter()
-        .map(|h| eval(h, &values).unwrap_or(f64::NAN))
+        .map(|h| eval(h, values).unwrap_or(f64::NAN))
         .collect()
 }
 
@@ -111,8 +115,12 @@ pub fn holonomic_scales(model: &Model, q: &[f64]) -> Vec<f64> {
         model.coordinates().len(),
         "holonomic_scales: n coordinates"
     );
-    let values = bindings(model, q);
-    let size = |e: &Expr| eval(e, &values).map_or(f64::NAN, f64::abs);
+    scales_at(model, &bindings(model, q))
+}
+
+/// sᵢ at the values of the coordinates and parameters by symbol.
+fn scales_at(model: &Model, values: &HashMap<Symbol, f64>) -> Vec<f64> {
+    let size = |e: &Expr| eval(e, values).map_or(f64::NAN, f64::abs);
     model
         .holonomic()
         .iter()
@@ -131,6 +139,17 @@ pub fn holonomic_scales(model: &Model, q: &[f64]) -> Vec<f64> {
 /// constraint that does not (a NaN residual fails too), naming its place in the
 /// model file.
 pub fn check_holonomic(model: &Model, q: &[f64], tolerance: f64) -> Result<(), HolonomicError> {
+    check_holonomic_at(model, q, &model.parameter_values(), tolerance)
+}
+
+/// [`check_holonomic`] with the parameters at `parameters` (every parameter's
+/// value by symbol) instead of the model's current values: a batch's draw.
+pub fn check_holonomic_at(
+    model: &Model,
+    q: &[f64],
+    parameters: &HashMap<Symbol, f64>,
+    tolerance: f64,
+) -> Result<(), HolonomicError> {
     let n = model.coordinates().len();
     if q.len() != n {
         return Err(HolonomicError::Length {
@@ -138,8 +157,15 @@ pub fn check_holonomic(model: &Model, q: &[f64], tolerance: f64) -> Result<(), H
             got: q.len(),
         });
     }
-    let residuals = holonomic_residuals(model, q);
-    let scales = holonomic_scales(model, q);
+    let mut values = parameters.clone();
+    values.extend(
+        model
+            .coordinate_symbols()
+            .into_iter()
+            .zip(q.iter().copied()),
+    );
+    let residuals = residuals_at(model, &values);
+    let scales = scales_at(model, &values);
     for (i, h) in model.holonomic().iter().enumerate() {
         let (r, s) = (residuals[i], scales[i]);
         // false for a NaN residual or scale, which fails

@@ -12,6 +12,9 @@
 //!   denominator is det A.
 //! - [`holonomic_residual`]: whether a configuration satisfies hᵢ(q) = 0 (the
 //!   check of a simulation's initial state).
+//! - [`velocity_residual`]: whether a velocity satisfies A(q)ᵀq̇ = 0 (the check of
+//!   an initial state in the full coordinates).
+//! - [`initial_state`]: both, for one state or many (a batch's draws).
 
 pub mod bareiss;
 pub mod common_factors;
@@ -19,15 +22,20 @@ pub mod feasible_directions;
 pub mod frobenius;
 pub mod gaussian_elimination;
 pub mod holonomic_residual;
+pub mod initial_state;
 pub mod integrability;
 pub mod pfaffian;
+pub mod velocity_residual;
 
 pub use feasible_directions::{
     FeasibleDirectionsError, check_feasible_directions, feasible_directions,
 };
 pub use frobenius::{ConstraintCounts, constraint_counts};
 pub use holonomic_residual::{
-    HOLONOMIC_TOLERANCE, HolonomicError, check_holonomic, holonomic_residuals, holonomic_scales,
+    HOLONOMIC_TOLERANCE, HolonomicError, check_holonomic, check_holonomic_at, holonomic_residuals,
+    holonomic_scales,
 };
+pub use initial_state::{InitialStateCheck, InitialStateError, Tolerances};
 pub use integrability::{ConstraintClass, Integrability, classify};
 pub use pfaffian::{ConstraintRow, ConstraintSource, constraint_rows};
+pub use velocity_residual::{VELOCITY_TOLERANCE, VelocityCheck, VelocityError, check_velocities};

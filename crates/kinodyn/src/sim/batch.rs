@@ -8,6 +8,9 @@
 //! state sets that component of x₀; any other name is a parameter handed to the
 //! system's constructor.
 //!
+//! [`check_draws`] checks every draw before any run (the CLI refuses an initial
+//! state off the model's constraints this way).
+//!
 //! [`run_each`] streams: it hands each run to a consumer in run order as soon as
 //! the runs before it are done, and keeps at most two runs per thread alive, so
 //! that its memory does not grow with the number of runs; only the [`Summary`]
@@ -131,6 +134,36 @@ pub enum BatchError {
     /// The runs cannot start.
     #[error(transparent)]
     Sim(#[from] SimError),
+}
+
+/// The first draw of a batch that a check refuses, found before any run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("run {run}: {error}")]
+pub struct RefusedDraw<E> {
+    /// The run, from 0.
+    pub run: usize,
+    /// Its draw.
+    pub draw: Draw,
+    /// Why the check refused it.
+    pub error: E,
+}
+
+/// Checks every draw of `spec` around `nominal` in run order, before any run (an
+/// initial state off the model's constraints, say), and returns the first that
+/// `check` refuses, or `None` when every draw passes. The draws are made as
+/// [`run_each`] makes them, so run i of the batch starts from the draw checked
+/// as run i.
+pub fn check_draws<E>(
+    spec: &BatchSpec,
+    nominal: &Nominal,
+    mut check: impl FnMut(&Draw) -> Result<(), E>,
+) -> Result<Option<RefusedDraw<E>>, BatchError> {
+    for (run, draw) in Draws::new(spec, nominal)?.enumerate() {
+        if let Err(error) = check(&draw) {
+            return Ok(Some(RefusedDraw { run, draw, error }));
+        }
+    }
+    Ok(None)
 }
 
 /// Counts per status and the spread of the final states.

@@ -6,6 +6,12 @@
 //!   run's member of the [`kinodyn::compiled::SystemFamily`] (in every form but the
 //!   dynamic extension and the pseudo-accelerations the parameters stay tape
 //!   inputs, and nothing is compiled per run).
+//! - Before any run, every draw's initial state is checked against the model's
+//!   constraints with the parameters drawn (`--holonomic-tolerance`,
+//!   `--velocity-tolerance`): the first run off them is bad input (exit 2) naming
+//!   the run, its draw, the constraint and the residual. The ranges are drawn
+//!   independently, so a varied coordinate of a holonomic constraint (or a varied
+//!   velocity of the multiplier form) is in practice always refused.
 //! - `--out FILE.csv`: every run's samples, with a `run` column (0-based) first;
 //!   `--out FILE.json`: an array of runs, each with `run`, `x0`, `params` and the
 //!   keys of a single run.
@@ -24,6 +30,7 @@ use super::setup::{Names, Setup, sim_error};
 use crate::files::AtomicFile;
 use crate::input::BadInput;
 use crate::report::Element;
+use kinodyn::constraints::InitialStateError;
 use kinodyn::model::Model;
 use kinodyn::sim::Trajectory;
 use kinodyn::sim::batch::{self, BatchError, BatchSpec, Draw, Nominal, Summary, Vary, VaryError};
@@ -176,6 +183,7 @@ pub fn run(
             .map(|p| p.name.clone())
             .collect(),
     };
+    check_draws(s, spec, &nominal)?;
     let family = Mutex::new(s.family.clone());
     let make = |draw: &[(String, f64)]| {
         family
@@ -247,6 +255,67 @@ pub fn run(
             spec.runs
         ))
     }
+}
+
+/// Every draw's initial state (and parameters) checked against the model's
+/// constraints before any run ([`batch::check_draws`]): the first run off them is
+/// bad input naming the run, its draw, the constraint and the residual. Without
+/// `--vary` every run starts from the checked `--x0`.
+fn check_draws(s: &Setup, spec: &BatchSpec, nominal: &Nominal) -> anyhow::Result<()> {
+    if spec.vary.is_empty() || s.check.is_empty() {
+        return Ok(());
+    }
+    let system = s.family.nominal();
+    let refused = batch::check_draws(spec, nominal, |d: &Draw| {
+        match super::split_state(&s.model, &s.states, system, &d.x0) {
+            Some((q, qdot)) => s.check.check(&q, qdot, &d.params),
+            None => Ok(()),
+        }
+    })
+    .map_err(|e| batch_error(e, s))?;
+    let Some(r) = refused else {
+        return Ok(());
+    };
+    let drawn: Vec<String> = spec
+        .vary
+        .iter()
+        .map(|v| {
+            let value = s
+                .states
+                .iter()
+                .position(|n| *n == v.name)
+                .map(|i| r.draw.x0[i])
+                .or_else(|| {
+                    r.draw
+                        .params
+                        .iter()
+                        .find(|(n, _)| *n == v.name)
+                        .map(|(_, x)| *x)
+                })
+                .unwrap_or(f64::NAN);
+            format!("{} = {}", v.name, value.text())
+        })
+        .collect();
+    let hint = match r.error {
+        InitialStateError::Holonomic(_) => {
+            "each range is drawn on its own, so a varied coordinate (or parameter) of a \
+             holonomic constraint leaves its surface: vary the pseudo-velocities of the \
+             reduced form, or the parameters and coordinates the constraints leave free, or \
+             raise --holonomic-tolerance"
+        }
+        InitialStateError::Velocity(_) => {
+            "each range is drawn on its own, so varied velocities (or the coordinates or \
+             parameters of A(q)) leave A(q)ᵀq̇ = 0: vary the pseudo-velocities v of the reduced \
+             form (q̇ = G(q)v) instead, or raise --velocity-tolerance"
+        }
+    };
+    Err(BadInput(format!(
+        "--vary: run {} ({}) starts off the constraints: {}; {hint}",
+        r.run,
+        drawn.join(", "),
+        r.error
+    ))
+    .into())
 }
 
 /// A batch that cannot start: an unknown `--vary` name lists the names it may be.

@@ -17,7 +17,14 @@
 //! Before any work, the files are checked ([`crate::files::Paths`]): an output that
 //! is an input or another output, or that cannot be written, is bad input.
 //!
-//! With `--batch N`, N runs draw the `--vary` ranges from `--seed` ([`batch`]).
+//! The initial state is checked against the model's constraints before any work
+//! ([`kinodyn::constraints::initial_state`]): q₀ against the holonomic constraints
+//! (`--holonomic-tolerance`) and, in a state (q, q̇) (`--form multipliers`), q̇₀
+//! against A(q₀)ᵀq̇₀ = 0 (`--velocity-tolerance`); a state off them is bad input
+//! with the residual.
+//!
+//! With `--batch N`, N runs draw the `--vary` ranges from `--seed` ([`batch`]);
+//! every draw is checked so before the first run.
 
 mod batch;
 mod inputs;
@@ -31,8 +38,10 @@ use crate::args::{ModelArgs, numbers};
 use crate::files::Paths;
 use crate::input::BadInput;
 use clap::Args;
-use kinodyn::compiled::Baumgarte;
-use kinodyn::constraints::{HOLONOMIC_TOLERANCE, check_holonomic};
+use kinodyn::compiled::{Baumgarte, CompiledSystem};
+use kinodyn::constraints::{
+    HOLONOMIC_TOLERANCE, InitialStateCheck, InitialStateError, Tolerances, VELOCITY_TOLERANCE,
+};
 use kinodyn::model::Model;
 use kinodyn::sim::{
     Budget, Dop853Options, Dopri5Options, Method, Options, Output, Status, System, Trajectory,
@@ -133,8 +142,15 @@ pub struct SimulateArgs {
     max_samples: usize,
     /// The relative tolerance τ of the initial configuration on the holonomic
     /// constraints: |hᵢ(q₀)| ≤ τ · max(1, Σ|terms of hᵢ at q₀|).
-    #[arg(long, value_name = "TOL", default_value_t = HOLONOMIC_TOLERANCE)]
+    #[arg(long, value_name = "TOL", default_value_t = HOLONOMIC_TOLERANCE,
+          allow_hyphen_values = true)]
     holonomic_tolerance: f64,
+    /// The relative tolerance τ of the initial velocities of a state (q, q_dot)
+    /// (--form multipliers) on the constraints A(q)ᵀq̇ = 0:
+    /// |aᵢ(q₀)ᵀq̇₀| ≤ τ · max(1, Σⱼ|aᵢⱼ(q₀) q̇₀ⱼ|).
+    #[arg(long, value_name = "TOL", default_value_t = VELOCITY_TOLERANCE,
+          allow_hyphen_values = true)]
+    velocity_tolerance: f64,
     /// Print one JSON object instead of plain text.
     #[arg(long)]
     json: bool,
@@ -192,7 +208,23 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let states = family.nominal().state_names();
     let inputs = family.nominal().input_names();
     let x0 = numbers("x0", &args.x0, &states)?;
-    check_initial_configuration(&model, &states, &x0, &args)?;
+    let check = initial_state_check(&model, &args)?;
+    if let Some((q, qdot)) = split_state(&model, &states, family.nominal(), &x0) {
+        let none: &[(&str, f64)] = &[];
+        check.check(&q, qdot, none).map_err(|e| {
+            BadInput(format!(
+                "--x0 {}: {e}; {}",
+                args.x0,
+                match &e {
+                    InitialStateError::Holonomic(_) =>
+                        "start on the constraint surface, or raise --holonomic-tolerance",
+                    InitialStateError::Velocity(_) =>
+                        "start with A(q)ᵀq̇ = 0 (q̇ = G(q)v for some v), or raise \
+                         --velocity-tolerance",
+                }
+            ))
+        })?;
+    }
     let sources = inputs::Sources {
         u: args.u.as_deref(),
         segments: &args.segment,
@@ -206,6 +238,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let setup = Setup {
         model,
         family,
+        check,
         states,
         inputs,
         x0,
@@ -304,39 +337,43 @@ fn ended(traj: &Trajectory, opts: &Options) -> String {
     )
 }
 
-/// The initial configuration q₀ (the coordinates among the states) satisfies the
-/// model's holonomic constraints within `--holonomic-tolerance`
-/// ([`check_holonomic`]); otherwise bad input naming `--x0`, the constraint's place
-/// in the model file and the residual.
-fn check_initial_configuration(
+/// The check of the initial states against the model's constraints, within
+/// `--holonomic-tolerance` and `--velocity-tolerance` (finite, ≥ 0).
+fn initial_state_check(model: &Model, args: &SimulateArgs) -> Result<InitialStateCheck, BadInput> {
+    for (flag, tolerance) in [
+        ("holonomic-tolerance", args.holonomic_tolerance),
+        ("velocity-tolerance", args.velocity_tolerance),
+    ] {
+        if !(tolerance.is_finite() && tolerance >= 0.0) {
+            return Err(BadInput(format!(
+                "--{flag} {tolerance}: must be a finite number, 0 or more"
+            )));
+        }
+    }
+    let tolerances = Tolerances {
+        holonomic: args.holonomic_tolerance,
+        velocity: args.velocity_tolerance,
+    };
+    Ok(InitialStateCheck::new(model, tolerances))
+}
+
+/// The configuration q (the coordinates among the states of `x`) and, where the
+/// system's state is (q, q̇), the velocities q̇ of its second half; `None` when the
+/// coordinates are not all among the states.
+fn split_state<'a>(
     model: &Model,
     states: &[String],
-    x0: &[f64],
-    args: &SimulateArgs,
-) -> Result<(), BadInput> {
-    let tolerance = args.holonomic_tolerance;
-    if !(tolerance.is_finite() && tolerance >= 0.0) {
-        return Err(BadInput(format!(
-            "--holonomic-tolerance {tolerance}: must be a finite number, 0 or more"
-        )));
-    }
-    if model.holonomic().is_empty() {
-        return Ok(());
-    }
-    let q0: Option<Vec<f64>> = model
+    system: &CompiledSystem,
+    x: &'a [f64],
+) -> Option<(Vec<f64>, Option<&'a [f64]>)> {
+    let q: Vec<f64> = model
         .coordinate_names()
         .iter()
-        .map(|c| states.iter().position(|s| s == c).map(|i| x0[i]))
-        .collect();
-    let Some(q0) = q0 else {
-        return Ok(());
-    };
-    check_holonomic(model, &q0, tolerance).map_err(|e| {
-        BadInput(format!(
-            "--x0 {}: {e}; start on the constraint surface, or raise --holonomic-tolerance",
-            args.x0
-        ))
-    })
+        .map(|c| states.iter().position(|s| s == c).map(|i| x[i]))
+        .collect::<Option<_>>()?;
+    let n = q.len();
+    let qdot = (system.holds_coordinate_velocities() && x.len() == 2 * n).then(|| &x[n..]);
+    Some((q, qdot))
 }
 
 /// The one number of the flag `--flag`.

@@ -4,6 +4,7 @@
 use crate::input::BadInput;
 use clap::ValueEnum;
 use kinodyn::compiled::SystemFamily;
+use kinodyn::constraints::InitialStateCheck;
 use kinodyn::model::Model;
 use kinodyn::sim::{Input, Options, SimError};
 
@@ -34,6 +35,8 @@ impl MethodArg {
 pub(super) struct Setup {
     pub(super) model: Model,
     pub(super) family: SystemFamily,
+    /// The constraints every initial state is checked against.
+    pub(super) check: InitialStateCheck,
     pub(super) states: Vec<String>,
     pub(super) inputs: Vec<String>,
     pub(super) x0: Vec<f64>,
