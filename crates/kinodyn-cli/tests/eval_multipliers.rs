@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{flat, json, kinodyn};
+use common::{close, flat, json, kinodyn};
 
 fn model(name: &str) -> String {
     format!(
@@ -63,4 +63,60 @@ fn four_bar_eval_ends_in_bounded_time_with_finite_multipliers() {
     );
     let got: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     assert_eq!(flat(&got["lambda"]).len(), 2);
+}
+
+#[test]
+fn four_bar_jacobians_are_numbers_of_the_compiled_reduced_form_matching_differences() {
+    // Differentiating the closed chain's reduced ẋ symbolically exceeds the normal
+    // form's limits; eval computes dfdx, dfdu from the compiled tape instead.
+    let q = [1.0, 0.3228931474826042, 1.1122632475813838];
+    let (v, u) = (0.8, 0.5);
+    let file = model("four_bar");
+    let at = |q: &[f64], v: f64, u: f64, jacobians: bool| {
+        let qs: Vec<String> = q.iter().map(|x| format!("{x:e}")).collect();
+        let (qa, va, ua) = (
+            format!("--q={}", qs.join(",")),
+            format!("--v={v:e}"),
+            format!("--u={u:e}"),
+        );
+        let mut args = vec!["eval", file.as_str()];
+        args.extend([qa.as_str(), va.as_str(), ua.as_str()]);
+        if jacobians {
+            args.push("--jacobians");
+        }
+        let start = std::time::Instant::now();
+        let got = json(&args);
+        (got, start.elapsed().as_secs_f64())
+    };
+    let (got, seconds) = at(&q, v, u, true);
+    // well under a second in an optimised build; bounded loosely for a loaded debug one
+    assert!(seconds < 5.0, "{seconds} s");
+    let (dfdx, dfdu) = (flat(&got["dfdx"]), flat(&got["dfdu"]));
+    assert_eq!((dfdx.len(), dfdu.len()), (16, 4));
+    // central differences of xdot, step 1e-6: error O(h²) + O(ε/h) ≈ 1e-9
+    let h = 1e-6;
+    let x = [q[0], q[1], q[2], v];
+    for j in 0..5 {
+        let shifted = |d: f64| {
+            let mut y = x;
+            let mut w = u;
+            if j < 4 {
+                y[j] += d;
+            } else {
+                w += d;
+            }
+            flat(&at(&y[..3], y[3], w, false).0["xdot"])
+        };
+        let (plus, minus) = (shifted(h), shifted(-h));
+        for i in 0..4 {
+            let fd = (plus[i] - minus[i]) / (2.0 * h);
+            let got = if j < 4 { dfdx[i * 4 + j] } else { dfdu[i] };
+            assert!(
+                (got - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                "d xdot[{i}] / d x[{j}] = {got}, central {fd}"
+            );
+        }
+    }
+    // dfdu is g = (0, M⁻¹B), as eval prints it
+    close(&dfdu, &flat(&got["g"]), 1e-12);
 }

@@ -8,13 +8,21 @@
 //! never inverted symbolically, and a mass matrix that is not positive definite at
 //! the point is [`EvaluateError::NotPositiveDefinite`].
 //!
+//! A nonholonomic dynamic model's ∂ẋ/∂x and ∂ẋ/∂u, asked for by
+//! [`Point::jacobians`], come from its compiled reduced form
+//! ([`crate::compiled::ReducedSystem::jacobians`]: the tape differentiated in dual
+//! numbers, no expression differentiated), so a closed chain whose ẋ is too large to
+//! differentiate symbolically (the four-bar linkage) gets them in milliseconds; derive
+//! such a model without symbolic Jacobians ([`symbolic_jacobians`]).
+//!
 //! A value that is NaN or infinite (a point off a function's domain, an overflow) is
 //! [`EvaluateError::NotFinite`], naming the entry: the report holds numbers only.
 
-use crate::compiled::{CompiledDynamics, NotPositiveDefinite};
+use crate::compiled::{CompiledDynamics, NotPositiveDefinite, ReducedSystem};
+use crate::constrained_dynamics::ConstrainedDynamicsError;
 use crate::derive::{Depends, Derivation, Entry, Key, Report, Value, Velocities};
 use crate::mechanics::MechanicsError;
-use crate::model::Model;
+use crate::model::{Model, ModelKind};
 use kinodyn_sym::Symbol;
 use std::collections::HashMap;
 
@@ -30,6 +38,21 @@ pub struct Point {
     pub inputs: bool,
     /// Whether the accelerations are given: τ is evaluated only then.
     pub accelerations: bool,
+    /// Whether ∂ẋ/∂x and ∂ẋ/∂u are wanted as numbers where the derivation holds no
+    /// symbolic ones: a nonholonomic dynamic model's, from its compiled reduced
+    /// form, at the point's inputs (so only with [`Point::inputs`], as the symbolic
+    /// ones).
+    pub jacobians: bool,
+}
+
+/// Whether [`evaluate`] needs a derivation with symbolic Jacobians to give ∂ẋ/∂x
+/// and ∂ẋ/∂u of a model of this kind (kinematic models, dynamic extensions, and
+/// dynamic models, whose derivation marks them for its compiled dynamics), or
+/// computes them numerically from [`Point::jacobians`] alone (nonholonomic dynamic
+/// models: their reduced ẋ holds M⁻¹ and a derived G, whose symbolic derivatives can
+/// exceed the normal form's limits).
+pub fn symbolic_jacobians(kind: ModelKind) -> bool {
+    kind != ModelKind::NonholonomicDynamic
 }
 
 /// Why the report could not be evaluated at a point.
@@ -61,6 +84,9 @@ pub enum EvaluateError {
     /// The dynamics could not be compiled.
     #[error(transparent)]
     Mechanics(#[from] MechanicsError),
+    /// The reduced form could not be compiled.
+    #[error(transparent)]
+    Constrained(#[from] ConstrainedDynamicsError),
 }
 
 /// The report of `d` (derived from `model`) at `at`.
@@ -92,6 +118,18 @@ pub fn evaluate(d: &Derivation, model: &Model, at: &Point) -> Result<Report<f64>
         let x: Vec<f64> = d.coordinates.iter().chain(qdot).map(value).collect();
         let u: Vec<f64> = eom.inputs.iter().map(value).collect();
         control_form_values(&dynamics, &x, &u, at.inputs, d.jacobians, &mut out)?;
+    }
+    let numeric_jacobians = at.jacobians && at.inputs;
+    if let (true, Some(c), Velocities::Pseudo(v)) =
+        (numeric_jacobians, &d.constrained, &d.velocities)
+    {
+        if d.report.get(Key::StateJacobian).is_none() {
+            let reduced = ReducedSystem::new(c, &model.parameter_bindings())?;
+            let value = |s: &Symbol| values.get(s).copied().unwrap_or(0.0);
+            let x: Vec<f64> = d.coordinates.iter().chain(v).map(value).collect();
+            let u: Vec<f64> = c.reduced.inputs.iter().map(value).collect();
+            reduced_jacobians(&reduced, &x, &u, &mut out)?;
+        }
     }
     all_finite(&out)?;
     Ok(out)
@@ -135,6 +173,36 @@ fn control_form_values(
         put(Key::StateJacobian, Value::Matrix(rows(&dfdx, 2 * n)));
         put(Key::InputJacobian, Value::Matrix(rows(&dfdu, k)));
     }
+    Ok(())
+}
+
+/// ∂ẋ/∂x ((n + m) × (n + m)) and ∂ẋ/∂u ((n + m) × p) of the compiled reduced form
+/// at x = (q, v) and u.
+fn reduced_jacobians(
+    reduced: &ReducedSystem,
+    x: &[f64],
+    u: &[f64],
+    out: &mut Report<f64>,
+) -> Result<(), EvaluateError> {
+    let (w, p) = (x.len(), u.len());
+    let (mut dfdx, mut dfdu) = (vec![0.0; w * w], vec![0.0; w * p]);
+    reduced
+        .jacobians(x, u, &mut dfdx, &mut dfdu)
+        .map_err(EvaluateError::NotPositiveDefinite)?;
+    let rows = |flat: &[f64], width: usize| -> Vec<Vec<f64>> {
+        if width == 0 {
+            return vec![Vec::new(); w];
+        }
+        flat.chunks(width).map(<[f64]>::to_vec).collect()
+    };
+    out.insert(Entry {
+        key: Key::StateJacobian,
+        value: Value::Matrix(rows(&dfdx, w)),
+    });
+    out.insert(Entry {
+        key: Key::InputJacobian,
+        value: Value::Matrix(rows(&dfdu, p)),
+    });
     Ok(())
 }
 

@@ -467,11 +467,11 @@ fn every_model_derives_and_evaluates_with_jacobians_matching_finite_differences(
     for m in &models {
         let name = label(m);
         // The closed four-bar's symbolic Jacobians (of its reduced ẋ, λ eliminated)
-        // take most of a minute in a debug build: it derives and evaluates without
-        // them here, and its multipliers are checked in constrained_multipliers.rs.
-        let jacobians = m.name() != "four_bar";
+        // take most of a minute in a debug build: it derives without them, and its
+        // Jacobians are the numeric ones of the compiled reduced form.
+        let symbolic = m.name() != "four_bar";
         let options = DeriveOptions {
-            jacobians,
+            jacobians: symbolic,
             ..DeriveOptions::default()
         };
         let d = derive(m, &options).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -479,8 +479,10 @@ fn every_model_derives_and_evaluates_with_jacobians_matching_finite_differences(
         for key in expected_keys(m.kind()) {
             assert!(d.report.get(*key).is_some(), "{name}: no {}", key.json());
         }
-        let at = random_point(&d, &mut pts);
+        let mut at = random_point(&d, &mut pts);
+        at.jacobians = true;
         let r = evaluate(&d, m, &at).unwrap_or_else(|e| panic!("{name}: {e}"));
+        at.jacobians = false;
         if m.kind() == ModelKind::Dynamic && m.coordinates().len() <= 3 {
             explicit_inverse_agrees(m, &at, &r);
         }
@@ -500,9 +502,6 @@ fn every_model_derives_and_evaluates_with_jacobians_matching_finite_differences(
                 "{name}: xdot[{i}] = {} != {fgu}",
                 xdot[i]
             );
-        }
-        if !jacobians {
-            continue;
         }
         let (Some(_), Some(_)) = (r.get(Key::StateJacobian), r.get(Key::InputJacobian)) else {
             panic!("{name}: no Jacobians");

@@ -10,6 +10,9 @@
 //! - A dynamic extension's state is (q, v) (`--v` absent means v = 0) and `--u` gives
 //!   its accelerations v̇.
 //! - Entries that need the inputs (`xdot`, `dfdx`, `dfdu`) appear only with `--u`.
+//!   A nonholonomic dynamic model's `dfdx`, `dfdu` are numbers from its compiled
+//!   reduced form, never derived symbolically
+//!   ([`kinodyn::evaluation::symbolic_jacobians`]).
 //!
 //! - A nonholonomic dynamic model's state is (q, v) (`--v` absent means v = 0);
 //!   `--qddot` gives the pseudo-accelerations v̇ of `tau`.
@@ -24,7 +27,7 @@ use crate::input::BadInput;
 use crate::report::{self, Element};
 use clap::Args;
 use kinodyn::derive::{Derivation, Velocities};
-use kinodyn::evaluation::{Point, evaluate};
+use kinodyn::evaluation::{Point, evaluate, symbolic_jacobians};
 use kinodyn_sym::Symbol;
 use std::collections::HashMap;
 
@@ -60,7 +63,8 @@ pub struct EvalArgs {
 pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let loaded = args.model.load()?;
     let m = &loaded.model;
-    let d = loaded.derive(args.jacobians, false)?;
+    let symbolic = args.jacobians && symbolic_jacobians(m.kind());
+    let d = loaded.derive(symbolic, false)?;
     refuse_flags(&d, &args)?;
     let names = |v: &[Symbol]| v.iter().map(Symbol::to_string).collect::<Vec<_>>();
     let mut point: HashMap<Symbol, f64> = HashMap::new();
@@ -86,6 +90,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         values: point,
         inputs: args.u.is_some(),
         accelerations: args.qddot.is_some(),
+        jacobians: args.jacobians,
     };
     let mut values = evaluate(&d, m, &at)?;
     values.notes = notes;

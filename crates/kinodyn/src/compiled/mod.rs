@@ -38,6 +38,7 @@ mod cholesky_fixed;
 mod compiled_system;
 mod constants;
 pub(crate) use constants::fold;
+mod dual;
 mod dynamics;
 mod error;
 mod extended;

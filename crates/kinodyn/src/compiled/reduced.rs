@@ -14,10 +14,13 @@
 //! inputs of the tape ([`ReducedSystem::with_parameter_inputs`], set by
 //! [`ReducedSystem::set_parameters`]), for the members of a family.
 //!
-//! - [`ReducedSystem`]: the inputs are u.
+//! - [`ReducedSystem`]: the inputs are u; its Jacobians ∂ẋ/∂x, ∂ẋ/∂u by
+//!   forward-mode differentiation of the tape ([`ReducedSystem::jacobians`]).
 //! - [`PseudoAccelerationSystem`]: the inputs are the pseudo-accelerations a = v̇,
 //!   ẋ = (G(q)v, 0) + (0, Iₘ)a, realised by u = B⁻¹(M a + b) when det(GᵀS) ≠ 0
 //!   ([`ReducedSystem::input_for_pseudo_acceleration`]).
+
+mod jacobians;
 
 use super::cholesky::{self, NotPositiveDefinite};
 use super::constants::fold;

@@ -70,6 +70,7 @@ pub(super) fn derive(
         kinematics: None,
         equations: Some(eom),
         factored,
+        constrained: None,
     })
 }
 

@@ -44,5 +44,6 @@ pub(super) fn derive(model: &Model, with_jacobians: bool) -> Result<Parts, Deriv
         kinematics: Some(k),
         equations: None,
         factored: None,
+        constrained: None,
     })
 }

@@ -70,6 +70,7 @@ pub use parts::{Factored, Velocities};
 pub use report::{Depends, Entry, Key, Report, Value};
 pub use state_form::state_derivative;
 
+use crate::constrained_dynamics::ConstrainedDynamics;
 use crate::mechanics::EquationsOfMotion;
 use crate::model::{Model, ModelKind, WrongKind};
 use kinodyn_sym::{Expr, Symbol};
@@ -108,6 +109,10 @@ pub struct Derivation {
     /// The factored control form of a dynamic model derived without the explicit
     /// inverse.
     pub factored: Option<Factored>,
+    /// A nonholonomic dynamic model's constrained dynamics (reduced model and
+    /// multiplier form), unbound: for compiling its reduced form with the model's
+    /// parameter values.
+    pub constrained: Option<Box<ConstrainedDynamics>>,
     /// The overrides, as bound.
     pub bindings: Bindings,
     /// Whether the Jacobians were asked for.
@@ -157,6 +162,7 @@ pub fn derive(model: &Model, options: &DeriveOptions) -> Result<Derivation, Deri
         kinematics: parts.kinematics,
         equations: parts.equations,
         factored: parts.factored,
+        constrained: parts.constrained,
         bindings,
         jacobians,
     })

@@ -3,6 +3,7 @@
 
 use super::Report;
 use super::kinematics::Kinematics;
+use crate::constrained_dynamics::ConstrainedDynamics;
 use crate::mechanics::EquationsOfMotion;
 use kinodyn_sym::{Expr, Symbol};
 
@@ -37,4 +38,5 @@ pub(super) struct Parts {
     pub(super) kinematics: Option<Kinematics>,
     pub(super) equations: Option<EquationsOfMotion>,
     pub(super) factored: Option<Factored>,
+    pub(super) constrained: Option<Box<ConstrainedDynamics>>,
 }

@@ -84,7 +84,8 @@ pub(super) fn derive(model: &Model, with_jacobians: bool) -> Result<Parts, Deriv
             inputs: r.v.clone(),
             derived: !c.g_given,
         }),
-        equations: Some(c.eom),
+        equations: Some(c.eom.clone()),
         factored: None,
+        constrained: Some(Box::new(c)),
     })
 }
