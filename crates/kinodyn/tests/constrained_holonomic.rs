@@ -1,7 +1,8 @@
 //! A holonomic constraint in the multiplier and reduced forms: the pendulum as a
 //! point mass in the plane with h = x² + y² − l² = 0
 //! (`tests/data/constrained/point_pendulum.toml`), against the built-in `pendulum`
-//! (one angle φ, m l² φ̈ + m g l sin φ = τ), with x = l sin φ, y = −l cos φ.
+//! (one angle φ, m l² φ̈ + m g l sin φ = τ), with x = l sin φ, y = −l cos φ; and the
+//! closed four-bar linkage in the reduced form, through a zero crank angle.
 
 use kinodyn::compiled::{Baumgarte, DynamicSystem, MultiplierSystem, ReducedSystem};
 use kinodyn::model::Model;
@@ -118,4 +119,87 @@ fn a_stretched_rod_returns_to_its_length_only_with_baumgarte() {
     );
     assert!(with < 1e-9, "{with}");
     assert!((without - h0).abs() < 1e-9, "{without}");
+}
+
+/// The four-bar linkage (`tests/data/constrained/four_bar.toml`): crank θ₁ (l1),
+/// coupler θ₂ (l2), rocker θ₃ (l3), ground l0, closed by
+/// Φ(q) = (l1 cos θ₁ + l2 cos θ₂ − l3 cos θ₃ − l0, l1 sin θ₁ + l2 sin θ₂ − l3 sin θ₃).
+const FOUR_BAR: [f64; 4] = [1.0, 0.4, 1.2, 0.8];
+
+fn loop_closure(q: &[f64]) -> [f64; 2] {
+    let [l0, l1, l2, l3] = FOUR_BAR;
+    [
+        l1 * q[0].cos() + l2 * q[1].cos() - l3 * q[2].cos() - l0,
+        l1 * q[0].sin() + l2 * q[1].sin() - l3 * q[2].sin(),
+    ]
+}
+
+/// (θ₂, θ₃) closing the loop at the crank angle `theta1`, by Newton's method on Φ,
+/// continued from the closed configuration (1, 0.3228931474826042,
+/// 1.1122632475813838) in crank steps of 0.05 rad.
+fn closed_at(theta1: f64) -> [f64; 3] {
+    let [_, _, l2, l3] = FOUR_BAR;
+    let mut q = [1.0, 0.3228931474826042, 1.1122632475813838];
+    let steps = ((theta1 - q[0]).abs() / 0.05).ceil() as usize;
+    let start = q[0];
+    for k in 1..=steps {
+        q[0] = start + (theta1 - start) * k as f64 / steps as f64;
+        for _ in 0..50 {
+            let f = loop_closure(&q);
+            // ∂Φ/∂(θ₂, θ₃) = [[−l2 sin θ₂, l3 sin θ₃], [l2 cos θ₂, −l3 cos θ₃]]
+            let (a, b) = (-l2 * q[1].sin(), l3 * q[2].sin());
+            let (c, d) = (l2 * q[1].cos(), -l3 * q[2].cos());
+            let det = a * d - b * c;
+            q[1] -= (d * f[0] - b * f[1]) / det;
+            q[2] -= (-c * f[0] + a * f[1]) / det;
+        }
+    }
+    let f = loop_closure(&q);
+    assert!(f[0].abs() < 1e-14 && f[1].abs() < 1e-14, "{f:?}");
+    q
+}
+
+#[test]
+fn the_reduced_four_bar_runs_through_a_zero_crank_angle_with_the_loop_closed() {
+    let model = Model::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/constrained/four_bar.toml"
+    ))
+    .unwrap();
+    let reduced = ReducedSystem::from_model(&model).unwrap();
+    // start at θ₁ = −0.3 on the loop, the crank turning at θ̇₁ = 4 rad/s (v scaled
+    // by the first entry of G's column), unforced
+    let q = closed_at(-0.3);
+    let mut qdot = [0.0; 3];
+    reduced.qdot(&[q[0], q[1], q[2], 1.0], &mut qdot);
+    assert!(qdot[0].abs() > 0.1, "θ̇₁ per unit v: {}", qdot[0]);
+    let x0 = [q[0], q[1], q[2], 4.0 / qdot[0]];
+    let opts = Options::new(0.0, 0.5, tight()).with_output(Output::Every(0.01));
+    let traj = simulate(&reduced, &mut Input::constant(&[0.0]), &x0, &opts).unwrap();
+    assert_eq!(traj.status, Status::Finished);
+    let theta1: Vec<f64> = traj.x.iter().map(|x| x[0]).collect();
+    let (lo, hi) = theta1
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), t| {
+            (a.min(*t), b.max(*t))
+        });
+    assert!(
+        lo < -0.25 && hi > 0.25,
+        "θ₁ in [{lo}, {hi}]: it must cross 0"
+    );
+    // the loop stays closed and, with no input or force, the energy E = ½vᵀMv + V
+    // (gravity only) is conserved
+    let e0 = reduced.energy(&x0).unwrap();
+    for x in traj.x.iter() {
+        let phi = loop_closure(x);
+        assert!(
+            phi[0].abs() < 1e-8 && phi[1].abs() < 1e-8,
+            "Φ = {phi:?} at {x:?}"
+        );
+        let e = reduced.energy(x).unwrap();
+        assert!(
+            (e - e0).abs() < 1e-8 * e0.abs().max(1.0),
+            "E = {e}, E(0) = {e0}"
+        );
+    }
 }
