@@ -4,11 +4,11 @@
 //! a batch of parameter draws equals the same runs built one by one, bit for bit,
 //! and each member equals the system compiled from the model at its draw.
 
-use kinodyn::compiled::{self, Baumgarte, CompiledSystemError, Form, SystemSpec};
+use kinodyn::compiled::{self, Baumgarte, CompiledSystem, CompiledSystemError, Form, SystemSpec};
 use kinodyn::constrained_dynamics::ConstrainedDynamicsError;
 use kinodyn::model::{Model, ModelKind, builtin};
 use kinodyn::sim::batch::{self, BatchSpec, Nominal, Vary};
-use kinodyn::sim::{Dopri5Options, Input, Method, Options, System, Trajectory, simulate};
+use kinodyn::sim::{Dopri5Options, Input, Method, Options, Status, System, Trajectory, simulate};
 use std::sync::Mutex;
 
 fn tight(rtol: f64) -> Method {
@@ -246,7 +246,8 @@ fn a_batch_of_parameter_draws_equals_the_runs_built_one_by_one() {
             &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
             &[0.3, 0.2],
         ),
-        // built again from the file at each draw
+        // parameters as tape inputs: the pseudo-acceleration form and the dynamic
+        // extension q̇ = G(q, p)v, v̇ = a
         (
             "unicycle_dynamic",
             None,
@@ -322,6 +323,99 @@ fn a_batch_of_parameter_draws_equals_the_runs_built_one_by_one() {
         let ends: Vec<f64> = result.runs.iter().map(|r| r.last().unwrap().1[1]).collect();
         assert!(ends.windows(2).any(|w| w[0] != w[1]), "{name}: {ends:?}");
     }
+}
+
+#[test]
+fn extension_and_pseudo_acceleration_members_set_their_parameters_as_the_folded_runs_do() {
+    // rk4 at a fixed step, so that the runs take the same steps: a member of the
+    // family (p a tape input) and the model compiled at the draw (p folded in)
+    // differ by the rounding of their arithmetic alone
+    // (model, variant, form, parameter and its value, x0, u)
+    type Case = (
+        &'static str,
+        Option<&'static str>,
+        Form,
+        (&'static str, f64),
+        &'static [f64],
+        &'static [f64],
+    );
+    let cases: &[Case] = &[
+        (
+            "car_rwd",
+            Some("dynamic"),
+            Form::DynamicExtension,
+            ("l", 2.3),
+            &[0.0, 0.0, 0.1, 0.2, 1.0, 0.0],
+            &[0.5, 0.1],
+        ),
+        (
+            "unicycle_dynamic",
+            None,
+            Form::PseudoAccelerations,
+            ("m", 1.7),
+            &[0.0, 0.0, 0.2, 1.0, 0.3],
+            &[0.3, -0.2],
+        ),
+    ];
+    let opts = Options::new(0.0, 2.0, Method::Rk4 { dt: 1e-3 });
+    for &(name, variant, form, (param, value), x0, u) in cases {
+        let mut model = Model::load(name).unwrap();
+        if let Some(v) = variant {
+            model = model.with_variant(v).unwrap();
+        }
+        let spec = SystemSpec::in_form(form);
+        let family = compiled::family(&model, &spec).unwrap();
+        let member = family.instance(&[(param, value)]);
+        let drawn = model.with_params(&[(param, value)]).unwrap();
+        let folded = compiled::system(&drawn, &spec).unwrap();
+        let run = |s: &CompiledSystem| simulate(s, &mut Input::constant(u), x0, &opts).unwrap();
+        let (a, b) = (run(&member), run(&folded));
+        assert!(a.status.is_success() && b.status.is_success(), "{name}");
+        let d = max_difference(&a, &b);
+        assert!(
+            d < 1e-12,
+            "{name}: {d:e} from the model compiled at {param} = {value}"
+        );
+        // the parameter matters: the car's path turns with 1/l; the unicycle's
+        // motion is v̇ = a whatever m, its energy ½ m v² + ½ J ω² is not
+        let nominal = run(family.nominal());
+        match (&a.energy, &b.energy, &nominal.energy) {
+            (Some(ea), Some(eb), Some(en)) => {
+                let de = ea
+                    .iter()
+                    .zip(eb)
+                    .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+                assert!(de < 1e-12, "{name}: energy {de:e}");
+                assert!(
+                    (ea.last().unwrap() - en.last().unwrap()).abs() > 1e-3,
+                    "{name}"
+                );
+            }
+            _ => assert!(max_difference(&a, &nominal) > 1e-3, "{name}"),
+        }
+    }
+    // a member is the nominal system with p set, not the file compiled at p: at the
+    // wheelbase l = 0, which the file refuses (θ̇ = v tan φ / l), it is still the
+    // extension, and its run ends with a failure status instead
+    let car = Model::load("car_rwd")
+        .unwrap()
+        .with_variant("dynamic")
+        .unwrap();
+    assert!(car.with_params(&[("l", 0.0)]).is_err());
+    let family = compiled::family(&car, &SystemSpec::default()).unwrap();
+    let member = family.instance(&[("l", 0.0)]);
+    assert!(
+        matches!(member, CompiledSystem::DynamicExtension(_)),
+        "{member:?}"
+    );
+    let traj = simulate(
+        &member,
+        &mut Input::constant(&[0.0, 0.0]),
+        &[0.0, 0.0, 0.0, 0.3, 1.0, 0.0],
+        &opts,
+    )
+    .unwrap();
+    assert_eq!(traj.status, Status::NonFinite);
 }
 
 #[test]

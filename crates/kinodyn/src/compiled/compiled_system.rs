@@ -38,9 +38,11 @@ pub enum CompiledSystem {
     /// The reduced model driven by its pseudo-accelerations a = v̇ (realised by
     /// u = B⁻¹(Ma + b)), state (q, v).
     PseudoAccelerations(PseudoAccelerationSystem),
-    /// A member of a family whose parameter values the model cannot be compiled
-    /// with (a value making an expression non-finite): every evaluation fails with
-    /// the reason, so that a run of it ends with the status `non_finite`.
+    /// A system that stands for one whose parameter values the model cannot be
+    /// compiled with (a value making an expression non-finite): every evaluation
+    /// fails with the reason, so that a run of it ends with the status
+    /// `non_finite`. (A [`super::SystemFamily`] sets its members' parameters as tape
+    /// inputs and makes none.)
     InvalidDraw(InvalidDraw),
 }
 

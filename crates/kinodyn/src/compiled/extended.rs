@@ -38,16 +38,54 @@ pub struct ExtendedSystem {
 
 impl ExtendedSystem {
     /// The model's dynamic extension, G(q) compiled with its current parameter
-    /// values. Fails unless the model is of kind
+    /// values folded in. Fails unless the model is of kind
     /// [`ModelKind::DynamicExtension`](crate::model::ModelKind::DynamicExtension).
     pub fn from_model(model: &Model) -> Result<ExtendedSystem, CompiledSystemError> {
+        ExtendedSystem::compile(model, false)
+    }
+
+    /// The model's dynamic extension with its parameters p as inputs of the tapes
+    /// of G(q, p), set to their current values (change them with
+    /// [`ExtendedSystem::set_parameters`]: a system per parameter set without
+    /// compiling again). Fails as [`ExtendedSystem::from_model`] does.
+    ///
+    /// ```
+    /// use kinodyn::compiled::ExtendedSystem;
+    /// use kinodyn::model::Model;
+    /// use kinodyn::sim::System;
+    /// let car = Model::load("car_rwd").unwrap().with_variant("dynamic").unwrap();
+    /// let mut s = ExtendedSystem::with_parameter_inputs(&car).unwrap();
+    /// s.set_parameters(&[2.0, 0.6]); // l = 2 m, phi_max
+    /// let mut dx = [0.0; 6];
+    /// s.rhs(0.0, &[0.0, 0.0, 0.0, 0.5, 1.0, 0.0], &[0.0, 0.0], &mut dx).unwrap();
+    /// assert!((dx[2] - 0.5f64.tan() / 2.0).abs() < 1e-15); // θ̇ = v tan φ / l
+    /// ```
+    pub fn with_parameter_inputs(model: &Model) -> Result<ExtendedSystem, CompiledSystemError> {
+        ExtendedSystem::compile(model, true)
+    }
+
+    /// Sets the values of the parameter inputs, one per parameter of the model in
+    /// file order.
+    ///
+    /// # Panics
+    /// On a length mismatch, or when the parameters were folded in (programmer
+    /// misuse).
+    pub fn set_parameters(&mut self, values: &[f64]) {
+        self.kinematics.set_parameters(values);
+    }
+
+    fn compile(
+        model: &Model,
+        parameter_inputs: bool,
+    ) -> Result<ExtendedSystem, CompiledSystemError> {
         Form::DynamicExtension.check(model)?;
         let g = kinematics(model)?;
-        let compiled = CompiledKinematics::new(
-            &model.coordinate_symbols(),
-            &g.g,
-            &model.parameter_bindings(),
-        )?;
+        let (q, parameters) = (model.coordinate_symbols(), model.parameter_bindings());
+        let compiled = if parameter_inputs {
+            CompiledKinematics::with_parameter_inputs(&q, &g.g, &parameters)?
+        } else {
+            CompiledKinematics::new(&q, &g.g, &parameters)?
+        };
         let q = model
             .coordinate_names()
             .iter()

@@ -3,25 +3,22 @@
 //!
 //! How a member is made depends on the form:
 //!
-//! - q̇ = G(q, p)v, M(q, p)q̈ + b(q, q̇, p) = B(q, p)u, the reduced model
-//!   M(q, p)v̇ + b(q, v, p) = B(q, p)u and the multiplier form keep every parameter
-//!   as an input of their tapes (the constrained model derived once): a member is a
-//!   clone of the nominal system with p set, nothing is derived or compiled per run.
-//!   A p at which the model degenerates (a mass matrix that is not positive
-//!   definite, an expression that is not finite) ends that run with a failure
-//!   status.
-//! - The dynamic extension and the pseudo-acceleration form are built again from
-//!   the model file at p (the latter checks det(GᵀS) ≠ 0 at each p). A member whose
-//!   p cannot be compiled (a value that makes an expression non-finite) is a
-//!   [`CompiledSystem::InvalidDraw`]: a run of it ends with the status `non_finite`
-//!   and the reason, and the other runs go on.
+//! Every form keeps every parameter as an input of its tapes (the model derived
+//! once): q̇ = G(q, p)v, M(q, p)q̈ + b(q, q̇, p) = B(q, p)u, the dynamic extension
+//! q̇ = G(q, p)v, v̇ = a, the reduced model M(q, p)v̇ + b(q, v, p) = B(q, p)u, the
+//! multiplier form and the pseudo-acceleration form (whose det(GᵀS) ≠ 0 is checked
+//! at the nominal p). A member is a clone of the nominal system with p set: nothing
+//! is derived or compiled per run. A p at which the model degenerates (a mass
+//! matrix that is not positive definite, an expression that is not finite, such as
+//! a division by a parameter drawn 0) ends that run with a failure status, and the
+//! other runs go on.
 
 use super::build::applicable_form;
 use super::names::{coordinate_names, symbol_names};
 use super::{
-    CompiledDynamics, CompiledSystem, CompiledSystemError, DynamicSystem, Form, InvalidDraw,
-    MultiplierSystem, ParametricKinematicSystem, ReducedSystem, SystemSpec, dynamic_state_names,
-    system,
+    CompiledDynamics, CompiledSystem, CompiledSystemError, DynamicSystem, ExtendedSystem, Form,
+    MultiplierSystem, ParametricKinematicSystem, PseudoAccelerationSystem, ReducedSystem,
+    SystemSpec, dynamic_state_names,
 };
 use crate::constrained_dynamics::ConstrainedDynamics;
 use crate::derive::kinematics;
@@ -29,7 +26,6 @@ use crate::mechanics::equations_of_motion;
 use crate::model::Model;
 use crate::sim::System;
 use kinodyn_sym::Symbol;
-use std::sync::Arc;
 
 /// The systems of one model in one form, one per set of parameter values.
 ///
@@ -63,34 +59,6 @@ enum Members {
     One,
     /// The parameters are tape inputs of the nominal system; a member sets them.
     TapeInputs,
-    /// A member is compiled at its parameter values.
-    Compiled(Arc<Compile>),
-}
-
-/// What a member is compiled from: the model file, in a form.
-#[derive(Debug)]
-struct Compile {
-    model: Box<Model>,
-    form: Form,
-}
-
-impl Compile {
-    /// The member at `values`, one per parameter of `parameters` (file order).
-    fn member(
-        &self,
-        parameters: &[(String, f64)],
-        values: &[f64],
-    ) -> Result<CompiledSystem, CompiledSystemError> {
-        let named: Vec<(&str, f64)> = parameters
-            .iter()
-            .zip(values)
-            .map(|((n, _), v)| (n.as_str(), *v))
-            .collect();
-        system(
-            &self.model.with_params(&named)?,
-            &SystemSpec::in_form(self.form),
-        )
-    }
 }
 
 impl SystemFamily {
@@ -147,22 +115,15 @@ impl SystemFamily {
                         dynamics.set_parameters(&values);
                         *d = DynamicSystem::new(dynamics, d.state_names(), d.input_names());
                     }
+                    CompiledSystem::DynamicExtension(e) => e.set_parameters(&values),
                     CompiledSystem::Reduced(r) => r.set_parameters(&values),
                     CompiledSystem::Multipliers(k) => k.set_parameters(&values),
-                    _ => unreachable!("only these systems keep their parameters as tape inputs"),
+                    CompiledSystem::PseudoAccelerations(a) => a.set_parameters(&values),
+                    CompiledSystem::Kinematic(_) | CompiledSystem::InvalidDraw(_) => {
+                        unreachable!("a family's members keep their parameters as tape inputs")
+                    }
                 }
                 member
-            }
-            Members::Compiled(compile) => {
-                compile
-                    .member(&self.parameters, &values)
-                    .unwrap_or_else(|e| {
-                        CompiledSystem::InvalidDraw(InvalidDraw {
-                            reason: format!("the parameters drawn: {e}"),
-                            states: self.nominal.state_names(),
-                            inputs: self.nominal.input_names(),
-                        })
-                    })
             }
         }
     }
@@ -170,11 +131,10 @@ impl SystemFamily {
 
 /// The family of `model`'s systems in the form `spec` asks for, one per set of
 /// parameter values (see the module docs for how a member is made). Its nominal
-/// member is [`system`]'s, except that q̇ = G(q)v, M q̈ + b = B u, the reduced and
-/// the multiplier form keep their parameters as tape inputs (equal to the folded
-/// ones to rounding).
+/// member is [`super::system`]'s, except that it keeps its parameters as tape
+/// inputs (equal to the folded ones to rounding).
 ///
-/// Fails as [`system`] does.
+/// Fails as [`super::system`] does.
 pub fn family(model: &Model, spec: &SystemSpec) -> Result<SystemFamily, CompiledSystemError> {
     let form = applicable_form(model, spec)?;
     let parameters: Vec<(String, f64)> = model
@@ -221,13 +181,13 @@ pub fn family(model: &Model, spec: &SystemSpec) -> Result<SystemFamily, Compiled
             )?;
             (CompiledSystem::Multipliers(k), Members::TapeInputs)
         }
-        Form::DynamicExtension | Form::PseudoAccelerations => {
-            let nominal = system(model, &SystemSpec::in_form(form))?;
-            let compile = Compile {
-                model: Box::new(model.clone()),
-                form,
-            };
-            (nominal, Members::Compiled(Arc::new(compile)))
+        Form::DynamicExtension => {
+            let e = ExtendedSystem::with_parameter_inputs(model)?;
+            (CompiledSystem::DynamicExtension(e), Members::TapeInputs)
+        }
+        Form::PseudoAccelerations => {
+            let a = PseudoAccelerationSystem::with_parameter_inputs(model)?;
+            (CompiledSystem::PseudoAccelerations(a), Members::TapeInputs)
         }
     };
     Ok(SystemFamily {

@@ -446,9 +446,37 @@ pub struct PseudoAccelerationSystem {
 }
 
 impl PseudoAccelerationSystem {
-    /// The pseudo-acceleration form of a nonholonomic dynamic model; fails unless
-    /// B = GᵀS is square and of full rank at generic points (det(GᵀS) ≠ 0).
+    /// The pseudo-acceleration form of a nonholonomic dynamic model, its parameters
+    /// folded in; fails unless B = GᵀS is square and of full rank at generic points
+    /// (det(GᵀS) ≠ 0).
     pub fn from_model(model: &Model) -> Result<PseudoAccelerationSystem, ConstrainedDynamicsError> {
+        PseudoAccelerationSystem::compile(model, false)
+    }
+
+    /// The pseudo-acceleration form with the parameters p as tape inputs of its
+    /// reduced model ([`ReducedSystem::with_parameter_inputs`]), set to their
+    /// current values (change them with [`PseudoAccelerationSystem::set_parameters`]).
+    /// det(GᵀS) ≠ 0 is checked at generic points with p at these values; at other p,
+    /// ẋ = (G(q)v, a) holds whatever B, and only the realising input needs B⁻¹.
+    pub fn with_parameter_inputs(
+        model: &Model,
+    ) -> Result<PseudoAccelerationSystem, ConstrainedDynamicsError> {
+        PseudoAccelerationSystem::compile(model, true)
+    }
+
+    /// Sets the values of the parameter inputs, one per parameter of the model in
+    /// file order.
+    ///
+    /// # Panics
+    /// On a length mismatch (programmer misuse).
+    pub fn set_parameters(&mut self, values: &[f64]) {
+        self.reduced.set_parameters(values);
+    }
+
+    fn compile(
+        model: &Model,
+        parameter_inputs: bool,
+    ) -> Result<PseudoAccelerationSystem, ConstrainedDynamicsError> {
         let c = ConstrainedDynamics::from_model(model)?;
         let values = model.parameter_bindings();
         let fixed = values.iter().copied().collect();
@@ -467,8 +495,13 @@ impl PseudoAccelerationSystem {
             .iter()
             .map(|s| s.name().to_string())
             .collect();
+        let reduced = if parameter_inputs {
+            ReducedSystem::with_parameter_inputs(&c, &values)?
+        } else {
+            ReducedSystem::new(&c, &values)?
+        };
         Ok(PseudoAccelerationSystem {
-            reduced: ReducedSystem::new(&c, &values)?,
+            reduced,
             input_names,
         })
     }

@@ -3,9 +3,8 @@
 //! across the cores by [`kinodyn::sim::batch`].
 //!
 //! - A varied state sets that component of x₀; a varied parameter is set in the
-//!   run's member of the [`kinodyn::compiled::SystemFamily`] (in every form but the
-//!   dynamic extension and the pseudo-accelerations the parameters stay tape
-//!   inputs, and nothing is compiled per run).
+//!   run's member of the [`kinodyn::compiled::SystemFamily`] (the parameters stay
+//!   tape inputs, and nothing is compiled per run).
 //! - Before any run, every draw's initial state is checked against the model's
 //!   constraints with the parameters drawn (`--holonomic-tolerance`,
 //!   `--velocity-tolerance`): the first run off them is bad input (exit 2) naming
