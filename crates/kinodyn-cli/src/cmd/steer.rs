@@ -2,7 +2,9 @@
 //! [--out FILE.csv] [--json]`: an open-loop plan from one pose to another, made by a planner of
 //! [`kinodyn::plan`] and run through the model's own simulation (q̇ = G(q)v from its
 //! file, Dormand–Prince 5(4) at rtol = atol = 10⁻¹², segment by segment) to report the
-//! pose it reaches and whether that is the goal.
+//! pose it reaches and whether that is the goal. The steering is
+//! [`kinodyn::plan::steer`]; this command reads the arguments, writes the CSV and the
+//! pictures, and lays the report out.
 //!
 //! The vehicle is decided by the structure of the model's G(q), never by its name
 //! ([`kinodyn::plan::vehicle_match`]): a unicycle, a rear-wheel-drive car or a
@@ -31,12 +33,12 @@ use crate::cmd::steer_sim;
 use crate::input::BadInput;
 use crate::report::Element;
 use clap::{Args, ValueEnum};
-use kinodyn::model::{Model, ModelKind};
-use kinodyn::plan::{
-    self, CarDrive, CarLimits, CurvaturePath, Plan, PlanError, Pose, SegmentInputs,
-    SinusoidOptions, UnicycleBounds, VehicleFrame, VehicleMatch, VehicleStructure,
+use kinodyn::model::Model;
+use kinodyn::plan::steer::{
+    SUPPORTED, SteerError, SteerMethod, SteerOptions, SteerReport, SteerStatus, SteerVehicle,
+    representable,
 };
-use kinodyn_sym::Symbol;
+use kinodyn::plan::{PlanError, Pose, SegmentInputs, VehicleStructure};
 use serde_json::{Value, json};
 
 /// The planners `steer` offers.
@@ -53,13 +55,13 @@ enum Method {
 }
 
 impl Method {
-    /// The method's name as the command line spells it.
-    fn name(self) -> &'static str {
+    /// The library's planner.
+    fn planner(self) -> SteerMethod {
         match self {
-            Method::RotateDriveRotate => "rotate-drive-rotate",
-            Method::Dubins => "dubins",
-            Method::ReedsShepp => "reeds-shepp",
-            Method::Sinusoids => "sinusoids",
+            Method::RotateDriveRotate => SteerMethod::RotateDriveRotate,
+            Method::Dubins => SteerMethod::Dubins,
+            Method::ReedsShepp => SteerMethod::ReedsShepp,
+            Method::Sinusoids => SteerMethod::Sinusoids,
         }
     }
 }
@@ -105,38 +107,12 @@ pub struct SteerArgs {
     json: bool,
 }
 
-/// What `steer` plans for, as its refusals say.
-const SUPPORTED: &str = "steer plans for kinematic models whose q̇ = G(q)v is, under any \
-naming and order of the coordinates and a constant invertible change of the inputs, the \
-unicycle (x, y, θ): G = [[cos θ, 0], [sin θ, 0], [0, 1]]; the rear-wheel-drive car \
-(x, y, θ, φ): G = [[cos θ, 0], [sin θ, 0], [tan φ / l, 0], [0, 1]]; or the \
-front-wheel-drive car: G = [[cos θ cos φ, 0], [sin θ cos φ, 0], [sin φ / l, 0], [0, 1]]";
-
-/// The largest |coordinate| of a pose at which the doubles are spaced by at most a
-/// quarter of `tolerance`: farther goals cannot be reached within it.
-fn representable(tolerance: f64) -> f64 {
-    tolerance / 4.0 / f64::EPSILON
-}
-
-/// A plan with what the report says about it.
-struct Steered {
-    method: Method,
-    plan: Plan,
-    path: Option<CurvaturePath>,
-}
-
 /// Runs `kinodyn steer`.
 pub fn run(args: SteerArgs) -> anyhow::Result<()> {
     let loaded = args.model.load()?;
     let m = &loaded.model;
-    let found = vehicle(m, &args.model.model)?;
-    let frame = found.bind(&m.parameter_values()).map_err(|e| {
-        BadInput(format!(
-            "MODEL `{}` is a {} at other parameter values: {e} (set them with --param)",
-            args.model.model,
-            found.structure.name()
-        ))
-    })?;
+    let model_arg = &args.model.model;
+    let vehicle = SteerVehicle::of(m).map_err(|e| refusal(e, model_arg))?;
     let pose_names = ["x".to_string(), "y".to_string(), "theta".to_string()];
     let from = pose(&numbers("from", &args.from, &pose_names)?);
     let to = pose(&numbers("to", &args.to, &pose_names)?);
@@ -149,173 +125,120 @@ pub fn run(args: SteerArgs) -> anyhow::Result<()> {
             Err(BadInput(format!("--{flag} {s}: must be > 0")))
         }
     };
-    let v_max = positive("v-max", &args.v_max, 1.0)?;
-    let omega_max = positive("omega-max", &args.omega_max, 1.0)?;
-    let tolerance = positive("tolerance", &args.tolerance, 1e-6)?;
-    for (flag, p) in [("from", &from), ("to", &to)] {
-        let far = p[0].abs().max(p[1].abs());
-        if far > representable(tolerance) {
-            return Err(BadInput(format!(
-                "--{flag}: at |x|, |y| = {far:e} m doubles are {:e} m apart, too coarse for \
-                 the tolerance {tolerance:e}; poses within {:e} m of the origin can be reached",
-                far * f64::EPSILON,
-                representable(tolerance)
-            ))
-            .into());
-        }
+    let mut options = SteerOptions {
+        method: args.method.map(Method::planner),
+        v_max: positive("v-max", &args.v_max, 1.0)?,
+        omega_max: positive("omega-max", &args.omega_max, 1.0)?,
+        tolerance: positive("tolerance", &args.tolerance, 1e-6)?,
+        phi_max: None,
+    };
+    if let (VehicleStructure::Car(_), Some(s)) = (vehicle.frame.structure, &args.phi_max) {
+        options.phi_max = Some(numbers("phi-max", s, &["phi_max".to_string()])?[0]);
     }
-
-    let steered = match frame.structure {
-        VehicleStructure::Unicycle => steer_unicycle(args.method, &from, &to, v_max, omega_max)?,
-        VehicleStructure::Car(drive) => {
-            let wheelbase = frame.wheelbase.expect("a matched car has a wheelbase");
-            let mut limits = CarLimits::new(wheelbase, phi_max(m, &frame, &args.phi_max)?);
-            limits.v_max = v_max;
-            limits.omega_max = omega_max;
-            steer_car(args.method, drive, &limits, &from, &to)?
-        }
-    };
-    let model_plan = frame.model_plan(&steered.plan);
-    let sim = steer_sim::simulate(m, &model_plan, &frame.model_state(&from, 0.0))?;
-    let (_, reached) = sim
-        .trajectory
-        .last()
-        .ok_or_else(|| anyhow::anyhow!("simulating the plan: no samples"))?;
-    let (end, phi) = frame.pose(reached);
-    // θ is an angle coordinate: reported wrapped to (−π, π].
-    let reached_pose = [end[0], end[1], plan::wrap_angle(end[2])];
-    let error = plan::pose_error(&reached_pose, &to);
-    let status = if error <= tolerance {
-        "reached"
-    } else {
-        "missed"
-    };
+    let report = vehicle
+        .steer(m, &from, &to, &options)
+        .map_err(|e| steer_error(e, m))?;
+    let sim = &report.simulation;
     if let Some(file) = &args.out {
         std::fs::write(file, sim.trajectory.to_csv(&sim.states, &sim.inputs))
             .map_err(|e| anyhow::anyhow!("--out {file}: cannot write: {e}"))?;
     }
     let drawing = match &args.plot {
         Some(file) => {
-            let mut title = format!("{}, {}", m.name(), steered.method.name());
-            if let Some(p) = &steered.path {
+            let mut title = format!("{}, {}", m.name(), report.method.name());
+            if let Some(p) = &report.path {
                 title += &format!(": {}", p.word(true));
             }
-            Some(steer_sim::plot(file, m, &sim, &to, title)?)
+            Some(steer_sim::plot(file, m, sim, &to, title)?)
         }
         None => None,
     };
 
-    let names: Vec<String> = frame
-        .coordinates
-        .iter()
-        .map(|&i| m.coordinates()[i].name.clone())
-        .collect();
     if args.json {
+        let Value::Object(reported) = serde_json::to_value(&report)? else {
+            anyhow::bail!("the steering report is not a JSON object");
+        };
+        // `plot` follows `simulation`.
         let mut o = serde_json::Map::new();
-        o.insert("method".into(), Value::from(steered.method.name()));
-        if let Some(p) = &steered.path {
-            o.insert("word".into(), Value::from(p.word(true)));
-            o.insert("length".into(), json!(p.length()));
+        for (key, value) in reported {
+            let after_simulation = key == "simulation";
+            o.insert(key, value);
+            if let (true, Some(file), Some(d)) = (after_simulation, &args.plot, &drawing) {
+                o.insert("plot".into(), json!({"file": file, "pictures": d.pictures}));
+            }
         }
-        o.insert(
-            "segments".into(),
-            serde_json::to_value(&model_plan.segments)?,
-        );
-        o.insert("goal".into(), json!(to));
-        o.insert("reached".into(), json!(reached_pose));
-        if let Some(phi) = phi {
-            o.insert("phi".into(), json!(phi));
-        }
-        o.insert("error".into(), json!(error));
-        o.insert(
-            "simulation".into(),
-            json!({
-                "method": "dopri5",
-                "rtol": sim.how.tolerance,
-                "atol": sim.how.tolerance,
-                "status": sim.trajectory.status.as_str(),
-                "samples": sim.trajectory.len(),
-            }),
-        );
-        if let (Some(file), Some(d)) = (&args.plot, &drawing) {
-            o.insert("plot".into(), json!({"file": file, "pictures": d.pictures}));
-        }
-        o.insert("status".into(), Value::from(status));
-        o.insert("tolerance".into(), json!(tolerance));
-        let mut v = json!({
-            "structure": frame.structure.key(),
-            "coordinates": frame.structure.coordinate_names().iter().zip(&names)
-                .map(|(c, n)| (c.to_string(), Value::from(n.as_str())))
-                .collect::<serde_json::Map<_, _>>(),
-            "input_map": frame.input_map,
-        });
-        if let Some(l) = frame.wheelbase {
-            v["wheelbase"] = json!(l);
-        }
-        o.insert("vehicle".into(), v);
         crate::stdout::println(&Value::Object(o).to_string())?;
     } else {
-        let report = Report {
+        let text = Report {
             model: m.name(),
-            structure: frame.structure,
-            steered: &steered,
-            plan: &model_plan,
+            report: &report,
             inputs: &m.driven_inputs(),
-            coordinates: &names,
         };
-        let mut out = report.text(&reached_pose, phi, error, status, tolerance);
+        let mut out = text.text();
         if let (Some(file), Some(d)) = (&args.plot, &drawing) {
             out.push_str(&crate::cmd::plot::summary(file, &d.pictures));
             out.push('\n');
         }
         crate::stdout::print(&out)?;
     }
-    if status == "missed" {
+    if report.status == SteerStatus::Missed {
         anyhow::bail!(
-            "the simulated plan ends {error:e} from the goal, more than the tolerance \
-             {tolerance:e}: status `missed`"
+            "the simulated plan ends {:e} from the goal, more than the tolerance \
+             {:e}: status `missed`",
+            report.error,
+            report.tolerance
         );
     }
     Ok(())
 }
 
-/// The vehicle MODEL's G(q) is, or the reason it cannot be steered (a [`BadInput`]
-/// naming MODEL and what steer supports).
-fn vehicle(m: &Model, model_arg: &str) -> Result<VehicleMatch, BadInput> {
-    if m.kind() != ModelKind::Kinematic {
-        return Err(BadInput(format!(
-            "MODEL `{model_arg}` is a {} model; {SUPPORTED}",
-            m.kind().as_str()
-        )));
-    }
-    if let Err(e) = kinodyn::derive::kinematics(m) {
-        return Err(BadInput(format!("MODEL `{model_arg}`: {e}; {SUPPORTED}")));
-    }
-    VehicleMatch::of_kinematics(m).ok_or_else(|| {
-        BadInput(format!(
-            "MODEL `{model_arg}`: its G(q) is none of the vehicles steer plans for; {SUPPORTED}"
-        ))
+/// Why MODEL cannot be steered, as a [`BadInput`] naming MODEL and what steer
+/// supports.
+fn refusal(e: SteerError, model_arg: &str) -> BadInput {
+    BadInput(match e {
+        SteerError::NotKinematic { kind } => {
+            format!("MODEL `{model_arg}` is a {kind} model; {SUPPORTED}")
+        }
+        SteerError::Parameters { structure, source } => format!(
+            "MODEL `{model_arg}` is a {structure} at other parameter values: {source} (set \
+             them with --param)"
+        ),
+        e => format!("MODEL `{model_arg}`: {e}"),
     })
 }
 
-/// The car's largest steering angle: `--phi-max`, or the model's parameter named
-/// after the steering coordinate with `_max`.
-fn phi_max(m: &Model, frame: &VehicleFrame, given: &Option<String>) -> Result<f64, BadInput> {
-    if let Some(s) = given {
-        return Ok(numbers("phi-max", s, &["phi_max".to_string()])?[0]);
+/// A steering error with the flags it concerns: a bad request is a [`BadInput`], a
+/// planner finding no path or a simulation that fails is a failure.
+fn steer_error(e: SteerError, m: &Model) -> anyhow::Error {
+    let bad = |s: String| anyhow::Error::new(BadInput(s));
+    match e {
+        SteerError::TooFar {
+            which,
+            far,
+            tolerance,
+        } => bad(format!(
+            "--{}: at |x|, |y| = {far:e} m doubles are {:e} m apart, too coarse for the \
+             tolerance {tolerance:e}; poses within {:e} m of the origin can be reached",
+            if which == "start" { "from" } else { "to" },
+            far * f64::EPSILON,
+            representable(tolerance)
+        )),
+        SteerError::NotOffered { .. } => bad(format!("--method {e}")),
+        SteerError::Plan {
+            source: PlanError::NoPath { .. },
+            ..
+        } => anyhow::anyhow!("--method {e}"),
+        SteerError::Plan { .. } => bad(format!("--method {e}")),
+        SteerError::Limits(source) => bad(format!(
+            "the car's limits (its wheelbase and largest steering angle from --param or \
+             --phi-max; --v-max, --omega-max): {source}"
+        )),
+        SteerError::NoSteeringLimit { .. } => {
+            bad(format!("MODEL `{}`: {e}; give --phi-max", m.name()))
+        }
+        SteerError::NotPositive { .. } => bad(e.to_string()),
+        e => anyhow::anyhow!("{e}"),
     }
-    let steering = &m.coordinates()[frame.coordinates[3]].name;
-    let name = format!("{steering}_max");
-    m.parameter_values()
-        .get(&Symbol::new(&name))
-        .copied()
-        .ok_or_else(|| {
-            BadInput(format!(
-                "MODEL `{}`: the car's largest steering angle: no parameter `{name}` (its \
-                 steering coordinate `{steering}` with `_max`); give --phi-max",
-                m.name()
-            ))
-        })
 }
 
 /// The first three numbers as a pose.
@@ -323,134 +246,30 @@ fn pose(v: &[f64]) -> Pose {
     [v[0], v[1], v[2]]
 }
 
-/// A planner's error: a bad request is a [`BadInput`] naming `--method`; a planner
-/// finding no path is a failure.
-fn plan_error(method: Method, e: PlanError) -> anyhow::Error {
-    match e {
-        PlanError::NoPath { .. } => anyhow::anyhow!("--method {}: {e}", method.name()),
-        _ => BadInput(format!("--method {}: {e}", method.name())).into(),
-    }
-}
-
-/// A method the vehicle does not offer.
-fn not_offered(method: Method, vehicle: &str, offered: &str) -> anyhow::Error {
-    BadInput(format!(
-        "--method {}: not for the {vehicle}; it offers {offered}",
-        method.name()
-    ))
-    .into()
-}
-
-/// The unicycle's plan.
-fn steer_unicycle(
-    method: Option<Method>,
-    from: &Pose,
-    to: &Pose,
-    v_max: f64,
-    omega_max: f64,
-) -> anyhow::Result<Steered> {
-    let method = method.unwrap_or(Method::RotateDriveRotate);
-    let plan = match method {
-        Method::RotateDriveRotate => {
-            plan::rotate_drive_rotate(from, to, UnicycleBounds { v_max, omega_max })
-        }
-        Method::Sinusoids => plan::sinusoids_unicycle(from, to, SinusoidOptions::default()),
-        _ => {
-            return Err(not_offered(
-                method,
-                "unicycle",
-                "rotate-drive-rotate and sinusoids",
-            ));
-        }
-    }
-    .map_err(|e| plan_error(method, e))?;
-    Ok(Steered {
-        method,
-        plan,
-        path: None,
-    })
-}
-
-/// The car's plan, from and to φ = 0.
-fn steer_car(
-    method: Option<Method>,
-    drive: CarDrive,
-    limits: &CarLimits,
-    from: &Pose,
-    to: &Pose,
-) -> anyhow::Result<Steered> {
-    let method = method.unwrap_or(Method::ReedsShepp);
-    let wheelbase = limits.wheelbase;
-    let (vehicle, offered) = match drive {
-        CarDrive::Rear => ("rear-wheel-drive car", "reeds-shepp, dubins and sinusoids"),
-        CarDrive::Front => ("front-wheel-drive car", "reeds-shepp and dubins"),
-    };
-    let err = |e| plan_error(method, e);
-    limits.validate().map_err(|e| {
-        BadInput(format!(
-            "the car's limits (its wheelbase and largest steering angle from --param or \
-             --phi-max; --v-max, --omega-max): {e}"
-        ))
-    })?;
-    let rho = limits.turning_radius();
-    let (plan, path) = match method {
-        Method::ReedsShepp | Method::Dubins => {
-            let path = if method == Method::Dubins {
-                plan::dubins(from, to, rho)
-            } else {
-                plan::reeds_shepp(from, to, rho)
-            }
-            .map_err(err)?;
-            let plan = plan::car_plan(&path, drive, limits).map_err(err)?;
-            (plan, Some(path))
-        }
-        Method::Sinusoids if matches!(drive, CarDrive::Rear) => {
-            let plan = plan::sinusoids_car(from, to, wheelbase, SinusoidOptions::default())
-                .map_err(err)?;
-            (plan, None)
-        }
-        _ => return Err(not_offered(method, vehicle, offered)),
-    };
-    Ok(Steered { method, plan, path })
-}
-
 /// What the text report shows.
 struct Report<'a> {
     /// The model's name.
     model: &'a str,
-    /// The vehicle its G is.
-    structure: VehicleStructure,
-    /// The plan in the canonical inputs, with its method and path.
-    steered: &'a Steered,
-    /// The plan in the model's inputs.
-    plan: &'a Plan,
+    /// The steering.
+    report: &'a SteerReport,
     /// The model's input names.
     inputs: &'a [String],
-    /// The model's coordinates playing x, y, θ (and φ).
-    coordinates: &'a [String],
 }
 
 impl Report<'_> {
     /// The plan for a person: a header, one line per segment, then the pose reached
     /// and the error with the status.
-    fn text(
-        &self,
-        reached: &Pose,
-        phi: Option<f64>,
-        error: f64,
-        status: &str,
-        tolerance: f64,
-    ) -> String {
-        let s = self.steered;
+    fn text(&self) -> String {
+        let r = self.report;
         let mut out = format!(
             "{} ({}), {}: {} segments, {} s",
             self.model,
-            self.structure.name(),
-            s.method.name(),
-            self.plan.segments.len(),
-            self.plan.duration().text()
+            r.vehicle.frame.structure.name(),
+            r.method.name(),
+            r.plan.segments.len(),
+            r.plan.duration().text()
         );
-        if let Some(p) = &s.path {
+        if let Some(p) = &r.path {
             out += &format!(", path {} of length {} m", p.word(true), p.length().text());
         }
         out.push('\n');
@@ -460,7 +279,7 @@ impl Report<'_> {
                 .cloned()
                 .unwrap_or_else(|| format!("u{}", i + 1))
         };
-        for (k, seg) in self.plan.segments.iter().enumerate() {
+        for (k, seg) in r.plan.segments.iter().enumerate() {
             let values: Vec<String> = match &seg.inputs {
                 SegmentInputs::Constant(u) => u.iter().map(Element::text).collect(),
                 SegmentInputs::Expressions(u) => u.clone(),
@@ -477,7 +296,8 @@ impl Report<'_> {
                 seg.duration.text()
             );
         }
-        let c = self.coordinates;
+        let c = &r.vehicle.coordinates;
+        let reached = &r.reached;
         out += &format!(
             "reached: {} = {}, {} = {}, {} = {}",
             c[0],
@@ -487,10 +307,15 @@ impl Report<'_> {
             c[2],
             reached[2].text()
         );
-        if let (Some(phi), Some(name)) = (phi, c.get(3)) {
+        if let (Some(phi), Some(name)) = (r.phi, c.get(3)) {
             out += &format!(", {name} = {}", phi.text());
         }
-        out += &format!("\nerror:   {error:e}, {status} (tolerance {tolerance:e})\n");
+        out += &format!(
+            "\nerror:   {:e}, {} (tolerance {:e})\n",
+            r.error,
+            r.status.as_str(),
+            r.tolerance
+        );
         out
     }
 }

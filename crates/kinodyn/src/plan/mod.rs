@@ -19,7 +19,9 @@
 //! - [`vehicle_match`](mod@vehicle_match): which of these vehicles a model's
 //!   q̇ = G(q)v is, decided on the symbolic G under a renaming of the coordinates and
 //!   a constant change of inputs, and [`vehicle_frame`](mod@vehicle_frame): the map
-//!   between the planners' canonical poses and inputs and the model's.
+//!   between the planners' canonical poses and inputs and the model's;
+//! - [`steer`](mod@steer): a model steered: its vehicle, the planner's plan, the plan
+//!   run through the model's own simulation, and whether it reaches the goal.
 //!
 //! Poses are `[x, y, θ]` (m, m, rad). Angles are compared wrapped to (−π, π]
 //! ([`wrap_angle`]).
@@ -35,6 +37,7 @@ pub mod rotate_drive_rotate;
 pub mod segment;
 pub mod simulate_plan;
 pub mod sinusoids;
+pub mod steer;
 pub mod vehicle_frame;
 pub mod vehicle_match;
 
