@@ -1,7 +1,7 @@
 //! The Python module `kinodyn._kinodyn`, re-exported by the package `kinodyn`: a
 //! thin front over the `kinodyn` library. Every object it returns is computed by
 //! the library (`kinodyn::derive`, `kinodyn::evaluation`, `kinodyn::compiled`,
-//! `kinodyn::sim`, `kinodyn::analysis`); this crate converts arguments and results
+//! `kinodyn::sim`, `kinodyn::analysis`, `kinodyn::plan`); this crate converts arguments and results
 //! between Python (NumPy arrays, dicts, strings) and the library's types, and the
 //! library's errors into Python exceptions. It has no mechanics of its own.
 
@@ -12,6 +12,7 @@ mod errors;
 mod evaluate;
 mod model;
 mod simulate;
+mod steer;
 mod system;
 
 use pyo3::prelude::*;
@@ -39,5 +40,6 @@ fn _kinodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<system::PySystem>()?;
     m.add_class::<simulate::PyTrajectory>()?;
     m.add_function(wrap_pyfunction!(builtin_models, m)?)?;
+    m.add_function(wrap_pyfunction!(steer::steer, m)?)?;
     Ok(())
 }

@@ -22,6 +22,7 @@ from kinodyn._kinodyn import (
     Trajectory,
     __version__,
     builtin_models,
+    steer,
 )
 
 __all__ = [
@@ -33,4 +34,5 @@ __all__ = [
     "Trajectory",
     "__version__",
     "builtin_models",
+    "steer",
 ]

@@ -24,6 +24,19 @@ class ModelError(ValueError):
 def builtin_models() -> Dict[str, str]:
     """The built-in models: name -> one-line description."""
 
+def steer(
+    model: Model,
+    start: Sequence[float],
+    goal: Sequence[float],
+    method: Optional[str] = None,
+    v_max: float = 1.0,
+    omega_max: float = 1.0,
+    phi_max: Optional[float] = None,
+    tolerance: float = 1e-6,
+) -> dict:
+    """The plan from start to goal (x, y, theta) run through the model's own
+    simulation: the dict of `kinodyn steer --json` (without `plot`)."""
+
 class Expressions:
     """One derived object: a vector or matrix of expression strings."""
 
