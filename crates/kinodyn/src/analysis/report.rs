@@ -2,11 +2,11 @@
 //! dynamic model's control form ẋ = f(x) + g(x)u was written out, and its JSON
 //! layout (the keys of `analyze --json`, docs/cli.md, in that order).
 //!
-//! A dynamic model's control form comes from
-//! [`control_system`](crate::derive::control_system) (x = (q, q̇)): M⁻¹ written out
-//! for n ≤ 3, applied by Gaussian elimination on expressions beyond. With drift, the
-//! JSON's `accessibility_method` says which, and how ranks are decided: numerically
-//! at [`SAMPLE_COUNT`] random points with the relative tolerance [`RANK_TOLERANCE`].
+//! A dynamic model's control form comes from [`control_system()`] (x = (q, q̇)): M⁻¹
+//! written out for n ≤ 3, applied by Gaussian elimination on expressions beyond.
+//! With drift, the JSON's `accessibility_method` says which, and how ranks are
+//! decided: numerically at [`SAMPLE_COUNT`] random points with the relative tolerance
+//! [`RANK_TOLERANCE`].
 //!
 //! Every front end (the command line, the Python package) serialises this one
 //! report, so their objects agree key by key.

@@ -17,7 +17,7 @@
 //!   named after the steering coordinate with `_max`.
 //! - **Simulation**: q̇ = G(q)v compiled from the model ([`crate::compiled::system`]),
 //!   integrated by Dormand–Prince 5(4) at rtol = atol = 10⁻¹² segment by segment
-//!   ([`simulate_plan`]).
+//!   ([`simulate_plan()`]).
 //! - **Status**: error = max(|Δx|, |Δy|, |wrap(Δθ)|) of the reached pose (θ wrapped to
 //!   (−π, π]) against the goal; reached when error ≤ tolerance, else missed.
 //!
