@@ -69,7 +69,7 @@ impl RigidInertia {
     }
 
     /// The 6 × 6 spatial inertia about the frame's origin:
-    /// [I_c + m[c]×[c]×ᵀ, m[c]×; m[c]×ᵀ, m 1].
+    /// `[I_c + m c× c×ᵀ, m c×; m c×ᵀ, m 1]`, with c× the matrix of x ↦ c × x.
     pub fn matrix(&self) -> Matrix6<f64> {
         let c = skew(&self.com);
         let m = self.mass;

@@ -73,7 +73,7 @@ impl Pose {
     }
 
     /// The 6 × 6 motion transform X from parent to child coordinates:
-    /// X = [Rᵀ, 0; −Rᵀ[p]×, Rᵀ], so that X m = [`Pose::motion_to_child`] and Xᵀ f =
+    /// `X = [Rᵀ, 0; −Rᵀ p×, Rᵀ]` (p× the matrix of x ↦ p × x), so that X m = [`Pose::motion_to_child`] and Xᵀ f =
     /// [`Pose::force_to_parent`].
     pub fn motion_matrix(&self) -> Matrix6<f64> {
         let rt = self.rotation.transpose();
@@ -91,7 +91,7 @@ pub(crate) fn rpy_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
     *Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]).matrix()
 }
 
-/// [a]×, the matrix of b ↦ a × b.
+/// a×, the matrix of b ↦ a × b.
 pub(crate) fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a[2], a[1], a[2], 0.0, -a[0], -a[1], a[0], 0.0)
 }
