@@ -266,7 +266,7 @@ fn check_draws(s: &Setup, spec: &BatchSpec, nominal: &Nominal) -> anyhow::Result
     }
     let system = s.family.nominal();
     let refused = batch::check_draws(spec, nominal, |d: &Draw| {
-        match super::split_state(&s.model, &s.states, system, &d.x0) {
+        match super::setup::split_state(&s.model, &s.states, system, &d.x0) {
             Some((q, qdot)) => s.check.check(&q, qdot, &d.params),
             None => Ok(()),
         }

@@ -38,7 +38,7 @@ use crate::args::{ModelArgs, numbers};
 use crate::files::Paths;
 use crate::input::BadInput;
 use clap::Args;
-use kinodyn::compiled::{Baumgarte, CompiledSystem};
+use kinodyn::compiled::Baumgarte;
 use kinodyn::constraints::{
     HOLONOMIC_TOLERANCE, InitialStateCheck, InitialStateError, Tolerances, VELOCITY_TOLERANCE,
 };
@@ -48,7 +48,7 @@ use kinodyn::sim::{
     simulate,
 };
 use output::{OutFormat, RunJson};
-use setup::{MethodArg, Setup, sim_error};
+use setup::{MethodArg, Setup, sim_error, split_state};
 use std::cell::Cell;
 use std::path::{Path, PathBuf};
 use system::FormArg;
@@ -355,25 +355,6 @@ fn initial_state_check(model: &Model, args: &SimulateArgs) -> Result<InitialStat
         velocity: args.velocity_tolerance,
     };
     Ok(InitialStateCheck::new(model, tolerances))
-}
-
-/// The configuration q (the coordinates among the states of `x`) and, where the
-/// system's state is (q, q̇), the velocities q̇ of its second half; `None` when the
-/// coordinates are not all among the states.
-fn split_state<'a>(
-    model: &Model,
-    states: &[String],
-    system: &CompiledSystem,
-    x: &'a [f64],
-) -> Option<(Vec<f64>, Option<&'a [f64]>)> {
-    let q: Vec<f64> = model
-        .coordinate_names()
-        .iter()
-        .map(|c| states.iter().position(|s| s == c).map(|i| x[i]))
-        .collect::<Option<_>>()?;
-    let n = q.len();
-    let qdot = (system.holds_coordinate_velocities() && x.len() == 2 * n).then(|| &x[n..]);
-    Some((q, qdot))
 }
 
 /// The one number of the flag `--flag`.

@@ -3,7 +3,7 @@
 
 use crate::input::BadInput;
 use clap::ValueEnum;
-use kinodyn::compiled::SystemFamily;
+use kinodyn::compiled::{CompiledSystem, SystemFamily};
 use kinodyn::constraints::InitialStateCheck;
 use kinodyn::model::Model;
 use kinodyn::sim::{Input, Options, SimError};
@@ -76,4 +76,23 @@ pub(super) fn sim_error(e: SimError) -> anyhow::Error {
         }
         _ => anyhow::anyhow!("{e}"),
     }
+}
+
+/// The configuration q (the coordinates among the states of `x`) and, where the
+/// system's state is (q, q̇), the velocities q̇ of its second half; `None` when the
+/// coordinates are not all among the states.
+pub(super) fn split_state<'a>(
+    model: &Model,
+    states: &[String],
+    system: &CompiledSystem,
+    x: &'a [f64],
+) -> Option<(Vec<f64>, Option<&'a [f64]>)> {
+    let q: Vec<f64> = model
+        .coordinate_names()
+        .iter()
+        .map(|c| states.iter().position(|s| s == c).map(|i| x[i]))
+        .collect::<Option<_>>()?;
+    let n = q.len();
+    let qdot = (system.holds_coordinate_velocities() && x.len() == 2 * n).then(|| &x[n..]);
+    Some((q, qdot))
 }
