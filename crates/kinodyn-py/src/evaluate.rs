@@ -11,7 +11,7 @@ use crate::arrays::{array, vector};
 use crate::errors::value_error;
 use crate::model::PyModel;
 use kinodyn::derive::{Derivation, Value, Velocities};
-use kinodyn::evaluation::{Point, evaluate};
+use kinodyn::evaluation::{Point, evaluate, symbolic_jacobians};
 use kinodyn_sym::Symbol;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -81,11 +81,15 @@ pub fn eval<'py>(
     given: &Given<'_, 'py>,
     jacobians: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let d = py.detach(|| model.derivation(jacobians, false))?;
+    // Symbolic Jacobians where the derivation has them; a nonholonomic dynamic model's
+    // come from its compiled reduced form at the point, as for `kinodyn eval`.
+    let symbolic = jacobians && symbolic_jacobians(model.model().kind());
+    let d = py.detach(|| model.derivation(symbolic, false))?;
     refuse(&d, given)?;
     let mut point = Point {
         inputs: given.u.is_some(),
         accelerations: given.qddot.is_some(),
+        jacobians,
         ..Point::default()
     };
     bind(&mut point, given.q, "q", &names(&d.coordinates))?;
