@@ -25,11 +25,7 @@ pub fn forward_dynamics(
     qdot: &DVector<f64>,
     tau: &DVector<f64>,
 ) -> DVector<f64> {
-    for (what, x) in [("q", q), ("q_dot", qdot), ("tau", tau)] {
-        if let Err(e) = tree.check_len(what, x) {
-            panic!("{e}");
-        }
-    }
+    tree.assert_lengths(&[("q", q), ("q_dot", qdot), ("tau", tau)]);
     let bodies = tree.bodies();
     let nb = bodies.len();
     let poses: Vec<_> = (0..nb).map(|i| tree.parent_pose(i, q)).collect();

@@ -14,9 +14,7 @@ use nalgebra::{DMatrix, DVector, Matrix6};
 /// # Panics
 /// If `q`'s length is not the tree's number of coordinates.
 pub fn mass_matrix(tree: &KinematicTree, q: &DVector<f64>) -> DMatrix<f64> {
-    if let Err(e) = tree.check_len("q", q) {
-        panic!("{e}");
-    }
+    tree.assert_lengths(&[("q", q)]);
     let bodies = tree.bodies();
     let poses: Vec<_> = (0..bodies.len()).map(|i| tree.parent_pose(i, q)).collect();
     let transforms: Vec<Matrix6<f64>> = poses.iter().map(|p| p.motion_matrix()).collect();

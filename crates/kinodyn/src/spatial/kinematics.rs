@@ -12,9 +12,7 @@ use nalgebra::{DMatrix, DVector};
 /// # Panics
 /// If `q`'s length is not the tree's number of coordinates.
 pub fn forward_kinematics(tree: &KinematicTree, q: &DVector<f64>) -> Vec<Pose> {
-    if let Err(e) = tree.check_len("q", q) {
-        panic!("{e}");
-    }
+    tree.assert_lengths(&[("q", q)]);
     let mut world: Vec<Pose> = Vec::with_capacity(tree.bodies().len());
     for (i, b) in tree.bodies().iter().enumerate() {
         let local = tree.parent_pose(i, q);

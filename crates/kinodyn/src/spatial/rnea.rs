@@ -21,18 +21,15 @@ pub fn inverse_dynamics(
     qdot: &DVector<f64>,
     qddot: &DVector<f64>,
 ) -> DVector<f64> {
-    for (what, x) in [("q", q), ("q_dot", qdot), ("q_ddot", qddot)] {
-        if let Err(e) = tree.check_len(what, x) {
-            panic!("{e}");
-        }
-    }
+    tree.assert_lengths(&[("q", q), ("q_dot", qdot), ("q_ddot", qddot)]);
     let bodies = tree.bodies();
+    let poses: Vec<_> = (0..bodies.len()).map(|i| tree.parent_pose(i, q)).collect();
     let base_acceleration = spatial(&Vector3::zeros(), &-tree.gravity());
     let mut v: Vec<Motion> = Vec::with_capacity(bodies.len());
     let mut f: Vec<Force> = Vec::with_capacity(bodies.len());
     let mut a: Vec<Motion> = Vec::with_capacity(bodies.len());
     for (i, b) in bodies.iter().enumerate() {
-        let x = tree.parent_pose(i, q);
+        let x = &poses[i];
         let s = b.joint.motion_subspace();
         let (vp, ap) = match b.parent {
             Some(p) => (v[p], a[p]),
@@ -52,7 +49,7 @@ pub fn inverse_dynamics(
             tau[k] = bodies[i].joint.motion_subspace().dot(&f[i]);
         }
         if let Some(p) = bodies[i].parent {
-            let fp = tree.parent_pose(i, q).force_to_parent(&f[i]);
+            let fp = poses[i].force_to_parent(&f[i]);
             f[p] += fp;
         }
     }

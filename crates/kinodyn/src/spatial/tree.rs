@@ -177,6 +177,18 @@ impl KinematicTree {
         self.coordinate[i].map_or(0.0, |k| x[k])
     }
 
+    /// Asserts that each vector has one entry per coordinate (a caller's mistake).
+    ///
+    /// # Panics
+    /// Naming the first vector whose length is wrong.
+    pub(crate) fn assert_lengths(&self, vectors: &[(&'static str, &DVector<f64>)]) {
+        for (what, x) in vectors {
+            if let Err(e) = self.check_len(what, x) {
+                panic!("{e}");
+            }
+        }
+    }
+
     /// Checks that `x` has one entry per coordinate.
     pub fn check_len(&self, what: &'static str, x: &DVector<f64>) -> Result<(), TreeError> {
         if x.len() == self.dof() {
