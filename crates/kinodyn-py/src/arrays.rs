@@ -1,5 +1,5 @@
-//! NumPy arrays in and out: anything `numpy.asarray` takes, read as contiguous
-//! float64; results returned as new float64 arrays (vectors 1-D, matrices 2-D, a
+//! NumPy arrays in and out: anything `numpy.asarray` takes, read as contiguous,
+//! aligned float64; results returned as new float64 arrays (vectors 1-D, matrices 2-D, a
 //! stack of N of either with a leading axis of length N).
 
 use numpy::ndarray::{ArrayD, IxDyn};
@@ -8,8 +8,9 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// `obj` as a C-contiguous float64 array (a copy only where it is not one already);
-/// complex values are refused, not cast to their real parts.
+/// `obj` as a C-contiguous, aligned float64 array (a copy only where it is not one
+/// already; a number becomes an array of one); complex values are refused, not
+/// cast to their real parts.
 fn float_array<'py>(obj: &Bound<'py, PyAny>, what: &str) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
     let py = obj.py();
     let numpy = py.import("numpy")?;
@@ -19,11 +20,16 @@ fn float_array<'py>(obj: &Bound<'py, PyAny>, what: &str) -> PyResult<PyReadonlyA
             "{what}: expected real numbers, got complex values"
         )));
     }
+    // C-contiguous and aligned: an array unpickled from a byte buffer (as Dask
+    // sends them) may be contiguous but misaligned, which a slice cannot view
     let kwargs = PyDict::new(py);
     kwargs.set_item("dtype", "float64")?;
-    numpy
+    let contiguous = numpy
         .getattr("ascontiguousarray")?
-        .call((raw,), Some(&kwargs))?
+        .call((raw,), Some(&kwargs))?;
+    numpy
+        .getattr("require")?
+        .call1((contiguous, "float64", "CA"))?
         .extract()
 }
 

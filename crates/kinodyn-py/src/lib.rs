@@ -7,6 +7,7 @@
 
 mod analyze;
 mod arrays;
+mod batch;
 mod derivation;
 mod errors;
 mod evaluate;

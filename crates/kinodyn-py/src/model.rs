@@ -11,7 +11,7 @@
 //! given; unpickling reads the text again, so the copy is the same model.
 
 use crate::errors::{model_error, value_error};
-use crate::{analyze, derivation, evaluate, simulate, system};
+use crate::{analyze, batch, derivation, evaluate, simulate, system};
 use kinodyn::derive::{Derivation, DeriveError, DeriveOptions, derive, kinematics};
 use kinodyn::model::{Model, ModelKind, builtin};
 use kinodyn_sym::{Expr, Symbol};
@@ -476,11 +476,15 @@ impl PyModel {
         simulate::single(py, self, x0, &signals, form, &run)
     }
 
-    /// One run from each row of `x0` (shape (N, n)), in parallel with the GIL
-    /// released, on `threads` threads (default: the machine's cores): a list of N
-    /// `Trajectory`, in row order. The arguments are those of `simulate`, except
-    /// that `u` is numbers or expression strings (not a callable).
-    #[pyo3(signature = (x0, tf, u=None, method="dopri5", rtol=None, atol=None, dt=None, form=None, max_steps=10_000_000, max_samples=10_000_000, holonomic_tolerance=1e-9, segments=None, table=None, hold=false, threads=None))]
+    /// One run from each row of `x0` (shape (N, n), or one state for every run)
+    /// and/or each set of parameter values `params` (a dict from parameter names to
+    /// a number, or to N numbers: one per run), in parallel with the GIL released,
+    /// on `threads` threads (default: the machine's cores): a list of N
+    /// `Trajectory` in row order, or with `final_only=True` the (N, n) array of the
+    /// final states x(tf) (a row of NaN for a run that did not succeed). The other
+    /// arguments are those of `simulate`, except that `u` is numbers or expression
+    /// strings (not a callable).
+    #[pyo3(signature = (x0, tf, u=None, method="dopri5", rtol=None, atol=None, dt=None, form=None, max_steps=10_000_000, max_samples=10_000_000, holonomic_tolerance=1e-9, segments=None, table=None, hold=false, threads=None, params=None, final_only=false))]
     #[allow(clippy::too_many_arguments)]
     fn simulate_batch(
         &self,
@@ -500,7 +504,9 @@ impl PyModel {
         table: Option<&Bound<'_, PyAny>>,
         hold: bool,
         threads: Option<usize>,
-    ) -> PyResult<Vec<simulate::PyTrajectory>> {
+        params: Option<&Bound<'_, PyAny>>,
+        final_only: bool,
+    ) -> PyResult<Py<PyAny>> {
         let run = simulate::Run {
             method,
             tf,
@@ -517,7 +523,12 @@ impl PyModel {
             table,
             hold,
         };
-        simulate::batch(py, self, x0, &signals, form, &run, threads)
+        match batch::batch(
+            py, self, x0, params, &signals, form, &run, threads, final_only,
+        )? {
+            batch::Outcome::Final(x) => Ok(x),
+            batch::Outcome::Trajectories(runs) => Ok(runs.into_pyobject(py)?.into_any().unbind()),
+        }
     }
 
     /// What `kinodyn analyze --json` reports, as a dict with the same keys; `at`

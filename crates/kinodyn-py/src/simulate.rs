@@ -12,15 +12,16 @@ use crate::arrays::{array, points, series, values};
 use crate::errors::value_error;
 use crate::model::PyModel;
 use crate::system::build;
-use kinodyn::constraints::check_holonomic;
+use kinodyn::constraints::{check_holonomic, check_holonomic_at};
 use kinodyn::sim::{
     Budget, Dop853Options, Dopri5Options, ExpressionInput, Input, Interpolation, Method, Options,
     Output, Piecewise, Segment, Status, System, Table, Trajectory, simulate,
 };
+use kinodyn_sym::Symbol;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
 /// The options of a run as the caller gave them.
@@ -142,7 +143,7 @@ pub fn options(run: &Run<'_>) -> PyResult<Options> {
 }
 
 /// The first exception a callable input raised during a run.
-type Raised = Arc<Mutex<Option<PyErr>>>;
+pub(crate) type Raised = Arc<Mutex<Option<PyErr>>>;
 
 /// A Python callable `u(t, x)` as an input of m values; an exception (or a result
 /// that is not m numbers) is kept in `raised` and makes u NaN, which ends the run.
@@ -289,7 +290,7 @@ fn sampled(table: &Bound<'_, PyAny>, hold: bool, inputs: &[String]) -> PyResult<
 }
 
 /// The input of a run (see the module docs).
-fn input(
+pub(crate) fn input(
     model: &PyModel,
     given: &Signals<'_, '_>,
     states: &[String],
@@ -332,11 +333,13 @@ fn input(
 }
 
 /// The initial configuration (the coordinates among the states) on the model's
-/// holonomic constraints within `tolerance`.
-fn check_initial(
+/// holonomic constraints within `tolerance`, with the parameter values `at` (by
+/// symbol; None: the model's own).
+pub(crate) fn check_initial(
     model: &PyModel,
     states: &[String],
     x0: &[f64],
+    at: Option<&HashMap<Symbol, f64>>,
     tolerance: f64,
     what: &str,
 ) -> PyResult<()> {
@@ -355,8 +358,11 @@ fn check_initial(
         .map(|c| states.iter().position(|s| s == c).map(|i| x0[i]))
         .collect();
     match q0 {
-        Some(q0) => check_holonomic(m, &q0, tolerance)
-            .map_err(|e| PyValueError::new_err(format!("{what}: {e}"))),
+        Some(q0) => match at {
+            Some(at) => check_holonomic_at(m, &q0, at, tolerance),
+            None => check_holonomic(m, &q0, tolerance),
+        }
+        .map_err(|e| PyValueError::new_err(format!("{what}: {e}"))),
         None => Ok(()),
     }
 }
@@ -374,7 +380,7 @@ pub fn single(
     let system = build(py, model, form)?;
     let (states, inputs) = (system.state_names(), system.input_names());
     let x0 = values(x0, "x0", &states, true)?;
-    check_initial(model, &states, &x0, run.holonomic_tolerance, "x0")?;
+    check_initial(model, &states, &x0, None, run.holonomic_tolerance, "x0")?;
     let raised: Raised = Arc::new(Mutex::new(None));
     let mut input = input(model, u, &states, &inputs, &raised)?;
     let x0_ref = &x0;
@@ -385,105 +391,6 @@ pub fn single(
         return Err(e);
     }
     PyTrajectory::new(py, &traj, states, inputs, run.method)
-}
-
-/// `Model.simulate_batch`: one run from each row of `x0` (shape (N, n)), with the
-/// same input and options, spread over `threads` threads (default: the machine's
-/// cores) with the GIL released; the trajectories in the order of the rows.
-pub fn batch(
-    py: Python<'_>,
-    model: &PyModel,
-    x0: &Bound<'_, PyAny>,
-    u: &Signals<'_, '_>,
-    form: Option<&str>,
-    run: &Run<'_>,
-    threads: Option<usize>,
-) -> PyResult<Vec<PyTrajectory>> {
-    let opts = options(run)?;
-    if u.u.is_some_and(|u| u.is_callable()) {
-        return Err(PyValueError::new_err(
-            "u: simulate_batch takes numbers or expression strings; a Python callable would \
-             hold the GIL at every step (use simulate for it)",
-        ));
-    }
-    let threads = match threads {
-        Some(0) => return Err(PyValueError::new_err("threads = 0: at least 1 thread")),
-        Some(t) => t,
-        None => std::thread::available_parallelism().map_or(1, usize::from),
-    };
-    let system = build(py, model, form)?;
-    let (states, inputs) = (system.state_names(), system.input_names());
-    let n = states.len();
-    let starts = points(x0, "x0", &states)?;
-    let count = starts.count.unwrap_or(1);
-    for (i, row) in starts.values.chunks(n.max(1)).take(count).enumerate() {
-        if let Some(j) = row.iter().position(|v| !v.is_finite()) {
-            return Err(PyValueError::new_err(format!(
-                "x0 row {i}: {} = {} is not finite",
-                states[j], row[j]
-            )));
-        }
-        check_initial(
-            model,
-            &states,
-            row,
-            run.holonomic_tolerance,
-            &format!("x0 row {i}"),
-        )?;
-    }
-    let raised: Raised = Arc::new(Mutex::new(None));
-    let input = input(model, u, &states, &inputs, &raised)?;
-    let x0s = &starts.values;
-    let runs = py.detach(move || {
-        let slots: Vec<Mutex<Option<Trajectory>>> = (0..count).map(|_| Mutex::new(None)).collect();
-        let next = AtomicUsize::new(0);
-        let failed: Mutex<Option<String>> = Mutex::new(None);
-        let opts = &opts;
-        std::thread::scope(|s| {
-            for _ in 0..threads.min(count) {
-                let (sys, input) = (system.clone(), input.clone());
-                let (slots, next, failed) = (&slots, &next, &failed);
-                s.spawn(move || {
-                    loop {
-                        let i = next.fetch_add(1, Ordering::Relaxed);
-                        if i >= count {
-                            break;
-                        }
-                        let mut u = input.clone();
-                        match simulate(&sys, &mut u, &x0s[i * n..(i + 1) * n], opts) {
-                            Ok(t) => {
-                                if let Ok(mut slot) = slots[i].lock() {
-                                    *slot = Some(t);
-                                }
-                            }
-                            Err(e) => {
-                                if let Ok(mut f) = failed.lock() {
-                                    *f = Some(e.to_string());
-                                }
-                                break;
-                            }
-                        }
-                    }
-                });
-            }
-        });
-        if let Some(why) = failed.into_inner().ok().flatten() {
-            return Err(why);
-        }
-        slots
-            .into_iter()
-            .map(|s| {
-                s.into_inner()
-                    .ok()
-                    .flatten()
-                    .ok_or_else(|| "a run was lost".to_string())
-            })
-            .collect::<Result<Vec<Trajectory>, String>>()
-    });
-    let runs = runs.map_err(PyValueError::new_err)?;
-    runs.iter()
-        .map(|t| PyTrajectory::new(py, t, states.clone(), inputs.clone(), run.method))
-        .collect()
 }
 
 /// A simulated trajectory: the samples `t` (shape (N,)), `x` (N, n), `u` (N, m),
@@ -519,7 +426,7 @@ pub struct PyTrajectory {
 }
 
 impl PyTrajectory {
-    fn new(
+    pub(crate) fn new(
         py: Python<'_>,
         traj: &Trajectory,
         state: Vec<String>,
