@@ -67,3 +67,16 @@ def test_bad_input_of_a_task_raises_value_error(client):
         kinodyn.dask.simulate_batch(
             client, kinodyn.Model.builtin("pendulum"), np.zeros((4, 2)), 0.1, params={"nope": 1.0}, chunk=2
         )
+
+
+def test_calls_back_to_back_with_one_model(client):
+    # each call scatters the model under a key of its own: the previous call's copy,
+    # still being released, is not the one the next call's tasks need
+    arm = kinodyn.Model.builtin("pendulum")
+    x0 = np.column_stack([np.linspace(-1.0, 1.0, 12), np.zeros(12)])
+    local = arm.simulate_batch(x0, 0.5, final_only=True)
+    for _ in range(4):
+        assert np.array_equal(kinodyn.dask.simulate_batch(client, arm, x0, 0.5, chunk=3), local)
+    # the pendulum from rest keeps its energy: |θ| stays within |θ0|, and θ moved
+    assert np.all(np.abs(local[:, 0]) <= np.abs(x0[:, 0]) + 1e-8)
+    assert np.abs(local[:, 0] - x0[:, 0]).max() > 0.1

@@ -121,7 +121,9 @@ def simulate_batch(client, model, x0, tf, *, params=None, chunk=1000, threads=No
     if x0.ndim not in (1, 2):
         raise ValueError(f"x0: expected shape (n,) or (N, n), got {x0.shape}")
     n_runs = _rows(x0, params)
-    remote_model = client.scatter(model, broadcast=True)
+    # a key of its own (hash=False): a scatter of the same model by the call before,
+    # still being released, must not be the one this call depends on
+    remote_model = client.scatter(model, broadcast=True, hash=False)
     futures = []
     for lo in range(0, n_runs, int(chunk)):
         hi = min(lo + int(chunk), n_runs)
