@@ -20,7 +20,7 @@ use crate::model::PyModel;
 use crate::simulate::{PyTrajectory, Raised, Run, Signals, check_initial, input, options};
 use crate::system::{build, form};
 use kinodyn::compiled::{self, CompiledSystem, CompiledSystemError, SystemFamily, SystemSpec};
-use kinodyn::sim::{System, Trajectory, simulate};
+use kinodyn::sim::{System, SystemError, Trajectory, simulate};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -149,6 +149,32 @@ fn family(py: Python<'_>, model: &PyModel, form_name: Option<&str>) -> PyResult<
             CompiledSystemError::Model(e) => model_error(py, &e),
             e => value_error(e),
         })
+}
+
+/// A system whose runs record no energy: a batch that keeps only the final states
+/// drops the samples anyway, and E(x) = T + V evaluated at every step costs about
+/// as much as another evaluation of ẋ. The integration, and so x(t_f), is the same.
+struct WithoutEnergy<'a>(&'a CompiledSystem);
+
+impl System for WithoutEnergy<'_> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn n_inputs(&self) -> usize {
+        self.0.n_inputs()
+    }
+    fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) -> Result<(), SystemError> {
+        self.0.rhs(t, x, u, dx)
+    }
+    fn constraint_residual(&self, x: &[f64]) -> Option<f64> {
+        self.0.constraint_residual(x)
+    }
+    fn state_names(&self) -> Vec<String> {
+        self.0.state_names()
+    }
+    fn input_names(&self) -> Vec<String> {
+        self.0.input_names()
+    }
 }
 
 /// What a run leaves: its trajectory, or only its final state.
@@ -286,7 +312,12 @@ pub fn batch(
                             }
                         };
                         let mut u = input.clone();
-                        match simulate(sys, &mut u, x0_row(i), opts) {
+                        let ran = if final_only {
+                            simulate(&WithoutEnergy(sys), &mut u, x0_row(i), opts)
+                        } else {
+                            simulate(sys, &mut u, x0_row(i), opts)
+                        };
+                        match ran {
                             Ok(t) => {
                                 let kept = if final_only {
                                     Kept::Last(final_state(&t))
