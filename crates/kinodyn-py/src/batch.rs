@@ -1,6 +1,7 @@
 //! `Model.simulate_batch`: N runs of `kinodyn::sim::simulate`, one from each row
 //! of x₀ and/or each set of parameter values p, with the same input and options,
-//! spread over threads with the GIL released.
+//! spread over threads with the GIL released; the start time and the terminal
+//! event (an expression string) of `Model.simulate` apply to every run.
 //!
 //! Without `params` every run is of the model's compiled system (its parameter
 //! values folded in), so run i equals `Model.simulate` from row i bit for bit.
@@ -16,9 +17,12 @@
 
 use crate::arrays::{array, points, series};
 use crate::errors::{model_error, value_error};
+use crate::events::{Condition, condition};
+use crate::inputs::{Raised, Signals, input};
 use crate::model::PyModel;
-use crate::simulate::{PyTrajectory, Raised, Run, Signals, check_initial, input, options};
+use crate::simulate::{Run, check_initial, options};
 use crate::system::{build, form};
+use crate::trajectory::PyTrajectory;
 use kinodyn::compiled::{self, CompiledSystem, CompiledSystemError, SystemFamily, SystemSpec};
 use kinodyn::sim::{System, SystemError, Trajectory, simulate};
 use pyo3::exceptions::PyValueError;
@@ -201,6 +205,7 @@ pub fn batch(
     x0: &Bound<'_, PyAny>,
     params: Option<&Bound<'_, PyAny>>,
     u: &Signals<'_, '_>,
+    events: Option<&Bound<'_, PyAny>>,
     form_name: Option<&str>,
     run: &Run<'_>,
     threads: Option<usize>,
@@ -278,7 +283,14 @@ pub fn batch(
         )?;
     }
     let raised: Raised = Arc::new(Mutex::new(None));
-    let input = input(model, u, &states, &inputs, &raised)?;
+    let input = input(model, run.t0, u, &states, &inputs, &raised)?;
+    let event = condition(model, events, run.event_direction, &states, &raised)?;
+    if event.as_ref().is_some_and(Condition::is_callable) {
+        return Err(PyValueError::new_err(
+            "events: simulate_batch takes an expression string; a Python callable would \
+             hold the GIL at every step (use simulate for it)",
+        ));
+    }
     let final_state = |t: &Trajectory| -> Vec<f64> {
         let x = t.x.as_flat();
         if t.status.is_success() && x.len() >= n {
@@ -292,10 +304,15 @@ pub fn batch(
         let slots: Vec<Mutex<Option<Kept>>> = (0..count).map(|_| Mutex::new(None)).collect();
         let next = AtomicUsize::new(0);
         let failed: Mutex<Option<String>> = Mutex::new(None);
-        let opts = &opts;
+        let (opts, event) = (&opts, &event);
         std::thread::scope(|s| {
             for _ in 0..threads.min(count) {
                 let (systems, input) = (systems.clone(), input.clone());
+                // each thread its own copy of the event's g
+                let opts = match event {
+                    Some(c) => opts.clone().with_event(c.event()),
+                    None => opts.clone(),
+                };
                 let (slots, next, failed) = (&slots, &next, &failed);
                 s.spawn(move || {
                     loop {
@@ -313,9 +330,9 @@ pub fn batch(
                         };
                         let mut u = input.clone();
                         let ran = if final_only {
-                            simulate(&WithoutEnergy(sys), &mut u, x0_row(i), opts)
+                            simulate(&WithoutEnergy(sys), &mut u, x0_row(i), &opts)
                         } else {
-                            simulate(sys, &mut u, x0_row(i), opts)
+                            simulate(sys, &mut u, x0_row(i), &opts)
                         };
                         match ran {
                             Ok(t) => {

@@ -6,6 +6,7 @@
 //! language (`m2*l1*lc2*cos(q2)`), as the JSON prints them; `.latex()` prints the
 //! entry as a LaTeX `bmatrix`, a vector as a column.
 
+use crate::sympy::Converter;
 use kinodyn::derive::{Derivation, Entry, Key, Value};
 use kinodyn_sym::Expr;
 use pyo3::exceptions::{PyIndexError, PyKeyError, PyTypeError};
@@ -124,6 +125,18 @@ impl PyDerivation {
         Ok(d)
     }
 
+    /// The entries as SymPy matrices (a vector as a column): key → `sympy.Matrix`,
+    /// equal to the expressions of `kinodyn derive --json`. Needs SymPy (an
+    /// optional dependency); raises `ImportError` without it.
+    fn to_sympy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let mut convert = Converter::new(py)?;
+        let d = PyDict::new(py);
+        for e in self.derivation.report.entries() {
+            d.set_item(e.key.json(), convert.matrix(&e.value)?)?;
+        }
+        Ok(d)
+    }
+
     /// The whole report as one LaTeX display block (`amsmath`'s `aligned`).
     fn latex(&self) -> String {
         let lines: Vec<String> = self
@@ -237,6 +250,12 @@ impl PyExpressions {
     }
 
     /// The entry in LaTeX: a `bmatrix`, a vector as a column.
+    /// The entry as a `sympy.Matrix` (a vector as a column, n × 1). Needs SymPy
+    /// (an optional dependency); raises `ImportError` without it.
+    fn to_sympy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Converter::new(py)?.matrix(&self.value)
+    }
+
     #[pyo3(name = "latex")]
     fn py_latex(&self) -> String {
         self.latex()

@@ -11,10 +11,15 @@ mod batch;
 mod derivation;
 mod errors;
 mod evaluate;
+mod events;
+mod inputs;
 mod model;
+mod model_methods;
 mod simulate;
 mod steer;
+mod sympy;
 mod system;
+mod trajectory;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -39,7 +44,7 @@ fn _kinodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<derivation::PyDerivation>()?;
     m.add_class::<derivation::PyExpressions>()?;
     m.add_class::<system::PySystem>()?;
-    m.add_class::<simulate::PyTrajectory>()?;
+    m.add_class::<trajectory::PyTrajectory>()?;
     m.add_function(wrap_pyfunction!(builtin_models, m)?)?;
     m.add_function(wrap_pyfunction!(steer::steer, m)?)?;
     Ok(())

@@ -12,7 +12,9 @@
 use crate::arrays::{Points, array, points};
 use crate::errors::value_error;
 use crate::model::PyModel;
-use kinodyn::compiled::{self, Baumgarte, CompiledSystem, Form, SystemSpec};
+use kinodyn::compiled::{
+    self, Baumgarte, CompiledSystem, Form, PseudoAccelerationSystem, SystemSpec,
+};
 use kinodyn::sim::System;
 use pyo3::exceptions::{PyNotImplementedError, PyValueError};
 use pyo3::prelude::*;
@@ -210,16 +212,45 @@ fn jacobians_at(
             k.kinematics().jacobians(x, u, dfdx, dfdu);
             Ok(())
         }
-        CompiledSystem::Unconstrained(d) => d
-            .dynamics()
-            .jacobians(x, u, dfdx, dfdu)
-            .map_err(|e| format!("the mass matrix M(q) is singular or not positive definite: {e}")),
+        CompiledSystem::Unconstrained(d) => {
+            d.dynamics().jacobians(x, u, dfdx, dfdu).map_err(singular)
+        }
         CompiledSystem::DynamicExtension(e) => {
             e.jacobians(x, dfdx, dfdu);
             Ok(())
         }
+        CompiledSystem::Reduced(r) => r.jacobians(x, u, dfdx, dfdu).map_err(singular),
+        CompiledSystem::PseudoAccelerations(a) => pseudo_acceleration_jacobians(a, x, dfdx, dfdu),
         _ => Err("no compiled Jacobians in this form".to_string()),
     }
+}
+
+fn singular(e: impl std::fmt::Display) -> String {
+    format!("the mass matrix M(q) is singular or not positive definite: {e}")
+}
+
+/// The Jacobians of ẋ = (G(q)v, a) at x = (q, v), shapes (n + m) × (n + m) and
+/// (n + m) × m: the rows of q̇ are those of the reduced model's ∂ẋ/∂x (which do
+/// not depend on u), the rows of v̇ = a are 0 in x and the identity in a.
+fn pseudo_acceleration_jacobians(
+    system: &PseudoAccelerationSystem,
+    x: &[f64],
+    dfdx: &mut [f64],
+    dfda: &mut [f64],
+) -> Result<(), String> {
+    let reduced = system.reduced();
+    let (w, m, p) = (reduced.dim(), system.n_inputs(), reduced.n_inputs());
+    let n = w - m;
+    let mut dfdu = vec![0.0; w * p];
+    reduced
+        .jacobians(x, &vec![0.0; p], dfdx, &mut dfdu)
+        .map_err(singular)?;
+    dfdx[n * w..].fill(0.0);
+    dfda.fill(0.0);
+    for c in 0..m {
+        dfda[(n + c) * m + c] = 1.0;
+    }
+    Ok(())
 }
 
 #[pymethods]
@@ -247,8 +278,10 @@ impl PySystem {
     }
 
     /// (∂ẋ/∂x, ∂ẋ/∂u) at one state, shapes (n, n) and (n, m), or at N, shapes
-    /// (N, n, n) and (N, n, m). Compiled for the kinematic, unconstrained and
-    /// dynamic-extension forms; the constrained forms raise NotImplementedError.
+    /// (N, n, n) and (N, n, m). Compiled for every form but `multipliers`, which
+    /// raises NotImplementedError: the reduced form's by differentiating its tape in
+    /// dual numbers (exact to rounding), the pseudo-accelerations form's from the
+    /// reduced model's rows of q̇ = G(q)v.
     #[pyo3(signature = (x, u=None))]
     fn jacobians<'py>(
         &self,
@@ -256,12 +289,11 @@ impl PySystem {
         x: &Bound<'py, PyAny>,
         u: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        if self.form.is_constrained() {
-            return Err(PyNotImplementedError::new_err(format!(
-                "the Jacobians of the {} form are not compiled yet; \
-                 Model.eval(..., jacobians=True) has them where they are symbolic",
-                self.form.name()
-            )));
+        if let Form::Multipliers { .. } = self.form {
+            return Err(PyNotImplementedError::new_err(
+                "the Jacobians of the multipliers form are not compiled; the reduced form \
+                 (Model.compile()) and the pseudo_accelerations form have them",
+            ));
         }
         let call = self.call(x, u)?;
         let (n, m) = (self.state.len(), self.inputs.len());

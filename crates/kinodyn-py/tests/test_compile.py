@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import kinodyn
+from conftest import BUILTINS
 
 
 def random_states(model, count, rng):
@@ -23,7 +24,7 @@ def eval_args(model, x, u):
     return kw
 
 
-@pytest.mark.parametrize("name", ["planar_2link", "acrobot", "cart_pole", "unicycle", "unicycle_dynamic", "boat"])
+@pytest.mark.parametrize("name", BUILTINS)
 def test_f_on_a_stack_of_states_equals_eval_per_state(name):
     """10^5 states in one call, against f at each state alone and, on a sample of
     them, against eval()'s xdot (the report's own route)."""
@@ -109,7 +110,7 @@ def test_forms_of_a_constrained_model():
     full = uni.compile("multipliers")
     assert full.state == ["x", "y", "theta", "x_dot", "y_dot", "theta_dot"]
     with pytest.raises(NotImplementedError):
-        reduced.jacobians(np.zeros(5))
+        full.jacobians(np.zeros(6))
     with pytest.raises(ValueError):
         kinodyn.Model.builtin("pendulum").compile("reduced")
     with pytest.raises(ValueError):
@@ -162,3 +163,114 @@ def test_a_system_pickles_as_its_model_and_form():
     assert g.form == "multipliers" and g.state == f.state
     X = np.random.default_rng(2).uniform(-1, 1, (100, 6))
     np.testing.assert_array_equal(g(X, [0.5, -0.5]), f(X, [0.5, -0.5]))
+
+
+# A rear-wheel-drive car with its dynamics: q = (x, y, theta, phi), the rear wheel
+# and the front wheel roll without slipping, driven by a force along the heading
+# and a steering torque; q_dot = G(q) v with v = (forward speed, steering rate).
+# Its reduced mass matrix G^T K G = diag(m + J tan(phi)^2 / l^2, Js) depends on q.
+CAR_DYNAMIC = """
+format = 1
+name = "car_dynamic"
+[coordinates]
+x = {}
+y = {}
+theta = { kind = "angle" }
+phi = { kind = "angle" }
+[parameters]
+m = 2.0
+J = 0.7
+Js = 0.05
+l = 1.3
+[inputs]
+names = ["F", "T"]
+[dynamics]
+mass_matrix = [["m", 0, 0, 0], [0, "m", 0, 0], [0, 0, "J", 0], [0, 0, 0, "Js"]]
+input_matrix = [["cos(theta)", 0], ["sin(theta)", 0], [0, 0], [0, 1]]
+[constraints]
+pfaffian = [
+  ["sin(theta)", "-cos(theta)", 0, 0],
+  ["sin(theta + phi)", "-cos(theta + phi)", "-l*cos(phi)", 0],
+]
+[kinematics]
+inputs = ["v", "w"]
+G = [["cos(theta)", 0], ["sin(theta)", 0], ["tan(phi)/l", 0], [0, 1]]
+"""
+
+
+def constrained_models():
+    return [
+        kinodyn.Model.builtin("unicycle_dynamic", params={"J": 0.3}),
+        kinodyn.Model.from_toml(CAR_DYNAMIC),
+    ]
+
+
+def central_differences(f, x, u, h=1e-6):
+    """(df/dx, df/du) of f at (x, u) by central differences."""
+    n, m = len(x), len(u)
+    A = np.zeros((n, n))
+    B = np.zeros((n, m))
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = h
+        A[:, j] = (f(x + e, u) - f(x - e, u)) / (2 * h)
+    for j in range(m):
+        e = np.zeros(m)
+        e[j] = h
+        B[:, j] = (f(x, u + e) - f(x, u - e)) / (2 * h)
+    return A, B
+
+
+@pytest.mark.parametrize("form", [None, "pseudo_accelerations"])
+@pytest.mark.parametrize("which", [0, 1])
+def test_constrained_jacobians_equal_finite_differences(form, which):
+    """The reduced form's Jacobians (its tape in dual numbers) and the
+    pseudo-accelerations form's, against central differences of f itself."""
+    model = constrained_models()[which]
+    f = model.compile(form)
+    rng = np.random.default_rng(5 + which)
+    X = rng.uniform(-1, 1, (20, len(f.state)))
+    U = rng.uniform(-1, 1, (20, len(f.inputs)))
+    A, B = f.jacobians(X, U)
+    n, m = len(f.state), len(f.inputs)
+    assert A.shape == (20, n, n) and B.shape == (20, n, m)
+    for i in range(20):
+        fa, fb = central_differences(f, X[i], U[i])
+        np.testing.assert_allclose(A[i], fa, rtol=1e-7, atol=1e-7)
+        np.testing.assert_allclose(B[i], fb, rtol=1e-7, atol=1e-7)
+        a1, b1 = f.jacobians(X[i], U[i])
+        np.testing.assert_array_equal(a1, A[i])
+        np.testing.assert_array_equal(b1, B[i])
+    if form == "pseudo_accelerations":
+        # x_dot = (G(q) v, a): the rows of v_dot are 0 in x and the identity in a
+        k = len(model.coordinates)
+        np.testing.assert_array_equal(A[:, k:, :], 0.0)
+        np.testing.assert_array_equal(B[:, :k, :], 0.0)
+        np.testing.assert_array_equal(B[:, k:, :], np.broadcast_to(np.eye(m), (20, m, m)))
+
+
+def test_the_reduced_unicycle_jacobians_in_closed_form():
+    """x_dot = (v cos th, v sin th, w, u1/m, u2/J): df/dx has -v sin th, v cos th in
+    the theta column, cos th, sin th in the v column, 1 for w; df/du = diag(1/m, 1/J)
+    below."""
+    f = kinodyn.Model.builtin("unicycle_dynamic", params={"m": 2.0, "J": 0.5}).compile()
+    x = np.array([0.3, -0.2, 0.7, 1.5, -0.4])
+    A, B = f.jacobians(x, [0.2, 0.1])
+    th, v = x[2], x[3]
+    want = np.zeros((5, 5))
+    want[0, 2], want[1, 2] = -v * np.sin(th), v * np.cos(th)
+    want[0, 3], want[1, 3], want[2, 4] = np.cos(th), np.sin(th), 1.0
+    np.testing.assert_allclose(A, want, rtol=1e-15, atol=1e-15)
+    np.testing.assert_allclose(B, [[0, 0], [0, 0], [0, 0], [0.5, 0], [0, 2.0]], rtol=1e-15, atol=1e-15)
+
+
+def test_the_reduced_jacobians_equal_eval(cli):
+    """Model.eval(..., jacobians=True) and kinodyn eval --jacobians at the same point."""
+    from conftest import csv
+
+    model = kinodyn.Model.builtin("unicycle_dynamic")
+    q, v, u = [0.25, -0.5, 0.75], [1.25, -0.5], [0.5, 0.25]
+    A, B = model.compile().jacobians(q + v, u)
+    want = cli("eval", "unicycle_dynamic", "--q", csv(q), "--v", csv(v), "--u", csv(u), "--jacobians", "--json")
+    np.testing.assert_allclose(A, np.array(want["dfdx"]), rtol=1e-14, atol=1e-14)
+    np.testing.assert_allclose(B, np.array(want["dfdu"]), rtol=1e-14, atol=1e-14)

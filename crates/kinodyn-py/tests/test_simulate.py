@@ -1,12 +1,13 @@
 """simulate(): one run, against closed forms and the command line's trajectory."""
 
 import math
+import zlib
 
 import numpy as np
 import pytest
 
 import kinodyn
-from conftest import csv
+from conftest import BUILTINS, csv, short
 
 
 def test_the_unicycle_drives_its_circle():
@@ -228,3 +229,19 @@ def test_a_table_equals_the_command_line(cli, tmp_path, hold):
 def test_bad_signals_raise_value_error(kw):
     with pytest.raises(ValueError):
         kinodyn.Model.builtin("unicycle").simulate([0, 0, 0], 1.0, **kw)
+
+
+@pytest.mark.parametrize("name", BUILTINS)
+def test_every_builtin_runs_as_the_command_line(cli, name):
+    """One run of every built-in model, from a random state under constant inputs,
+    equal to `kinodyn simulate --json` to 1e-12."""
+    model = kinodyn.Model.builtin(name)
+    rng = np.random.default_rng(zlib.crc32(name.encode()))
+    x0 = short(rng.uniform(-0.5, 0.5, len(model.state)))
+    u = short(rng.uniform(-0.5, 0.5, len(model.inputs)))
+    want = cli("simulate", name, "--x0", csv(x0), "--u", csv(u), "--tf", "1", "--method", "dop853", "--dt", "0.125", "--json")
+    got = model.simulate(x0, 1.0, u=u, method="dop853", dt=0.125)
+    assert got.status == want["status"] == "finished"
+    np.testing.assert_allclose(got.t, want["t"], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(got.x, np.array(want["x"]).reshape(got.x.shape), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(got.u, np.array(want["u"]).reshape(got.u.shape), rtol=1e-12, atol=1e-12)

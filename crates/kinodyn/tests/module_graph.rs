@@ -1,5 +1,6 @@
-//! No import circles: in each crate of the workspace (kinodyn-sym, kinodyn,
-//! kinodyn-cli) the modules, one per source file, depend on each other without a
+//! No import circles: in each crate (kinodyn-sym, kinodyn, kinodyn-cli, and the
+//! Python package's kinodyn-py, a workspace of its own whose sources are read here
+//! all the same) the modules, one per source file, depend on each other without a
 //! cycle.
 //!
 //! The graph is read from the sources. A module depends on the module that *defines*
@@ -740,6 +741,7 @@ fn no_crate_has_an_import_circle() {
         ("kinodyn-sym", "lib.rs"),
         ("kinodyn", "lib.rs"),
         ("kinodyn-cli", "main.rs"),
+        ("kinodyn-py", "lib.rs"),
     ] {
         for c in circles(&crate_root(name, root)) {
             report.push(format!("{name}: {c}"));

@@ -1,7 +1,7 @@
 """Type stubs of the kinodyn package (the native module kinodyn._kinodyn)."""
 
 from os import PathLike
-from typing import Callable, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -11,6 +11,8 @@ __version__: str
 ArrayLike = npt.ArrayLike
 ParamValue = Union[float, str]
 InputArg = Union[None, ArrayLike, Sequence[Union[float, str]], Callable[[float, np.ndarray], ArrayLike]]
+# the condition g(t, x) of a terminal event: an expression string or a callable
+EventArg = Union[None, str, Callable[[float, np.ndarray], float]]
 
 class ModelError(ValueError):
     """A model file (or text) that cannot be read, with its place."""
@@ -48,6 +50,9 @@ class Expressions:
     def shape(self) -> Union[Tuple[int], Tuple[int, int]]: ...
     def tolist(self) -> Union[List[str], List[List[str]]]: ...
     def latex(self) -> str: ...
+    def to_sympy(self) -> Any:
+        """The entry as a sympy.Matrix (a vector as an n x 1 column); needs SymPy
+        (ImportError without it)."""
     def __len__(self) -> int: ...
     def __getitem__(self, index: Union[int, Tuple[int, int]]) -> Union[str, List[str]]: ...
 
@@ -67,6 +72,9 @@ class Derivation:
     def keys(self) -> List[str]: ...
     def items(self) -> List[Tuple[str, Expressions]]: ...
     def to_dict(self) -> Dict[str, Union[List[str], List[List[str]]]]: ...
+    def to_sympy(self) -> Dict[str, Any]:
+        """key -> sympy.Matrix, equal to the expressions of `kinodyn derive --json`;
+        needs SymPy (ImportError without it)."""
     def latex(self) -> str: ...
     def __getitem__(self, key: str) -> Expressions: ...
     def __contains__(self, key: str) -> bool: ...
@@ -83,7 +91,9 @@ class System:
     @property
     def form(self) -> str: ...
     def __call__(self, x: ArrayLike, u: Optional[ArrayLike] = None) -> np.ndarray: ...
-    def jacobians(self, x: ArrayLike, u: Optional[ArrayLike] = None) -> Tuple[np.ndarray, np.ndarray]: ...
+    def jacobians(self, x: ArrayLike, u: Optional[ArrayLike] = None) -> Tuple[np.ndarray, np.ndarray]:
+        """(df/dx, df/du) at one state or N; every form but "multipliers"
+        (NotImplementedError)."""
     def energy(self, x: ArrayLike) -> Union[None, float, np.ndarray]: ...
 
 class Trajectory:
@@ -165,6 +175,9 @@ class Model:
         segments: Optional[Sequence[Tuple[float, Sequence[Union[float, str]]]]] = None,
         table: Optional[Tuple[ArrayLike, ArrayLike]] = None,
         hold: bool = False,
+        t0: float = 0.0,
+        events: EventArg = None,
+        event_direction: str = "either",
     ) -> Trajectory: ...
     def simulate_batch(
         self,
@@ -185,5 +198,8 @@ class Model:
         threads: Optional[int] = None,
         params: Optional[Mapping[str, Union[float, ArrayLike]]] = None,
         final_only: bool = False,
+        t0: float = 0.0,
+        events: Optional[str] = None,
+        event_direction: str = "either",
     ) -> Union[List[Trajectory], np.ndarray]: ...
     def analyze(self, at: Optional[Mapping[str, ParamValue]] = None) -> dict: ...
