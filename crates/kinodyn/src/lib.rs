@@ -24,4 +24,5 @@ pub mod plot;
 mod shortest;
 pub mod sim;
 pub mod spatial;
+pub mod unrolled;
 pub mod urdf;

@@ -50,6 +50,9 @@
 //! products of parameters), [`compile_with_jacobian`] computes values and Jacobian
 //! together with the common parts once.
 //!
+//! [`TapeBuilder`] makes a tape from straight-line code the caller builds itself (a
+//! recorded trace), through the passes from fusion on.
+//!
 //! Evaluation is generic over the number type ([`Scalar`]: `f64`, `f32`).
 //!
 //! ```
@@ -63,6 +66,7 @@
 //! assert!((out[1] - 2.0 * 0.5f64.cos()).abs() < 1e-15);
 //! ```
 
+mod builder;
 mod error;
 mod exec;
 mod factor;
@@ -77,6 +81,7 @@ mod scalar;
 mod tape;
 mod trig;
 
+pub use builder::TapeBuilder;
 pub use error::CompileError;
 pub use instr::{Instr, Reg};
 pub use scalar::Scalar;

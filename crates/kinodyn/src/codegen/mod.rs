@@ -22,6 +22,8 @@
 //!   model's functions.
 //! - [`cholesky`]: the unrolled factorisation and substitutions.
 //! - [`trig`]: one `sin_cos` per angle, sums of angles by the addition formulas.
+//! - [`unrolled_function`]: the recursive algorithms (ABA, RNEA, CRBA) of a fixed
+//!   kinematic tree as straight-line code ([`crate::unrolled`]).
 //!
 //! Rust evaluates the angles' sines and cosines two at a time with the two-lane
 //! [`kinodyn_sym::trig_kernel::sin_cos2`] (the last one alone by its scalar
@@ -52,9 +54,11 @@ mod kinematic;
 pub mod names;
 mod prelude;
 pub mod trig;
+mod unrolled;
 mod xdot;
 
 pub use kinematic::{Kinematics, kinematic_xdot_function};
+pub use unrolled::unrolled_function;
 pub use xdot::xdot_function;
 
 use crate::mechanics::MechanicsError;
