@@ -5,7 +5,7 @@ Needs, in the Python that runs it: the package (`pip install ./crates/kinodyn-py
 and `pip install numpy scipy pin dask distributed` (pin is Pinocchio). It
 installs nothing. From the repository root:
 
-    python benches/python/bench.py            # everything, about 2 minutes
+    python benches/python/bench.py            # everything, a few minutes
     python benches/python/bench.py --rust     # also `cargo bench --bench codegen`'s 2-link xdot
 
 What it measures (the planar_2link model, its default parameters):

@@ -156,8 +156,9 @@ fn family(py: Python<'_>, model: &PyModel, form_name: Option<&str>) -> PyResult<
 }
 
 /// A system whose runs record no energy: a batch that keeps only the final states
-/// drops the samples anyway, and E(x) = T + V evaluated at every step costs about
-/// as much as another evaluation of ẋ. The integration, and so x(t_f), is the same.
+/// drops the samples anyway, and a run evaluates E(x) = T + V (J) twice at every
+/// accepted step (to check the step's state and to record it) beside the step's
+/// six ẋ. The integration, and so x(t_f), is the same.
 struct WithoutEnergy<'a>(&'a CompiledSystem);
 
 impl System for WithoutEnergy<'_> {
