@@ -12,7 +12,8 @@ What it measures (the planar_2link model, its default parameters):
 
 1. ẋ = f(x, u) at N = 10^6 random states, u = 0, time per state:
    - `model.compile()` called once on the (N, 4) array (the native batch path:
-     GIL released, rows split over the machine's cores);
+     GIL released, rows split over the machine's cores), and again writing into
+     an array given as `out=` (no result allocated);
    - a vectorised NumPy ẋ written here (M(q), b(q, q̇) in closed form, the 2×2
      solve by Cramer's rule), equal to compile() to 1e-12;
    - `pin.aba` called per state from Python on the same arm built with
@@ -136,7 +137,11 @@ def bench_xdot(args, rows):
     err = np.abs(dx - dx_np).max() / np.abs(dx).max()
     print(f"compile() vs NumPy: max |difference| / max |xdot| = {err:.1e}")
     assert err < 1e-12, err
+    buffer = np.empty_like(x)
+    t_out, _ = best(lambda: f(x, out=buffer), args.repeat)
+    assert np.array_equal(buffer, dx)
     rows.append(("compile() on the (N, 4) array, per state", t_compile / args.states))
+    rows.append(("compile() on the (N, 4) array into out=, per state", t_out / args.states))
     rows.append(("vectorised NumPy xdot, per state", t_numpy / args.states))
     try:
         import pinocchio as pin

@@ -16,6 +16,7 @@ use kinodyn::compiled::{
     self, Baumgarte, CompiledSystem, Form, PseudoAccelerationSystem, SystemSpec,
 };
 use kinodyn::sim::System;
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyNotImplementedError, PyValueError};
 use pyo3::prelude::*;
 use std::sync::Mutex;
@@ -116,9 +117,25 @@ where
     F: Fn(&CompiledSystem, usize, &mut [f64]) -> Result<(), String> + Sync,
 {
     let mut out = vec![0.0; rows * width];
-    if width == 0 || rows == 0 {
-        return Ok(out);
+    map_rows_into(system, width, &mut out, each)?;
+    Ok(out)
+}
+
+/// [`map_rows`] into `out` (rows × `width`, row-major), given by the caller: a
+/// call on a stack of states that reuses its result array allocates nothing.
+fn map_rows_into<F>(
+    system: &CompiledSystem,
+    width: usize,
+    out: &mut [f64],
+    each: F,
+) -> Result<(), (usize, String)>
+where
+    F: Fn(&CompiledSystem, usize, &mut [f64]) -> Result<(), String> + Sync,
+{
+    if width == 0 || out.is_empty() {
+        return Ok(());
     }
+    let rows = out.len() / width;
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
     let threads = cores.min(rows.div_ceil(ROWS_PER_THREAD)).max(1);
     let per_thread = rows.div_ceil(threads);
@@ -129,8 +146,7 @@ where
         Ok(())
     };
     if threads == 1 {
-        run(system, 0, &mut out)?;
-        return Ok(out);
+        return run(system, 0, out);
     }
     let results: Vec<Result<(), (usize, String)>> = std::thread::scope(|s| {
         let handles: Vec<_> = out
@@ -153,7 +169,32 @@ where
     for r in results {
         r?;
     }
-    Ok(out)
+    Ok(())
+}
+
+/// `out` of a call: a writeable, C-contiguous float64 NumPy array of `shape`,
+/// borrowed for writing (refused while another borrow of it is alive).
+fn writable<'py>(
+    out: &Bound<'py, PyAny>,
+    shape: &[usize],
+) -> PyResult<PyReadwriteArrayDyn<'py, f64>> {
+    let array = out
+        .cast::<PyArrayDyn<f64>>()
+        .map_err(|_| PyValueError::new_err("out: expected a float64 numpy.ndarray"))?;
+    if array.shape() != shape || !array.is_c_contiguous() {
+        return Err(PyValueError::new_err(format!(
+            "out: expected a C-contiguous array of shape {shape:?}, got shape {:?}{}",
+            array.shape(),
+            if array.is_c_contiguous() {
+                ""
+            } else {
+                ", not C-contiguous"
+            }
+        )));
+    }
+    array
+        .try_readwrite()
+        .map_err(|e| PyValueError::new_err(format!("out: {e}")))
 }
 
 impl PySystem {
@@ -255,16 +296,35 @@ fn pseudo_acceleration_jacobians(
 
 #[pymethods]
 impl PySystem {
-    /// ẋ = f(x) + g(x)u at one state (shape (n,)) or at N (shape (N, n)).
-    #[pyo3(signature = (x, u=None))]
+    /// ẋ = f(x) + g(x)u at one state (shape (n,)) or at N (shape (N, n)); with
+    /// `out` (a writeable C-contiguous float64 array of the result's shape) the
+    /// result is written there and `out` returned, nothing allocated for it.
+    #[pyo3(signature = (x, u=None, out=None))]
     fn __call__<'py>(
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
         u: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let call = self.call(x, u)?;
         let (n, m) = (self.state.len(), self.inputs.len());
+        let shape = PySystem::shape(call.count, &[n]);
+        if let Some(given) = out.filter(|o| !o.is_none()) {
+            let mut buffer = writable(given, &shape)?;
+            let slice = buffer
+                .as_slice_mut()
+                .map_err(|_| PyValueError::new_err("out: expected a C-contiguous float64 array"))?;
+            let (system, c) = (self.system(), &call);
+            py.detach(move || {
+                map_rows_into(&system, n, slice, |sys, row, dx| {
+                    sys.rhs(0.0, c.x(row, n), c.u(row, m), dx)
+                        .map_err(|e| e.to_string())
+                })
+            })
+            .map_err(|e| PySystem::failed(call.count, e))?;
+            return Ok(given.clone());
+        }
         let (system, c) = (self.system(), &call);
         let out = py
             .detach(move || {
@@ -274,7 +334,7 @@ impl PySystem {
                 })
             })
             .map_err(|e| PySystem::failed(call.count, e))?;
-        array(py, &PySystem::shape(call.count, &[n]), out)
+        array(py, &shape, out)
     }
 
     /// (∂ẋ/∂x, ∂ẋ/∂u) at one state, shapes (n, n) and (n, m), or at N, shapes
