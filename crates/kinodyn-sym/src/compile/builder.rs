@@ -160,6 +160,7 @@ impl TapeBuilder {
             code: alloc.code,
             outputs: alloc.outputs,
             n_registers: alloc.n_registers,
+            native: None,
         }
     }
 }

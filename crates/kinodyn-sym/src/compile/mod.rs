@@ -55,6 +55,10 @@
 //!
 //! Evaluation is generic over the number type ([`Scalar`]: `f64`, `f32`).
 //!
+//! A tape may carry machine code for its program ([`NativeCode`], attached with
+//! [`Tape::set_native`] by a JIT outside this crate): an `f64` evaluation then calls
+//! it instead of the interpreter, with the same results bit for bit.
+//!
 //! ```
 //! use kinodyn_sym::{compile, parse, Symbol};
 //! let e = [parse("sin(q)*l + cos(q)^2").unwrap(), parse("l*cos(q)").unwrap()];
@@ -73,6 +77,7 @@ mod factor;
 mod fuse;
 mod instr;
 mod lower;
+mod native;
 mod op;
 mod pair;
 mod regalloc;
@@ -84,6 +89,7 @@ mod trig;
 pub use builder::TapeBuilder;
 pub use error::CompileError;
 pub use instr::{Instr, Reg};
+pub use native::NativeCode;
 pub use scalar::Scalar;
 pub use tape::{Tape, Workspace};
 
@@ -118,6 +124,7 @@ pub fn compile(exprs: &[Expr], inputs: &[Symbol]) -> Result<Tape, CompileError> 
         code: alloc.code,
         outputs: alloc.outputs,
         n_registers: alloc.n_registers,
+        native: None,
     })
 }
 

@@ -5,6 +5,7 @@
 //! reference; `f32` is provided for speed where the precision suffices. Constants of
 //! the tape are stored as `f64` and converted with [`Scalar::from_f64`].
 
+use super::native::NativeCode;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// A number type with the operations of the expression language.
@@ -59,104 +60,123 @@ pub trait Scalar:
     fn powi(self, n: i32) -> Self;
     /// xᵉ for a real e.
     fn powf(self, e: Self) -> Self;
+    /// Runs a tape's machine code on (x, y) into `out` if it computes in this type
+    /// (`f64`), returning whether it ran; every other type returns `false` and is
+    /// evaluated by the interpreter.
+    #[inline(always)]
+    fn run_native(code: &dyn NativeCode, x: &[Self], y: &[Self], out: &mut [Self]) -> bool {
+        let _ = (code, x, y, out);
+        false
+    }
 }
 
-macro_rules! float_scalar {
+/// The methods of [`Scalar`] for a float type, its sine and cosine given.
+macro_rules! float_methods {
     ($t:ty, $sin:path, $cos:path, $sin_cos:path, $sin_cos2:path) => {
-        impl Scalar for $t {
-            #[inline]
-            fn from_f64(c: f64) -> Self {
-                c as $t
+        #[inline]
+        fn from_f64(c: f64) -> Self {
+            c as $t
+        }
+        #[inline]
+        fn sin(self) -> Self {
+            $sin(self)
+        }
+        #[inline]
+        fn cos(self) -> Self {
+            $cos(self)
+        }
+        #[inline]
+        fn sin_cos(self) -> (Self, Self) {
+            $sin_cos(self)
+        }
+        #[inline(always)]
+        fn sin_cos2(x: [Self; 2]) -> ([Self; 2], [Self; 2]) {
+            $sin_cos2(x)
+        }
+        #[inline]
+        fn tan(self) -> Self {
+            <$t>::tan(self)
+        }
+        #[inline]
+        fn exp(self) -> Self {
+            <$t>::exp(self)
+        }
+        #[inline]
+        fn ln(self) -> Self {
+            <$t>::ln(self)
+        }
+        #[inline]
+        fn sqrt(self) -> Self {
+            <$t>::sqrt(self)
+        }
+        #[inline]
+        fn abs(self) -> Self {
+            <$t>::abs(self)
+        }
+        #[inline]
+        fn sign(self) -> Self {
+            if self > 0.0 {
+                1.0
+            } else if self < 0.0 {
+                -1.0
+            } else if self == 0.0 {
+                0.0
+            } else {
+                <$t>::NAN
             }
-            #[inline]
-            fn sin(self) -> Self {
-                $sin(self)
-            }
-            #[inline]
-            fn cos(self) -> Self {
-                $cos(self)
-            }
-            #[inline]
-            fn sin_cos(self) -> (Self, Self) {
-                $sin_cos(self)
-            }
-            #[inline(always)]
-            fn sin_cos2(x: [Self; 2]) -> ([Self; 2], [Self; 2]) {
-                $sin_cos2(x)
-            }
-            #[inline]
-            fn tan(self) -> Self {
-                <$t>::tan(self)
-            }
-            #[inline]
-            fn exp(self) -> Self {
-                <$t>::exp(self)
-            }
-            #[inline]
-            fn ln(self) -> Self {
-                <$t>::ln(self)
-            }
-            #[inline]
-            fn sqrt(self) -> Self {
-                <$t>::sqrt(self)
-            }
-            #[inline]
-            fn abs(self) -> Self {
-                <$t>::abs(self)
-            }
-            #[inline]
-            fn sign(self) -> Self {
-                if self > 0.0 {
-                    1.0
-                } else if self < 0.0 {
-                    -1.0
-                } else if self == 0.0 {
-                    0.0
-                } else {
-                    <$t>::NAN
-                }
-            }
-            #[inline]
-            fn atan2(self, x: Self) -> Self {
-                <$t>::atan2(self, x)
-            }
-            #[inline]
-            fn tanh(self) -> Self {
-                <$t>::tanh(self)
-            }
-            #[inline]
-            fn asin(self) -> Self {
-                <$t>::asin(self)
-            }
-            #[inline]
-            fn acos(self) -> Self {
-                <$t>::acos(self)
-            }
-            #[inline]
-            fn powi(self, n: i32) -> Self {
-                <$t>::powi(self, n)
-            }
-            #[inline]
-            fn powf(self, e: Self) -> Self {
-                <$t>::powf(self, e)
-            }
+        }
+        #[inline]
+        fn atan2(self, x: Self) -> Self {
+            <$t>::atan2(self, x)
+        }
+        #[inline]
+        fn tanh(self) -> Self {
+            <$t>::tanh(self)
+        }
+        #[inline]
+        fn asin(self) -> Self {
+            <$t>::asin(self)
+        }
+        #[inline]
+        fn acos(self) -> Self {
+            <$t>::acos(self)
+        }
+        #[inline]
+        fn powi(self, n: i32) -> Self {
+            <$t>::powi(self, n)
+        }
+        #[inline]
+        fn powf(self, e: Self) -> Self {
+            <$t>::powf(self, e)
         }
     };
 }
 
-// f64: the tapes' own sine and cosine (crate::trig_kernel), about half the standard
-// library's time, and two of them in two lanes
-float_scalar!(
-    f64,
-    crate::trig_kernel::sin,
-    crate::trig_kernel::cos,
-    crate::trig_kernel::sin_cos,
-    crate::trig_kernel::sin_cos2
-);
 /// Two f32 `sin_cos` calls, lane by lane.
 #[inline]
 fn f32_sin_cos2(x: [f32; 2]) -> ([f32; 2], [f32; 2]) {
     let (p, q) = (x[0].sin_cos(), x[1].sin_cos());
     ([p.0, q.0], [p.1, q.1])
 }
-float_scalar!(f32, f32::sin, f32::cos, f32::sin_cos, f32_sin_cos2);
+
+// f64: the tapes' own sine and cosine (crate::trig_kernel), about half the standard
+// library's time, and two of them in two lanes; machine code attached to a tape runs
+// in f64.
+impl Scalar for f64 {
+    #[inline(always)]
+    fn run_native(code: &dyn NativeCode, x: &[f64], y: &[f64], out: &mut [f64]) -> bool {
+        code.eval_split(x, y, out);
+        true
+    }
+    float_methods!(
+        f64,
+        crate::trig_kernel::sin,
+        crate::trig_kernel::cos,
+        crate::trig_kernel::sin_cos,
+        crate::trig_kernel::sin_cos2
+    );
+}
+
+impl Scalar for f32 {
+    float_methods!(f32, f32::sin, f32::cos, f32::sin_cos, f32_sin_cos2);
+}

@@ -8,8 +8,10 @@
 
 use super::exec::Program;
 use super::instr::{Instr, Reg};
+use super::native::NativeCode;
 use super::scalar::Scalar;
 use std::fmt;
+use std::sync::Arc;
 
 /// A flat instruction tape computing `n_outputs` values from `n_inputs` inputs.
 ///
@@ -27,6 +29,9 @@ pub struct Tape {
     pub(super) program: Program,
     pub(super) outputs: Vec<Reg>,
     pub(super) n_registers: usize,
+    /// The program as machine code, run by `f64` evaluations in place of `program`
+    /// (shared by clones).
+    pub(super) native: Option<Arc<dyn NativeCode>>,
 }
 
 impl PartialEq for Tape {
@@ -106,6 +111,42 @@ impl Tape {
         &self.consts
     }
 
+    /// The registers holding the outputs, in order (output k is `r[output_registers()[k]]`).
+    pub fn output_registers(&self) -> &[Reg] {
+        &self.outputs
+    }
+
+    /// Attaches machine code computing this tape's program, run by every `f64`
+    /// evaluation from now on (clones made afterwards share it); `None` returns to
+    /// the interpreter.
+    ///
+    /// The code must compute what the interpreter computes, bit for bit
+    /// ([`NativeCode`]).
+    pub fn set_native(&mut self, code: Option<Arc<dyn NativeCode>>) {
+        self.native = code;
+    }
+
+    /// Whether `f64` evaluations run attached machine code ([`Tape::set_native`]).
+    pub fn is_native(&self) -> bool {
+        self.native.is_some()
+    }
+
+    /// out = f(x, y) by the interpreter, whatever machine code is attached: the
+    /// reference the machine code is checked against.
+    ///
+    /// # Panics
+    /// As [`Tape::eval_split`].
+    pub fn interpret_split<S: Scalar>(
+        &self,
+        x: &[S],
+        y: &[S],
+        out: &mut [S],
+        ws: &mut Workspace<S>,
+    ) {
+        self.check_lengths(x.len() + y.len(), out.len());
+        self.interpret(x, y, out, ws);
+    }
+
     /// A workspace of the right size for this tape.
     pub fn workspace<S: Scalar>(&self) -> Workspace<S> {
         Workspace {
@@ -134,20 +175,34 @@ impl Tape {
     /// If `x.len() + y.len()` is not [`n_inputs`](Tape::n_inputs) or `out` has the
     /// wrong length (programmer misuse).
     pub fn eval_split<S: Scalar>(&self, x: &[S], y: &[S], out: &mut [S], ws: &mut Workspace<S>) {
+        self.check_lengths(x.len() + y.len(), out.len());
+        if let Some(code) = &self.native {
+            if S::run_native(code.as_ref(), x, y, out) {
+                return;
+            }
+        }
+        self.interpret(x, y, out, ws);
+    }
+
+    /// Panics unless `n_in` inputs and `n_out` output slots fit the tape.
+    #[inline(always)]
+    fn check_lengths(&self, n_in: usize, n_out: usize) {
         assert_eq!(
-            x.len() + y.len(),
+            n_in, self.n_inputs,
+            "tape input: expected {} values, got {n_in}",
             self.n_inputs,
-            "tape input: expected {} values, got {}",
-            self.n_inputs,
-            x.len() + y.len()
         );
         assert_eq!(
-            out.len(),
+            n_out,
             self.outputs.len(),
-            "tape output: expected {} slots, got {}",
+            "tape output: expected {} slots, got {n_out}",
             self.outputs.len(),
-            out.len()
         );
+    }
+
+    /// The interpreter: inputs and constants into the registers, then the program.
+    #[inline(always)]
+    fn interpret<S: Scalar>(&self, x: &[S], y: &[S], out: &mut [S], ws: &mut Workspace<S>) {
         let file_len = self.program.file_len();
         if ws.registers.len() < file_len {
             ws.registers.resize(file_len, S::from_f64(0.0));
