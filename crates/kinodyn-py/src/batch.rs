@@ -146,6 +146,8 @@ enum Systems {
 fn family(py: Python<'_>, model: &PyModel, form_name: Option<&str>) -> PyResult<SystemFamily> {
     let spec = SystemSpec {
         form: form_name.map(form).transpose()?,
+        // machine code compiled at run time where available
+        backend: compiled::Backend::default(),
     };
     let m = model.model();
     py.detach(|| compiled::family(m, &spec))

@@ -60,6 +60,8 @@ pub fn form(name: &str) -> PyResult<Form> {
 pub fn build(py: Python<'_>, model: &PyModel, form_name: Option<&str>) -> PyResult<CompiledSystem> {
     let spec = SystemSpec {
         form: form_name.map(form).transpose()?,
+        // machine code compiled at run time where available
+        backend: compiled::Backend::default(),
     };
     let m = model.model();
     py.detach(|| compiled::system(m, &spec))

@@ -270,7 +270,10 @@ fn a_batch_of_parameter_draws_equals_the_runs_built_one_by_one() {
         if let Some(v) = variant {
             model = model.with_variant(v).unwrap();
         }
-        let spec = SystemSpec { form };
+        let spec = SystemSpec {
+            form,
+            ..SystemSpec::default()
+        };
         let family = compiled::family(&model, &spec).unwrap();
         let states = family.nominal().state_names();
         let nominal = Nominal {

@@ -1,6 +1,6 @@
-//! No import circles: in each crate (kinodyn-sym, kinodyn, kinodyn-cli, and the
-//! Python package's kinodyn-py, a workspace of its own whose sources are read here
-//! all the same) the modules, one per source file, depend on each other without a
+//! No import circles: in each crate (kinodyn-sym, kinodyn-jit, kinodyn, kinodyn-cli,
+//! and the Python package's kinodyn-py, a workspace of its own whose sources are
+//! read here all the same) the modules, one per source file, depend on each other without a
 //! cycle.
 //!
 //! The graph is read from the sources. A module depends on the module that *defines*
@@ -739,6 +739,7 @@ fn no_crate_has_an_import_circle() {
     let mut report = Vec::new();
     for (name, root) in [
         ("kinodyn-sym", "lib.rs"),
+        ("kinodyn-jit", "lib.rs"),
         ("kinodyn", "lib.rs"),
         ("kinodyn-cli", "main.rs"),
         ("kinodyn-py", "lib.rs"),

@@ -26,6 +26,7 @@ use crate::args::{ModelArgs, numbers};
 use crate::input::BadInput;
 use crate::report::{self, Element};
 use clap::Args;
+use kinodyn::compiled::with_backend;
 use kinodyn::derive::{Derivation, Velocities};
 use kinodyn::evaluation::{Point, evaluate, symbolic_jacobians};
 use kinodyn_sym::Symbol;
@@ -54,6 +55,10 @@ pub struct EvalArgs {
     /// Also the Jacobians dfdx = ∂ẋ/∂x and dfdu = ∂ẋ/∂u (with `--u`).
     #[arg(long)]
     jacobians: bool,
+    /// Evaluate the compiled model (the Jacobians of a dynamic model) by the tape
+    /// interpreter instead of machine code compiled at run time.
+    #[arg(long)]
+    no_jit: bool,
     /// Print one JSON object instead of plain text.
     #[arg(long)]
     json: bool,
@@ -92,7 +97,8 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         accelerations: args.qddot.is_some(),
         jacobians: args.jacobians,
     };
-    let mut values = evaluate(&d, m, &at)?;
+    let backend = crate::cmd::simulate::backend(args.no_jit);
+    let mut values = with_backend(backend, || evaluate(&d, m, &at))?;
     values.notes = notes;
     if args.json {
         crate::stdout::println(&report::json(&values, false).to_string())

@@ -9,9 +9,10 @@
 //! M q̈ = f by the unrolled M = L D Lᵀ of [`super::cholesky_fixed`] for n ≤ 8, by
 //! [`super::cholesky`] above.
 
+use super::backend::compile;
 use super::cholesky::{self, NotPositiveDefinite};
 use super::cholesky_fixed;
-use kinodyn_sym::compile::{CompileError, Workspace, compile};
+use kinodyn_sym::compile::{CompileError, Workspace};
 use kinodyn_sym::{Expr, Symbol, Tape};
 
 /// B_il of one term of f_i.

@@ -3,9 +3,11 @@
 //! [`system`] derives the form's equations from the model file (the equations of
 //! motion, G(q) given or spanning the null space of Aᵀ, the reduced model or the
 //! multiplier form) and compiles them to tapes with the model's parameter values
-//! folded in as exact constants. [`super::family`] builds the systems of one model
+//! folded in as exact constants, evaluated by the backend the spec names
+//! ([`super::Backend`]). [`super::family`] builds the systems of one model
 //! that differ only in parameter values.
 
+use super::backend::with_backend;
 use super::names::{coordinate_names, symbol_names};
 use super::{
     CompiledKinematics, CompiledSystem, CompiledSystemError, DynamicSystem, ExtendedSystem, Form,
@@ -43,6 +45,11 @@ use crate::model::Model;
 /// assert!(compiled::system(&pendulum, &SystemSpec::in_form(Form::Reduced)).is_err());
 /// ```
 pub fn system(model: &Model, spec: &SystemSpec) -> Result<CompiledSystem, CompiledSystemError> {
+    with_backend(spec.backend, || build(model, spec))
+}
+
+/// [`system`] with the backend chosen.
+fn build(model: &Model, spec: &SystemSpec) -> Result<CompiledSystem, CompiledSystemError> {
     Ok(match applicable_form(model, spec)? {
         Form::Kinematic => CompiledSystem::Kinematic(kinematic_system(model)?),
         Form::Unconstrained => CompiledSystem::Unconstrained(DynamicSystem::from_model(model)?),

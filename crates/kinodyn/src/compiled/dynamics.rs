@@ -1,11 +1,12 @@
 //! Numeric evaluation of M(q)q̈ + b(q, q̇) = B(q)u and of its control form.
 
 use super::acceleration::{self, AccelerationTape};
+use super::backend::{Backend, compile, compile_with_jacobian, current_backend};
 use super::cholesky::{self, NotPositiveDefinite};
 use super::constants::fold;
 use crate::mechanics::{EquationsOfMotion, MechanicsError, equations_of_motion};
 use crate::model::Model;
-use kinodyn_sym::compile::{Workspace, compile, compile_with_jacobian};
+use kinodyn_sym::compile::Workspace;
 use kinodyn_sym::{Expr, Symbol, Tape};
 use std::cell::RefCell;
 use std::sync::{Arc, OnceLock};
@@ -54,6 +55,8 @@ struct JacobianSource {
     exprs: Vec<Expr>,
     inputs: Vec<Symbol>,
     state: Vec<Symbol>,
+    /// The backend the system was built with.
+    backend: Backend,
 }
 
 #[derive(Clone)]
@@ -159,6 +162,7 @@ impl CompiledDynamics {
                 exprs: exprs.to_vec(),
                 inputs,
                 state,
+                backend: current_backend(),
             }),
             energy: Arc::new(energy_tape),
             scratch: RefCell::new(scratch),
@@ -343,10 +347,11 @@ impl CompiledDynamics {
                 exprs,
                 inputs,
                 state,
+                backend,
             } = &*self.source;
             // The values compiled over the same inputs, and the derivatives have no
             // symbols the values lack.
-            compile_with_jacobian(exprs, inputs, state).expect("compiled before")
+            compile_with_jacobian(exprs, inputs, state, *backend).expect("compiled before")
         });
         tape.eval(&s.input, &mut s.jac, &mut s.ws_other);
         let n_vals = n * n + n + n * m;

@@ -136,6 +136,11 @@ impl SystemFamily {
 ///
 /// Fails as [`super::system`] does.
 pub fn family(model: &Model, spec: &SystemSpec) -> Result<SystemFamily, CompiledSystemError> {
+    super::with_backend(spec.backend, || build(model, spec))
+}
+
+/// [`family`] with the backend chosen.
+fn build(model: &Model, spec: &SystemSpec) -> Result<SystemFamily, CompiledSystemError> {
     let form = applicable_form(model, spec)?;
     let parameters: Vec<(String, f64)> = model
         .parameters()

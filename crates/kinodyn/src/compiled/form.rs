@@ -15,7 +15,7 @@
 //! A model's own form ([`Form::of`]) is the first that applies to its kind; the
 //! nonholonomic dynamic model's is the reduced one.
 
-use super::Baumgarte;
+use super::{Backend, Baumgarte};
 use crate::model::{Model, ModelKind, WrongKind};
 use std::fmt;
 
@@ -131,12 +131,18 @@ impl fmt::Display for Form {
 pub struct SystemSpec {
     /// The form; `None` for the model's own ([`Form::of`]).
     pub form: Option<Form>,
+    /// How the tapes are evaluated: machine code compiled at run time (the
+    /// default, where available) or the interpreter.
+    pub backend: Backend,
 }
 
 impl SystemSpec {
     /// The spec of a system in `form`.
     pub fn in_form(form: Form) -> SystemSpec {
-        SystemSpec { form: Some(form) }
+        SystemSpec {
+            form: Some(form),
+            backend: Backend::default(),
+        }
     }
 
     /// The form this spec asks of `model`.

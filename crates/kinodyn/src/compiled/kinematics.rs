@@ -3,11 +3,12 @@
 //! family without compiling again).
 
 use super::CompiledSystemError;
+use super::backend::{Backend, compile, compile_with_jacobian, current_backend};
 use super::constants::fold;
 use crate::derive::kinematics;
 use crate::mechanics::MechanicsError;
 use crate::model::Model;
-use kinodyn_sym::compile::{Workspace, compile, compile_with_jacobian};
+use kinodyn_sym::compile::Workspace;
 use kinodyn_sym::{Expr, Symbol, Tape};
 use std::cell::RefCell;
 use std::sync::{Arc, OnceLock};
@@ -40,6 +41,8 @@ pub struct CompiledKinematics {
     /// G(q) flattened row-major (parameters folded, or not), the inputs (q, p) and
     /// q, to build `tape` from.
     source: Arc<(Vec<Expr>, Vec<Symbol>, Vec<Symbol>)>,
+    /// The backend the kinematics were built with, for `tape`.
+    backend: Backend,
     /// The values of the parameters that are tape inputs (empty when folded).
     parameters: Vec<f64>,
     scratch: RefCell<Scratch>,
@@ -168,6 +171,7 @@ impl CompiledKinematics {
             qdot: Arc::new(qdot),
             tape: Arc::new(OnceLock::new()),
             source: Arc::new((flat, [q, &p].concat(), q.to_vec())),
+            backend: current_backend(),
             parameters: values,
             scratch: RefCell::new(scratch),
         })
@@ -195,7 +199,8 @@ impl CompiledKinematics {
             let (flat, inputs, q) = &*self.source;
             // The values compiled over the same inputs, so the derivatives (whose
             // symbols are among theirs) do too.
-            compile_with_jacobian(flat, inputs, q).expect("the symbols of G are among q, p")
+            compile_with_jacobian(flat, inputs, q, self.backend)
+                .expect("the symbols of G are among q, p")
         });
         let (ws, buf) = &mut self.scratch.borrow_mut().jacobian;
         tape.eval_split(q, &self.parameters, buf, ws);

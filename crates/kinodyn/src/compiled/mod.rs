@@ -16,6 +16,10 @@
 //!   nonholonomic dynamic model reduced (q̇ = Gv, M v̇ + b = B u), in
 //!   pseudo-accelerations, or in multiplier form (K q̈ + n = Aλ + S u, Baumgarte).
 //!
+//! Each tape is compiled to machine code as it is built ([`Backend::Jit`], the
+//! default, with the interpreter's results bit for bit) or left to the tape
+//! interpreter ([`Backend::Interpreter`]; see [`with_backend`]).
+//!
 //! Parameters are folded in as exact constants, or kept as tape inputs. No call
 //! allocates; a mass matrix that is not positive definite is reported as
 //! [`NotPositiveDefinite`], never a panic.
@@ -32,6 +36,7 @@
 //! ```
 
 mod acceleration;
+mod backend;
 mod build;
 pub mod cholesky;
 mod cholesky_fixed;
@@ -52,6 +57,7 @@ mod parametric_kinematics;
 mod reduced;
 mod system;
 
+pub use backend::{Backend, current_backend, with_backend};
 pub use build::system;
 pub use cholesky::NotPositiveDefinite;
 pub use compiled_system::{CompiledSystem, InvalidDraw};

@@ -21,6 +21,7 @@
 //! definite on the constraints, or dependent rows) is
 //! [`SystemError::SingularMassMatrix`].
 
+use super::backend::compile;
 use super::constants::fold;
 use super::lu;
 use super::system::dynamic_state_names;
@@ -28,7 +29,7 @@ use crate::constrained_dynamics::{ConstrainedDynamics, ConstrainedDynamicsError}
 use crate::mechanics::MechanicsError;
 use crate::model::Model;
 use crate::sim::{System, SystemError};
-use kinodyn_sym::compile::{Workspace, compile};
+use kinodyn_sym::compile::Workspace;
 use kinodyn_sym::{Expr, Symbol, Tape};
 use std::cell::RefCell;
 use std::sync::Arc;

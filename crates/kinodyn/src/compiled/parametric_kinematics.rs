@@ -5,10 +5,11 @@
 //! order. With p set, it agrees with [`super::KinematicSystem`], whose p are
 //! folded in, to rounding (the folded tape may simplify with the constants).
 
+use super::backend::compile;
 use crate::mechanics::MechanicsError;
 use crate::sim::{System, SystemError};
 use kinodyn_sym::compile::Workspace;
-use kinodyn_sym::{Expr, Symbol, Tape, compile};
+use kinodyn_sym::{Expr, Symbol, Tape};
 use std::cell::RefCell;
 use std::sync::Arc;
 

@@ -22,6 +22,7 @@
 
 mod jacobians;
 
+use super::backend::compile;
 use super::cholesky::{self, NotPositiveDefinite};
 use super::constants::fold;
 use super::lu::{self, Singular};
@@ -31,7 +32,7 @@ use crate::mechanics::MechanicsError;
 use crate::model::Model;
 use crate::nonholonomic_reduction::{ReductionError, input_condition, pseudo_acceleration_symbols};
 use crate::sim::{System, SystemError};
-use kinodyn_sym::compile::{Workspace, compile};
+use kinodyn_sym::compile::Workspace;
 use kinodyn_sym::{Expr, Symbol, Tape};
 use std::cell::RefCell;
 use std::sync::Arc;

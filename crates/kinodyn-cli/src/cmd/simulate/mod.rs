@@ -38,7 +38,7 @@ use crate::args::{ModelArgs, numbers};
 use crate::files::Paths;
 use crate::input::BadInput;
 use clap::Args;
-use kinodyn::compiled::Baumgarte;
+use kinodyn::compiled::{Backend, Baumgarte};
 use kinodyn::constraints::{
     HOLONOMIC_TOLERANCE, InitialStateCheck, InitialStateError, Tolerances, VELOCITY_TOLERANCE,
 };
@@ -151,6 +151,10 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "TOL", default_value_t = VELOCITY_TOLERANCE,
           allow_hyphen_values = true)]
     velocity_tolerance: f64,
+    /// Evaluate the model by the tape interpreter instead of machine code compiled
+    /// at run time (the results are the same bit for bit).
+    #[arg(long)]
+    no_jit: bool,
     /// Print one JSON object instead of plain text.
     #[arg(long)]
     json: bool,
@@ -175,6 +179,15 @@ fn paths(args: &SimulateArgs) -> Paths {
         }
     }
     paths
+}
+
+/// The backend of `--no-jit`: the interpreter, else machine code.
+pub fn backend(no_jit: bool) -> Backend {
+    if no_jit {
+        Backend::Interpreter
+    } else {
+        Backend::Jit
+    }
 }
 
 /// Runs `kinodyn simulate`.
@@ -204,6 +217,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         baumgarte,
         args.pseudo_accelerations,
         !varied.is_empty(),
+        backend(args.no_jit),
     )?;
     let states = family.nominal().state_names();
     let inputs = family.nominal().input_names();

@@ -1,10 +1,13 @@
 //! `--form`, `--baumgarte` and `--pseudo-accelerations` as the [`Form`] a model is
 //! simulated in, and the system (or, for a batch that varies parameters, the
-//! family of systems) built by [`kinodyn::compiled`].
+//! family of systems) built by [`kinodyn::compiled`], its tapes evaluated by
+//! machine code compiled at run time or (`--no-jit`) by the interpreter.
 
 use crate::input::BadInput;
 use clap::ValueEnum;
-use kinodyn::compiled::{self, Baumgarte, CompiledSystemError, Form, SystemFamily, SystemSpec};
+use kinodyn::compiled::{
+    self, Backend, Baumgarte, CompiledSystemError, Form, SystemFamily, SystemSpec,
+};
 use kinodyn::model::Model;
 
 /// How a constrained dynamic model is simulated (`--form`).
@@ -38,9 +41,11 @@ pub fn build(
     baumgarte: Option<Baumgarte>,
     accelerations: bool,
     parametric: bool,
+    backend: Backend,
 ) -> anyhow::Result<SystemFamily> {
     let spec = SystemSpec {
         form: form_of(m, model_arg, form, baumgarte, accelerations)?,
+        backend,
     };
     let built = if parametric {
         compiled::family(m, &spec)
