@@ -20,6 +20,10 @@ pub(super) type V6<S> = [S; 6];
 /// Constants of the scalar type: `k(c)` is the number c.
 pub(super) type Constant<'a, S> = &'a dyn Fn(f64) -> S;
 
+/// How close (absolute) a constant rotation entry must be to 0 or ±1 to be taken
+/// as exactly that: 1e-15, about 4.5 ulp of 1.
+pub(super) const SNAP: f64 = 1e-15;
+
 /// The pose (R, p) of a child frame in its parent.
 #[derive(Clone, Copy)]
 pub(super) struct Frame<S> {
@@ -74,10 +78,20 @@ pub(super) fn scale6<S: Real>(a: &V6<S>, s: S) -> V6<S> {
 }
 
 impl<S: Real> Frame<S> {
-    /// The constant pose `pose`.
+    /// The constant pose `pose`. A rotation entry within [`SNAP`] of 0, 1 or −1 is
+    /// taken as that number: rpy angles of ±π/2 in f64 give entries of 6.1e-17 where
+    /// the rotation has zeros, and folding them to exact zeros and ones turns the
+    /// rotation into a signed permutation, whose products cost nothing. The rotation
+    /// moves by less than 1e-15, below the rounding of the algorithms' sums.
     pub(super) fn constant(pose: &Pose, k: Constant<'_, S>) -> Self {
+        let snap = |x: f64| {
+            [0.0, 1.0, -1.0]
+                .into_iter()
+                .find(|c| (x - c).abs() <= SNAP)
+                .unwrap_or(x)
+        };
         Frame {
-            r: [0, 1, 2].map(|i| [0, 1, 2].map(|j| k(pose.rotation[(i, j)]))),
+            r: [0, 1, 2].map(|i| [0, 1, 2].map(|j| k(snap(pose.rotation[(i, j)])))),
             p: [0, 1, 2].map(|i| k(pose.translation[i])),
         }
     }

@@ -21,7 +21,9 @@
 //!   ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ, as a program of the same kind.
 //!
 //! The values are those of [`crate::spatial`]'s algorithms up to rounding (sums are
-//! associated differently and 1/Dᵢ is multiplied instead of divided).
+//! associated differently, 1/Dᵢ is multiplied instead of divided, and entries of
+//! the constant rotations within 1e-15 of 0 or ±1 are taken as exact: the 6.1e-17
+//! that rpy = ±π/2 leaves where a zero belongs).
 //!
 //! ```
 //! use kinodyn::spatial::{Body, Joint, KinematicTree, Pose, RigidInertia};
