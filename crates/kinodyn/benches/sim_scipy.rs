@@ -14,12 +14,13 @@
 //!
 //! - the unicycle, v = 1, ω = 0.5, 100 s: DOPRI5 against RK45, DOP853 against
 //!   DOP853; kinodyn's hand-written ẋ, the generated code (`xdot_kinematic`) and
-//!   the compiled `unicycle` model;
+//!   the compiled `unicycle` model, its tape as machine code (JIT, the default)
+//!   and by the interpreter;
 //! - the 2-link arm of uniform rods at rest from q0 = (π/4, 0) from the horizontal
 //!   there (q1 = 3π/4 from the vertical of `planar_2link`), u = 0, 10 s: the
 //!   hand-written ẋ and the generated code recording t, x and u at each step as
-//!   `solve_ivp` records t and y, and the compiled model, which records its energy
-//!   too.
+//!   `solve_ivp` records t and y, and the compiled model (JIT and interpreter),
+//!   which records its energy too.
 //!
 //! Run with
 //! `KINODYN_PYTHON=venv/bin/python KINODYN_SCIPY_SIM=path/to/peers/scipy_sim.py
@@ -32,7 +33,7 @@
 #[path = "common/sim_systems.rs"]
 mod sim_systems;
 
-use kinodyn::compiled::{DynamicSystem, KinematicSystem};
+use kinodyn::compiled::{Backend, DynamicSystem, KinematicSystem, with_backend};
 use kinodyn::model::Model;
 use kinodyn::sim::{Dop853Options, Dopri5Options, Method, System};
 use sim_systems::{
@@ -166,8 +167,14 @@ fn main() {
     let uni = unicycle();
     let generated_uni = generated_unicycle();
     let compiled_uni = KinematicSystem::from_model(&Model::load("unicycle").unwrap()).unwrap();
+    let interpreted_uni = with_backend(Backend::Interpreter, || {
+        KinematicSystem::from_model(&Model::load("unicycle").unwrap()).unwrap()
+    });
     let (arm, generated_arm) = (arm_states_only(), generated_arm_states_only());
     let compiled_arm = DynamicSystem::from_model(&Model::load("planar_2link").unwrap()).unwrap();
+    let interpreted_arm = with_backend(Backend::Interpreter, || {
+        DynamicSystem::from_model(&Model::load("planar_2link").unwrap()).unwrap()
+    });
     let (rtol, atol) = (1e-9, 1e-9);
     let dopri5 = Method::Dopri5(Dopri5Options {
         rtol,
@@ -189,7 +196,8 @@ fn main() {
         };
         let hand = format!("kinodyn {name}, hand-written ẋ");
         let generated = format!("kinodyn {name}, generated code");
-        let compiled = format!("kinodyn {name}, compiled model");
+        let compiled = format!("kinodyn {name}, compiled model (JIT)");
+        let interpreted = format!("kinodyn {name}, compiled model (interpreter)");
         compare(
             &mut scipy,
             ("unicycle", peer_method),
@@ -203,10 +211,16 @@ fn main() {
                     &compiled,
                     Box::new(|r| time(&compiled_uni, ours, uni_case, r)),
                 ),
+                (
+                    &interpreted,
+                    Box::new(|r| time(&interpreted_uni, ours, uni_case, r)),
+                ),
             ],
             100,
         );
-        let compiled_label = format!("kinodyn {name}, compiled model (energy recorded too)");
+        let compiled_label = format!("kinodyn {name}, compiled model (JIT, energy recorded too)");
+        let interpreted_label =
+            format!("kinodyn {name}, compiled model (interpreter, energy recorded too)");
         compare(
             &mut scipy,
             ("arm", peer_method),
@@ -219,6 +233,10 @@ fn main() {
                 (
                     &compiled_label,
                     Box::new(|r| time(&compiled_arm, ours, arm_case, r)),
+                ),
+                (
+                    &interpreted_label,
+                    Box::new(|r| time(&interpreted_arm, ours, arm_case, r)),
                 ),
             ],
             20,
