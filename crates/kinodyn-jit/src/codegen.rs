@@ -22,6 +22,7 @@ use cranelift_codegen::ir::{
     AbiParam, FuncRef, InstBuilder, MemFlags, Signature, StackSlotData, StackSlotKind, Type,
     UserFuncName, Value, types,
 };
+use cranelift_codegen::isa::OwnedTargetIsa;
 use cranelift_codegen::{Context, settings, settings::Configurable};
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::{JITBuilder, JITModule};
@@ -29,6 +30,7 @@ use cranelift_module::{FuncId, Linkage, Module};
 use kinodyn_sym::Tape;
 use kinodyn_sym::compile::Instr;
 use std::collections::HashMap;
+use std::sync::OnceLock;
 
 /// A module holding one finalized function, and that function's address.
 pub(crate) struct Compiled {
@@ -36,31 +38,40 @@ pub(crate) struct Compiled {
     pub entry: *const u8,
 }
 
-/// The host's instruction set, tuned for speed.
+/// The host's instruction set, tuned for speed: detected and built once per
+/// process (the same for every tape), then shared.
+fn host_isa() -> Result<OwnedTargetIsa, JitError> {
+    static ISA: OnceLock<Result<OwnedTargetIsa, JitError>> = OnceLock::new();
+    ISA.get_or_init(|| {
+        let mut flags = settings::builder();
+        let set = |flags: &mut settings::Builder, k: &str, v: &str| {
+            flags
+                .set(k, v)
+                .map_err(|e| JitError::Codegen(format!("setting {k}: {e}")))
+        };
+        set(&mut flags, "opt_level", "speed")?;
+        set(&mut flags, "use_colocated_libcalls", "false")?;
+        set(&mut flags, "is_pic", "false")?;
+        set(
+            &mut flags,
+            "enable_verifier",
+            if cfg!(debug_assertions) {
+                "true"
+            } else {
+                "false"
+            },
+        )?;
+        cranelift_native::builder()
+            .map_err(|e| JitError::Codegen(format!("host not supported: {e}")))?
+            .finish(settings::Flags::new(flags))
+            .map_err(|e| JitError::Codegen(e.to_string()))
+    })
+    .clone()
+}
+
+/// A module for the host with the kernels' symbols.
 fn host_module() -> Result<JITModule, JitError> {
-    let mut flags = settings::builder();
-    let set = |flags: &mut settings::Builder, k: &str, v: &str| {
-        flags
-            .set(k, v)
-            .map_err(|e| JitError::Codegen(format!("setting {k}: {e}")))
-    };
-    set(&mut flags, "opt_level", "speed")?;
-    set(&mut flags, "use_colocated_libcalls", "false")?;
-    set(&mut flags, "is_pic", "false")?;
-    set(
-        &mut flags,
-        "enable_verifier",
-        if cfg!(debug_assertions) {
-            "true"
-        } else {
-            "false"
-        },
-    )?;
-    let isa = cranelift_native::builder()
-        .map_err(|e| JitError::Codegen(format!("host not supported: {e}")))?
-        .finish(settings::Flags::new(flags))
-        .map_err(|e| JitError::Codegen(e.to_string()))?;
-    let mut builder = JITBuilder::with_isa(isa, cranelift_module::default_libcall_names());
+    let mut builder = JITBuilder::with_isa(host_isa()?, cranelift_module::default_libcall_names());
     for k in Kernel::ALL {
         builder.symbol(k.symbol(), k.address());
     }
