@@ -1,11 +1,16 @@
 //! Quotients N/D of Fourier polynomials, the normal form of a rational expression.
 //!
-//! Canonical up to what cancellation finds: the common monomial content of N and D is
-//! removed, D is divided out of N when it divides exactly (tested by Laurent division,
-//! see [`super::laurent`]), and D is scaled so that its first term has coefficient 1.
+//! In lowest terms: the common monomial content of N and D is removed, D is divided
+//! out of N when it divides exactly (tested by Laurent division, see
+//! [`super::laurent`]), otherwise their greatest common divisor ([`super::gcd`]) is,
+//! and D is scaled so that its first term has coefficient 1. Both are tried only
+//! while the quotient is small (the gcd's bounds are in [`super::gcd`]); past them the
+//! quotient may keep a common factor.
 //! Identity of two quotients is decided exactly by cross-multiplication,
 //! N₁D₂ − N₂D₁ = 0, whatever cancellation found.
 
+use super::exact_values;
+use super::gcd;
 use super::generator;
 use super::laurent;
 use super::monomial::{Mono, MonoId};
@@ -81,11 +86,18 @@ impl Frac {
         // Divide out the denominator's non-monomial part when it divides exactly.
         let content = den.monomial_content();
         let primitive = den.div_monomial(content);
-        if primitive.as_constant().is_none() && laurent::worth_trying(&num, &primitive) {
-            if let Some(q) = laurent::exact_div(&num, &primitive) {
+        if primitive.as_constant().is_none() {
+            let exact = laurent::worth_trying(&num, &primitive)
+                .then(|| laurent::exact_div(&num, &primitive))
+                .flatten();
+            if let Some(q) = exact {
                 num = q;
                 // N/D = (N/P)/content exactly: D = content · P, P divided out whole.
                 den = Poly::term(Rational::ONE, content, TrigId::ONE);
+            } else if let Some((n, p)) = gcd::cancel(&num, &primitive) {
+                // N/D = (N/g)/(content · P/g), g the gcd of N and P.
+                num = n;
+                den = p.mul_monomial(&Rational::ONE, content);
             }
         }
         if let Some(c) = den.as_constant() {
@@ -114,7 +126,7 @@ impl Frac {
             .num
             .mul(&other.den)
             .add_scaled(&other.num.mul(&self.den), 1);
-        Frac::new(num, self.den.mul(&other.den))
+        exact_values::evaluate(Frac::new(num, self.den.mul(&other.den)))
     }
 
     /// −self.
@@ -136,7 +148,7 @@ impl Frac {
         } else {
             Frac::new(self.num.mul(&other.num), self.den.mul(&other.den))
         };
-        f.reduce_roots()
+        exact_values::evaluate(f).reduce_roots()
     }
 
     /// 1/self, or `None` for 0.
@@ -157,7 +169,7 @@ impl Frac {
         } else {
             Frac::new(base.num.try_powu(e)?, base.den.try_powu(e)?)
         };
-        Some(f.reduce_roots())
+        Some(exact_values::evaluate(f).reduce_roots())
     }
 
     /// Applies (a^(1/q))^q = a wherever a root atom carries an exponent ≥ q.

@@ -18,22 +18,29 @@ use std::collections::BTreeMap;
 
 /// A Gaussian rational a + ib.
 #[derive(Clone, PartialEq, Debug)]
-struct Gauss(Rational, Rational);
+pub(super) struct Gauss(pub(super) Rational, pub(super) Rational);
 
 impl Gauss {
-    fn is_zero(&self) -> bool {
+    pub(super) fn is_zero(&self) -> bool {
         self.0.is_zero() && self.1.is_zero()
     }
-    fn mul(&self, o: &Gauss) -> Gauss {
+    pub(super) fn add(&self, o: &Gauss) -> Gauss {
+        Gauss(&self.0 + &o.0, &self.1 + &o.1)
+    }
+    /// The complex conjugate a − ib.
+    pub(super) fn conj(&self) -> Gauss {
+        Gauss(self.0.clone(), -&self.1)
+    }
+    pub(super) fn mul(&self, o: &Gauss) -> Gauss {
         Gauss(
             &(&self.0 * &o.0) - &(&self.1 * &o.1),
             &(&self.0 * &o.1) + &(&self.1 * &o.0),
         )
     }
-    fn sub(&self, o: &Gauss) -> Gauss {
+    pub(super) fn sub(&self, o: &Gauss) -> Gauss {
         Gauss(&self.0 - &o.0, &self.1 - &o.1)
     }
-    fn div(&self, o: &Gauss) -> Option<Gauss> {
+    pub(super) fn div(&self, o: &Gauss) -> Option<Gauss> {
         let n = &(&o.0 * &o.0) + &(&o.1 * &o.1);
         let inv = n.recip()?;
         let conj = Gauss(o.0.clone(), -&o.1);

@@ -18,7 +18,9 @@
 
 pub mod convert;
 pub mod derivative;
+pub mod exact_values;
 pub mod frac;
+pub mod gcd;
 pub mod general;
 pub mod generator;
 pub mod intern;

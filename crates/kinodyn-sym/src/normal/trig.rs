@@ -56,6 +56,11 @@ impl TrigId {
     /// cos(k·θ) or sin(k·θ) for a canonical k (nonempty, first entry positive, no zeros).
     pub fn new(sin: bool, freq: &[(u32, Rational)]) -> TrigId {
         debug_assert!(freq.first().is_some_and(|f| !f.1.is_negative()) || !sin);
+        if let [(g, _)] = freq {
+            if *g == pi_id() {
+                super::exact_values::note_constant_angle();
+            }
+        }
         let id = TABLE.intern(freq);
         assert!(id < 1 << 31, "fewer than 2^31 frequency vectors");
         TrigId((id << 1) | u32::from(sin))
