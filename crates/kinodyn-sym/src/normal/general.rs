@@ -35,7 +35,7 @@ fn term_to_expr(t: &Term) -> Expr {
 
 /// cos(k·θ) or sin(k·θ) as an expression, and whether the argument was negated (so
 /// that its first term in structural order is positive; sin then changes sign).
-pub(super) fn trig_expr(trig: TrigId) -> (Expr, bool) {
+pub fn trig_expr(trig: TrigId) -> (Expr, bool) {
     let mut arg = freq_expr(trig.freq());
     let flip = leading_negative(&arg);
     if flip {

@@ -4,6 +4,7 @@ pub mod code;
 pub mod comment;
 pub mod cse;
 pub mod latex;
+pub mod readable;
 mod signed;
 pub mod text;
 
@@ -13,4 +14,5 @@ pub use code::{
 pub use comment::{c_comment, latex_comment, latex_mathrm, rust_comment};
 pub use cse::common_subexpressions;
 pub use latex::{latex, latex_matrix, latex_symbol, write_latex, write_latex_symbol};
+pub use readable::{readable, readable_expr, readable_with};
 pub use text::write_text;
