@@ -261,11 +261,13 @@ fn trig_of(a: &Frac, sin: bool) -> Frac {
     let Some((s2, trig)) = TrigId::canonical(is_sin, merged) else {
         return Frac::constant(Rational::ZERO);
     };
-    super::exact_values::evaluate(Frac::poly(Poly::term(
+    Frac::poly(Poly::term(
         Rational::int(i64::from(sign * s2)),
         MonoId::ONE,
         trig,
-    )))
+    ))
+    .evaluate_constant_angles()
+    .reduce_roots()
 }
 
 /// exp a = Π exp(cᵢ tᵢ) over the terms of a; exp(p/q · t) = exp(t/q)^p.

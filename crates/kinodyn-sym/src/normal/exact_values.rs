@@ -14,26 +14,15 @@
 //! cos²(π/4) = ½ and sin(π/3)·cos(π/6) = ¾ hold by construction. Other constant angles
 //! (π/5, π/12, …) stay trigonometric monomials of π.
 
-use super::frac::Frac;
 use super::generator::{self, Gen};
 use super::monomial::MonoId;
 use super::poly::{Poly, Term};
-use super::trig::TrigId;
+use super::trig::{self, TrigId};
 use crate::expr::Expr;
 use crate::rational::Rational;
-use std::sync::atomic::{AtomicBool, Ordering};
-
-/// Whether a trigonometric monomial of π alone has been made in this process.
-static CONSTANT_ANGLES_EXIST: AtomicBool = AtomicBool::new(false);
-
-/// Records that a frequency vector over π alone was interned (a fast pre-check for
-/// [`evaluate`]).
-pub(super) fn note_constant_angle() {
-    CONSTANT_ANGLES_EXIST.store(true, Ordering::Relaxed);
-}
 
 /// The exact value of `trig` when it is cos rπ or sin rπ with r in the table above.
-fn value(trig: TrigId) -> Option<Frac> {
+fn value(trig: TrigId) -> Option<Poly> {
     let [(g, r)] = trig.freq() else {
         return None;
     };
@@ -43,52 +32,38 @@ fn value(trig: TrigId) -> Option<Frac> {
     let r = r.to_small()?;
     let root = |a: i64, c: Rational| {
         let g = generator::id_of(Gen::Atom(Expr::int(a).sqrt()));
-        Frac::poly(Poly::term(c, MonoId::generator(g), TrigId::ONE))
+        Poly::term(c, MonoId::generator(g), TrigId::ONE)
     };
     let half = Rational::new(1, 2);
     Some(match (r, trig.is_sin()) {
         ((1, 6), false) | ((1, 3), true) => root(3, half),
-        ((1, 6), true) | ((1, 3), false) => Frac::constant(half),
+        ((1, 6), true) | ((1, 3), false) => Poly::constant(half),
         ((1, 4), _) => root(2, half),
         _ => return None,
     })
 }
 
-/// `p` with the known constant angles evaluated, or `None` when it has none.
-fn evaluate_poly(p: &Poly) -> Option<Frac> {
+/// `p` with sin and cos of the known constant angles replaced by their values, or
+/// `None` when it has none. Products of root atoms such as √3·√3 are left for the
+/// caller to reduce ([`super::frac::Frac::reduce_roots`]).
+pub fn evaluate(p: &Poly) -> Option<Poly> {
+    if !trig::constant_angles_exist() {
+        return None;
+    }
     let mut kept: Vec<Term> = Vec::new();
-    let mut values = Frac::constant(Rational::ZERO);
+    let mut values: Vec<Term> = Vec::new();
     let mut any = false;
     for t in &p.terms {
         match value(t.trig) {
             Some(v) => {
                 any = true;
-                let rest = Frac::poly(Poly::term(t.coef.clone(), t.mono, TrigId::ONE));
-                values = values.add(&rest.mul(&v));
+                values.extend(v.mul_monomial(&t.coef, t.mono).terms);
             }
             None => kept.push(t.clone()),
         }
     }
-    any.then(|| Frac::poly(Poly::from_terms(kept)).add(&values))
-}
-
-/// `f` with sin and cos of the known constant angles replaced by their values.
-pub fn evaluate(f: Frac) -> Frac {
-    if !CONSTANT_ANGLES_EXIST.load(Ordering::Relaxed) {
-        return f;
-    }
-    let num = evaluate_poly(&f.num);
-    let den = evaluate_poly(&f.den);
-    if num.is_none() && den.is_none() {
-        return f;
-    }
-    let num = num.unwrap_or_else(|| Frac::poly(f.num.clone()));
-    let den = den.unwrap_or_else(|| Frac::poly(f.den.clone()));
-    match den.recip() {
-        Some(inv) => num.mul(&inv),
-        // A denominator that vanishes once evaluated: left as it was.
-        None => f,
-    }
+    kept.extend(values);
+    any.then(|| Poly::from_terms(kept))
 }
 
 #[cfg(test)]

@@ -126,7 +126,9 @@ impl Frac {
             .num
             .mul(&other.den)
             .add_scaled(&other.num.mul(&self.den), 1);
-        exact_values::evaluate(Frac::new(num, self.den.mul(&other.den)))
+        Frac::new(num, self.den.mul(&other.den))
+            .evaluate_constant_angles()
+            .reduce_roots()
     }
 
     /// −self.
@@ -148,7 +150,7 @@ impl Frac {
         } else {
             Frac::new(self.num.mul(&other.num), self.den.mul(&other.den))
         };
-        exact_values::evaluate(f).reduce_roots()
+        f.evaluate_constant_angles().reduce_roots()
     }
 
     /// 1/self, or `None` for 0.
@@ -169,7 +171,23 @@ impl Frac {
         } else {
             Frac::new(base.num.try_powu(e)?, base.den.try_powu(e)?)
         };
-        Some(exact_values::evaluate(f).reduce_roots())
+        Some(f.evaluate_constant_angles().reduce_roots())
+    }
+
+    /// sin and cos of the constant angles with a closed form replaced by their values
+    /// ([`exact_values`]); the roots they bring are reduced by [`Frac::reduce_roots`].
+    pub fn evaluate_constant_angles(self) -> Frac {
+        let num = exact_values::evaluate(&self.num);
+        let den = exact_values::evaluate(&self.den);
+        if num.is_none() && den.is_none() {
+            return self;
+        }
+        let den = den.unwrap_or_else(|| self.den.clone());
+        if den.is_zero() {
+            // A denominator that vanishes once evaluated: left as it was.
+            return self;
+        }
+        Frac::new(num.unwrap_or_else(|| self.num.clone()), den)
     }
 
     /// Applies (a^(1/q))^q = a wherever a root atom carries an exponent ≥ q.

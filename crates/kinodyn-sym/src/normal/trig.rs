@@ -43,6 +43,17 @@ thread_local! {
         const { RefCell::new(FxHashMap::with_hasher(FxBuildHasher)) };
 }
 
+/// Whether a frequency vector over π alone (a constant angle) has been interned in
+/// this process: a fast pre-check for evaluating constant angles.
+static CONSTANT_ANGLES_EXIST: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
+/// Whether any trigonometric monomial of a constant angle rπ exists (see
+/// [`super::exact_values`]).
+pub fn constant_angles_exist() -> bool {
+    CONSTANT_ANGLES_EXIST.load(std::sync::atomic::Ordering::Relaxed)
+}
+
 /// The generator id of π, looked up once.
 fn pi_id() -> u32 {
     static PI: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
@@ -58,7 +69,7 @@ impl TrigId {
         debug_assert!(freq.first().is_some_and(|f| !f.1.is_negative()) || !sin);
         if let [(g, _)] = freq {
             if *g == pi_id() {
-                super::exact_values::note_constant_angle();
+                CONSTANT_ANGLES_EXIST.store(true, std::sync::atomic::Ordering::Relaxed);
             }
         }
         let id = TABLE.intern(freq);

@@ -19,7 +19,7 @@ const MAX_COLLECT: usize = 48;
 
 /// What a multiple angle such as sin(2*q) costs beyond its characters: enough that
 /// sin(q)*cos(q) is preferred to sin(2*q)/2, the form a person checks by hand.
-const MULTIPLE_ANGLE: usize = 4;
+pub const MULTIPLE_ANGLE: usize = 4;
 
 /// The measure every choice minimises: the printed length of `e`, plus
 /// [`MULTIPLE_ANGLE`] for each sin, cos or tan of an argument with a coefficient
