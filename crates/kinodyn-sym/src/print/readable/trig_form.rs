@@ -245,6 +245,10 @@ fn eliminate(p: &CS, in_cos: bool) -> CS {
     out
 }
 
+/// A term before the base angles are known: its factors, (direction, multiple, sin?)
+/// or the angle kept whole with its sign flip.
+type RawSlot = (RTerm, Option<(usize, Rational, bool)>, Option<(Expr, bool)>);
+
 /// Splits a Fourier polynomial into slots and directions.
 pub fn split(p: &Poly) -> Split {
     let pi = generator::pi_id();
@@ -252,7 +256,7 @@ pub fn split(p: &Poly) -> Split {
     // Direction (primitive integer vector) ↦ index; multiples found per direction.
     let mut index: BTreeMap<Vec<(u32, Rational)>, usize> = BTreeMap::new();
     let mut multiples: Vec<Vec<Rational>> = Vec::new();
-    let mut raw: Vec<(RTerm, Option<(usize, Rational, bool)>, Option<(Expr, bool)>)> = Vec::new();
+    let mut raw: Vec<RawSlot> = Vec::new();
     for t in &p.terms {
         let mut base = RTerm::constant(t.coef.clone());
         for &(g, e) in t.mono.factors() {
