@@ -1,7 +1,7 @@
 //! The readable form: an expression as a person writes it, beside the normal form.
 //!
 //! This is a printer, not a second canonical form: the normal form
-//! ([`crate::normal`]) decides equality, and the readable form of `e` is checked equal
+//! ([`mod@crate::normal`]) decides equality, and the readable form of `e` is checked equal
 //! to it (by that normal form) before it is returned; should the check ever fail, the
 //! normal form itself is returned.
 //!
