@@ -13,7 +13,7 @@ pub fn plot(
     file: &str,
     model: &Model,
     sim: &SimulatedPlan,
-    goal: &Pose,
+    goal: Option<&Pose>,
     title: String,
 ) -> anyhow::Result<Drawing> {
     let data = crate::plot_units::with_model_units(
@@ -21,7 +21,7 @@ pub fn plot(
         model,
     );
     let opts = TrajectoryOptions {
-        goal: Some(*goal),
+        goal: goal.copied(),
         title: Some(title),
         ..plot::model_trajectory_options(model)
     };

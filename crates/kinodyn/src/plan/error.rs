@@ -102,4 +102,17 @@ pub enum PlanError {
         /// det T.
         determinant: f64,
     },
+    /// A plan whose steering angle exceeds φ_max however it is split.
+    #[error(
+        "the sinusoids swing the steering angle to |φ| = {peak} > φ_max = {phi_max} even in \
+         {pieces} pieces"
+    )]
+    SteeringBound {
+        /// The largest |φ| of the last try (rad).
+        peak: f64,
+        /// φ_max (rad).
+        phi_max: f64,
+        /// The pieces of the last try.
+        pieces: usize,
+    },
 }

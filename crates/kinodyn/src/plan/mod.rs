@@ -30,14 +30,18 @@ pub mod car_plan;
 pub mod chained;
 pub mod dubins;
 pub mod error;
+pub mod input_text;
 pub mod integrate;
 pub mod path;
 pub mod reeds_shepp;
 pub mod rotate_drive_rotate;
 pub mod segment;
+pub mod shooting;
 pub mod simulate_plan;
 pub mod sinusoids;
 pub mod steer;
+pub mod steer_shooting;
+pub mod time_scaling;
 pub mod vehicle_frame;
 pub mod vehicle_match;
 

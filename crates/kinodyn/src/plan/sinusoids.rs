@@ -16,10 +16,16 @@
 //! ([`chained`](super::chained)). Steps whose inputs vanish are left out.
 //!
 //! The method does not bound the inputs: a far goal gives large b, c and so large
-//! steering angles for the car (|φ| < π/2 always, but φ_max is not enforced).
+//! steering angles for the car. [`sinusoids_car_bounded`] keeps |φ| ≤ φ_max by
+//! splitting the motion at N − 1 waypoints evenly spaced in chained coordinates (z₂ = 0,
+//! the wheel straight, at each): each piece moves z by (z^f − z⁰)/N, and its z₂ (so
+//! tan φ) swings by O(1/N); N = 1, 2, 4, …, 64 is tried until |φ| ≤ φ_max along the
+//! whole plan (sampled every 0.01 s). Speeds and rates are bounded by time-scaling
+//! ([`time_scaling`](mod@super::time_scaling)).
 
 use super::chained::{car_inputs, car_to_chained, unicycle_inputs, unicycle_to_chained};
-use super::integrate::Kinematics;
+use super::chained::chained_to_car;
+use super::integrate::{Kinematics, sample};
 use super::segment::{Plan, Segment};
 use super::{PlanError, Pose, check_pose, check_positive, wrap_angle};
 use std::f64::consts::PI;
@@ -276,4 +282,70 @@ pub fn sinusoids_car(
         })
         .collect();
     Ok(Plan { segments })
+}
+
+/// [`sinusoids_car`] with |φ| ≤ φ_max along the plan, by waypoints (module docs).
+///
+/// Fails as [`sinusoids_car`] does, and with [`PlanError::SteeringBound`] when even
+/// 64 pieces swing the wheel beyond φ_max.
+///
+/// ```
+/// use kinodyn::plan::sinusoids::{sinusoids_car_bounded, SinusoidOptions};
+/// use kinodyn::plan::{sample, Kinematics};
+/// let plan = sinusoids_car_bounded(&[0.0; 3], &[3.0, 4.0, 1.0], 2.5, 0.6,
+///     SinusoidOptions::default()).unwrap();
+/// let path = sample(&plan, &Kinematics::CarRearDrive { wheelbase: 2.5 }, &[0.0; 4], 0.01)
+///     .unwrap();
+/// assert!(path.iter().all(|(_, q)| q[3].abs() <= 0.6));
+/// let (_, end) = path.last().unwrap();
+/// assert!((end[0] - 3.0).abs() < 1e-6 && (end[1] - 4.0).abs() < 1e-6);
+/// ```
+pub fn sinusoids_car_bounded(
+    start: &Pose,
+    goal: &Pose,
+    wheelbase: f64,
+    phi_max: f64,
+    opts: SinusoidOptions,
+) -> Result<Plan, PlanError> {
+    check_positive(phi_max, "phi_max")?;
+    check_pose(start, "start")?;
+    check_pose(goal, "goal")?;
+    check_positive(wheelbase, "wheelbase")?;
+    let z0 = car_to_chained(&[start[0], start[1], start[2], 0.0], wheelbase, "start")?;
+    let zf = car_to_chained(&[goal[0], goal[1], goal[2], 0.0], wheelbase, "goal")?;
+    let car = Kinematics::CarRearDrive { wheelbase };
+    let begin = [start[0], start[1], start[2], 0.0];
+    let mut peak = 0.0;
+    let mut pieces = 1;
+    while pieces <= 64 {
+        let waypoint = |k: usize| -> Pose {
+            if k == pieces {
+                return *goal;
+            }
+            let f = k as f64 / pieces as f64;
+            let z: [f64; 4] = std::array::from_fn(|i| z0[i] + f * (zf[i] - z0[i]));
+            let q = chained_to_car(&[z[0], 0.0, z[2], z[3]], wheelbase);
+            [q[0], q[1], q[2]]
+        };
+        let mut plan = Plan::default();
+        let mut from = *start;
+        for k in 1..=pieces {
+            let to = waypoint(k);
+            plan.segments
+                .extend(sinusoids_car(&from, &to, wheelbase, opts)?.segments);
+            from = to;
+        }
+        peak = sample(&plan, &car, &begin, 0.01)?
+            .iter()
+            .fold(0.0_f64, |a, (_, q)| a.max(q[3].abs()));
+        if peak <= phi_max {
+            return Ok(plan);
+        }
+        pieces *= 2;
+    }
+    Err(PlanError::SteeringBound {
+        peak,
+        phi_max,
+        pieces: pieces / 2,
+    })
 }

@@ -24,6 +24,12 @@
 //! The [`Serialize`] layout of a [`SteerReport`] is the object of `steer --json`
 //! (docs/cli.md) without its `plot`.
 
+use super::input_text::tidy;
+use super::segment::{Segment, SegmentInputs};
+use super::shooting::CoordinateBound;
+use super::sinusoids::sinusoids_car_bounded;
+use super::steer_shooting::{PEAK_SLACK, ShootingSummary, sample_peaks, shooting_plan};
+use super::time_scaling::{InputBounds, speed_factor, time_scale};
 use super::{
     CarDrive, CarLimits, CurvaturePath, Plan, PlanError, PlanSimulation, Pose, SinusoidOptions,
     UnicycleBounds, VehicleFrame, VehicleMatch, VehicleStructure, car_plan, dubins, pose_error,
@@ -54,25 +60,30 @@ pub enum SteerMethod {
     ReedsShepp,
     /// Murray–Sastry sinusoids in chained form (unicycle, rear-wheel-drive car).
     Sinusoids,
+    /// Levenberg–Marquardt shooting on Fourier inputs (any controllable driftless
+    /// model; [`shooting`](mod@super::shooting)).
+    Shooting,
 }
 
 impl SteerMethod {
     /// Every planner.
-    pub const ALL: [SteerMethod; 4] = [
+    pub const ALL: [SteerMethod; 5] = [
         SteerMethod::RotateDriveRotate,
         SteerMethod::Dubins,
         SteerMethod::ReedsShepp,
         SteerMethod::Sinusoids,
+        SteerMethod::Shooting,
     ];
 
     /// The planner's name: "rotate-drive-rotate", "dubins", "reeds-shepp",
-    /// "sinusoids" (the `method` of the report).
+    /// "sinusoids", "shooting" (the `method` of the report).
     pub fn name(self) -> &'static str {
         match self {
             SteerMethod::RotateDriveRotate => "rotate-drive-rotate",
             SteerMethod::Dubins => "dubins",
             SteerMethod::ReedsShepp => "reeds-shepp",
             SteerMethod::Sinusoids => "sinusoids",
+            SteerMethod::Shooting => "shooting",
         }
     }
 
@@ -93,7 +104,9 @@ pub struct SteerOptions {
     /// default 1).
     pub omega_max: f64,
     /// The car's largest steering angle φ_max (rad, in (0, π/2)); `None` is the
-    /// model's parameter named after its steering coordinate with `_max`.
+    /// model's parameter named after its steering coordinate with `_max`. The
+    /// unicycle has no steering angle: a value is refused
+    /// ([`SteerError::NoSteeringAngle`]).
     pub phi_max: Option<f64>,
     /// The largest error of the simulated end that counts as the goal reached
     /// (default 10⁻⁶).
@@ -222,6 +235,43 @@ pub enum SteerError {
     /// The run has no samples.
     #[error("simulating the plan: no samples")]
     NoSamples,
+    /// A largest steering angle given for a vehicle without one.
+    #[error("the {vehicle} has no steering angle: a largest steering angle does not apply")]
+    NoSteeringAngle {
+        /// The vehicle.
+        vehicle: &'static str,
+    },
+    /// A start or goal state with the wrong number of coordinates.
+    #[error("the {which} state has {found} coordinates, the model has {expected}")]
+    StateSize {
+        /// "start" or "goal".
+        which: &'static str,
+        /// n.
+        expected: usize,
+        /// The number given.
+        found: usize,
+    },
+    /// Input bounds of the wrong number.
+    #[error("{found} input bounds for a model of {expected} inputs")]
+    InputBoundCount {
+        /// m.
+        expected: usize,
+        /// The number given.
+        found: usize,
+    },
+    /// The simulated plan exceeds a bound (a planner that cannot bound its plan).
+    #[error(
+        "the plan reaches |{quantity}| = {peak} against the bound {limit}; it cannot be \
+         bounded"
+    )]
+    Unbounded {
+        /// The input or coordinate.
+        quantity: String,
+        /// Its largest absolute value along the simulated plan.
+        peak: f64,
+        /// The bound.
+        limit: f64,
+    },
 }
 
 /// The largest |coordinate| of a pose at which the doubles are spaced by at most a
@@ -295,34 +345,83 @@ impl SteerVehicle {
             }
         }
         let frame = &self.frame;
-        let planned = match frame.structure {
-            VehicleStructure::Unicycle => {
-                plan_unicycle(options.method, start, goal, v_max, omega_max)?
+        let phi_max = match (frame.structure, options.phi_max) {
+            (VehicleStructure::Unicycle, Some(_)) => {
+                return Err(SteerError::NoSteeringAngle {
+                    vehicle: frame.structure.name(),
+                });
             }
-            VehicleStructure::Car(drive) => {
+            (VehicleStructure::Unicycle, None) => None,
+            (VehicleStructure::Car(_), Some(p)) => Some(p),
+            (VehicleStructure::Car(_), None) => Some(steering_limit(model, &self.coordinates)?),
+        };
+        let bounds = InputBounds {
+            rows: frame.input_map.iter().map(|r| r.to_vec()).collect(),
+            limits: vec![v_max, omega_max],
+        };
+        let planned = match (frame.structure, options.method) {
+            (_, Some(SteerMethod::Shooting)) => {
+                self.plan_shooting(model, start, goal, phi_max, &bounds, tolerance)?
+            }
+            (VehicleStructure::Unicycle, method) => {
+                let mut p = plan_unicycle(method, start, goal, v_max, omega_max)?;
+                if p.method == SteerMethod::Sinusoids {
+                    p.plan = bounded(&p.plan, &canonical_bounds(v_max, omega_max), 3, p.method)?;
+                }
+                p
+            }
+            (VehicleStructure::Car(drive), method) => {
                 let wheelbase = frame.wheelbase.ok_or(SteerError::NoVehicle)?;
-                let phi_max = match options.phi_max {
-                    Some(p) => p,
-                    None => steering_limit(model, &self.coordinates)?,
-                };
-                let mut limits = CarLimits::new(wheelbase, phi_max);
+                let mut limits = CarLimits::new(wheelbase, phi_max.unwrap_or(f64::NAN));
                 limits.v_max = v_max;
                 limits.omega_max = omega_max;
-                plan_car(options.method, drive, &limits, start, goal)?
+                let mut p = plan_car(method, drive, &limits, start, goal)?;
+                if p.method == SteerMethod::Sinusoids {
+                    p.plan = bounded(&p.plan, &canonical_bounds(v_max, omega_max), 4, p.method)?;
+                }
+                p
             }
         };
-        let plan = frame.model_plan(&planned.plan);
+        let plan = tidy_plan(&match planned.shooting {
+            Some(_) => planned.plan,
+            None => frame.model_plan(&planned.plan),
+        });
         let simulation = SimulatedPlan::run(model, &plan, &frame.model_state(start, 0.0))?;
         let (_, q) = simulation.trajectory.last().ok_or(SteerError::NoSamples)?;
         let (end, phi) = frame.pose(q);
         // θ is an angle coordinate: reported wrapped to (−π, π].
         let reached = [end[0], end[1], wrap_angle(end[2])];
-        let error = pose_error(&reached, goal);
+        let mut error = pose_error(&reached, goal);
+        if planned.shooting.is_some() {
+            // Shooting aims at the whole state, the wheel straight included.
+            error = error.max(phi.map_or(0.0, f64::abs));
+        }
         let status = if error <= tolerance {
             SteerStatus::Reached
         } else {
             SteerStatus::Missed
         };
+        let [v_peak, omega_peak] = sample_peaks(&simulation, &bounds.rows)[..] else {
+            return Err(SteerError::NoSamples);
+        };
+        let phi_peak = frame.coordinates.get(3).map(|&i| {
+            simulation
+                .trajectory
+                .x
+                .iter()
+                .fold(0.0_f64, |a, q| a.max(q[i].abs()))
+        });
+        let peaks = VehiclePeaks {
+            v: v_peak,
+            omega: omega_peak,
+            phi: phi_peak,
+        };
+        let limits = VehicleLimits {
+            v_max,
+            omega_max,
+            phi_max,
+        };
+        peaks.check(&limits)?;
         Ok(SteerReport {
             method: planned.method,
             path: planned.path,
@@ -335,7 +434,151 @@ impl SteerVehicle {
             error,
             status,
             tolerance,
+            shooting: planned.shooting,
+            peaks,
+            limits,
         })
+    }
+
+    /// The plan by shooting, from and to the wheel straight for a car, with |φ| ≤
+    /// φ_max along the way, warm-started by the sinusoids where they apply, and
+    /// time-scaled to the bounds on (v, ω) = T v.
+    fn plan_shooting(
+        &self,
+        model: &Model,
+        start: &Pose,
+        goal: &Pose,
+        phi_max: Option<f64>,
+        bounds: &InputBounds,
+        tolerance: f64,
+    ) -> Result<Planned, SteerError> {
+        let frame = &self.frame;
+        let warm = match frame.structure {
+            VehicleStructure::Unicycle => {
+                sinusoids_unicycle(start, goal, SinusoidOptions::default()).ok()
+            }
+            VehicleStructure::Car(CarDrive::Rear) => frame
+                .wheelbase
+                .and_then(|l| sinusoids_car(start, goal, l, SinusoidOptions::default()).ok()),
+            VehicleStructure::Car(CarDrive::Front) => None,
+        }
+        .map(|p| frame.model_plan(&p));
+        let coordinate_bounds: Vec<CoordinateBound> = match (frame.coordinates.get(3), phi_max) {
+            (Some(&coordinate), Some(limit)) => {
+                if !(limit > 0.0 && limit < std::f64::consts::FRAC_PI_2) {
+                    return Err(SteerError::Limits(PlanError::Parameter {
+                        name: "phi_max",
+                        value: limit,
+                        requirement: "in (0, π/2)",
+                    }));
+                }
+                vec![CoordinateBound { coordinate, limit }]
+            }
+            _ => Vec::new(),
+        };
+        let shot = shooting_plan(
+            model,
+            &frame.model_state(start, 0.0),
+            &frame.model_state(goal, 0.0),
+            &coordinate_bounds,
+            Some(bounds),
+            warm.as_ref(),
+            tolerance,
+        )?;
+        Ok(Planned {
+            method: SteerMethod::Shooting,
+            plan: shot.plan,
+            path: None,
+            shooting: Some(shot.summary),
+        })
+    }
+}
+
+/// The bounds |v| ≤ v_max, |ω| ≤ ω_max on the canonical inputs.
+fn canonical_bounds(v_max: f64, omega_max: f64) -> InputBounds {
+    InputBounds {
+        rows: vec![vec![1.0, 0.0], vec![0.0, 1.0]],
+        limits: vec![v_max, omega_max],
+    }
+}
+
+/// The plan time-scaled to the bounds ([`time_scaling`](mod@super::time_scaling)).
+fn bounded(
+    plan: &Plan,
+    bounds: &InputBounds,
+    n: usize,
+    method: SteerMethod,
+) -> Result<Plan, SteerError> {
+    let err = |source| SteerError::Plan { method, source };
+    let s = speed_factor(plan, bounds, n).map_err(err)?;
+    time_scale(plan, s).map_err(err)
+}
+
+/// The plan with every input expression printed by [`tidy`].
+fn tidy_plan(plan: &Plan) -> Plan {
+    let segments = plan
+        .segments
+        .iter()
+        .map(|seg| match &seg.inputs {
+            SegmentInputs::Expressions(u) => Segment::expressions(
+                u.iter()
+                    .map(|e| tidy(e).unwrap_or_else(|_| e.clone()))
+                    .collect(),
+                seg.duration,
+            ),
+            SegmentInputs::Constant(_) => seg.clone(),
+        })
+        .collect();
+    Plan { segments }
+}
+
+/// The largest |v|, |ω| (the vehicle's, w = T v) and |φ| over the samples of the
+/// simulated plan.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct VehiclePeaks {
+    /// max |v| (m/s).
+    pub v: f64,
+    /// max |ω| (rad/s).
+    pub omega: f64,
+    /// max |φ| (rad), for a car.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub phi: Option<f64>,
+}
+
+/// The bounds a plan was made for.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct VehicleLimits {
+    /// v_max (m/s).
+    pub v_max: f64,
+    /// ω_max (rad/s).
+    pub omega_max: f64,
+    /// φ_max (rad), for a car.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub phi_max: Option<f64>,
+}
+
+impl VehiclePeaks {
+    /// Refuses peaks over their bounds (beyond a relative [`PEAK_SLACK`]).
+    pub fn check(&self, limits: &VehicleLimits) -> Result<(), SteerError> {
+        let over = |peak: f64, limit: f64| peak > limit * (1.0 + PEAK_SLACK);
+        for (quantity, peak, limit) in [
+            ("v", self.v, limits.v_max),
+            ("omega", self.omega, limits.omega_max),
+            (
+                "phi",
+                self.phi.unwrap_or(0.0),
+                limits.phi_max.unwrap_or(f64::INFINITY),
+            ),
+        ] {
+            if over(peak, limit) {
+                return Err(SteerError::Unbounded {
+                    quantity: quantity.to_string(),
+                    peak,
+                    limit,
+                });
+            }
+        }
+        Ok(())
     }
 }
 
@@ -379,6 +622,8 @@ struct Planned {
     method: SteerMethod,
     plan: Plan,
     path: Option<CurvaturePath>,
+    /// How the shooting went (its plan is in the model's inputs already).
+    shooting: Option<ShootingSummary>,
 }
 
 /// The unicycle's plan.
@@ -408,6 +653,7 @@ fn plan_unicycle(
         method,
         plan,
         path: None,
+        shooting: None,
     })
 }
 
@@ -439,8 +685,14 @@ fn plan_car(
             (plan, Some(path))
         }
         SteerMethod::Sinusoids if matches!(drive, CarDrive::Rear) => {
-            let plan = sinusoids_car(from, to, limits.wheelbase, SinusoidOptions::default())
-                .map_err(err)?;
+            let plan = sinusoids_car_bounded(
+                from,
+                to,
+                limits.wheelbase,
+                limits.phi_max,
+                SinusoidOptions::default(),
+            )
+            .map_err(err)?;
             (plan, None)
         }
         _ => {
@@ -451,7 +703,12 @@ fn plan_car(
             });
         }
     };
-    Ok(Planned { method, plan, path })
+    Ok(Planned {
+        method,
+        plan,
+        path,
+        shooting: None,
+    })
 }
 
 /// A plan run through the model's own kinematics, with the names of its states and
@@ -515,6 +772,24 @@ pub struct SteerReport {
     pub status: SteerStatus,
     /// The tolerance.
     pub tolerance: f64,
+    /// How the shooting went (method `shooting`).
+    pub shooting: Option<ShootingSummary>,
+    /// The largest |v|, |ω|, |φ| along the simulated plan.
+    pub peaks: VehiclePeaks,
+    /// The bounds they are within.
+    pub limits: VehicleLimits,
+}
+
+/// The `simulation` object of the report: `method`, `rtol`, `atol`, `status`,
+/// `samples`.
+pub(crate) fn simulation_json(s: &SimulatedPlan) -> impl Serialize + use<> {
+    SimulationJson {
+        method: "dopri5",
+        rtol: s.how.tolerance,
+        atol: s.how.tolerance,
+        status: s.trajectory.status.as_str(),
+        samples: s.trajectory.len(),
+    }
 }
 
 /// How the plan was simulated.
@@ -568,8 +843,10 @@ impl Serialize for MapJson<'_> {
 /// The object of `kinodyn steer --json` without `plot`: `method`, for car paths
 /// `word` and `length`, `segments`, `goal`, `reached`, for cars `phi`, `error`,
 /// `simulation` (`method`, `rtol`, `atol`, `status`, `samples`), `status`,
-/// `tolerance`, `vehicle` (`structure`, `coordinates`, `input_map`, for a car
-/// `wheelbase`).
+/// `tolerance`, for shooting `shooting` ([`ShootingSummary`]), `peaks` (`v`, `omega`,
+/// for a car `phi`: the largest absolute values along the simulated plan), `limits`
+/// (`v_max`, `omega_max`, for a car `phi_max`), `vehicle` (`structure`,
+/// `coordinates`, `input_map`, for a car `wheelbase`).
 impl Serialize for SteerReport {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let mut o = serializer.serialize_map(None)?;
@@ -585,19 +862,14 @@ impl Serialize for SteerReport {
             o.serialize_entry("phi", &phi)?;
         }
         o.serialize_entry("error", &self.error)?;
-        let s = &self.simulation;
-        o.serialize_entry(
-            "simulation",
-            &SimulationJson {
-                method: "dopri5",
-                rtol: s.how.tolerance,
-                atol: s.how.tolerance,
-                status: s.trajectory.status.as_str(),
-                samples: s.trajectory.len(),
-            },
-        )?;
+        o.serialize_entry("simulation", &simulation_json(&self.simulation))?;
         o.serialize_entry("status", self.status.as_str())?;
         o.serialize_entry("tolerance", &self.tolerance)?;
+        if let Some(shooting) = &self.shooting {
+            o.serialize_entry("shooting", shooting)?;
+        }
+        o.serialize_entry("peaks", &self.peaks)?;
+        o.serialize_entry("limits", &self.limits)?;
         o.serialize_entry("vehicle", &VehicleJson(&self.vehicle))?;
         o.end()
     }
