@@ -259,6 +259,8 @@ fn json_has_the_contract_keys_and_text_one_line_per_segment() {
             "simulation",
             "status",
             "tolerance",
+            "peaks",
+            "limits",
             "vehicle"
         ]
     );
@@ -269,7 +271,7 @@ fn json_has_the_contract_keys_and_text_one_line_per_segment() {
     assert_eq!(j["simulation"]["status"], "finished");
     let n = j["segments"].as_array().unwrap().len();
     let text = stdout(&["steer", "car_rwd", "--from", "0,0,0", "--to", "3,4,1"]);
-    assert_eq!(text.lines().count(), n + 3, "{text}");
+    assert_eq!(text.lines().count(), n + 4, "{text}");
     // The first segment turns the wheel to ±φ_max = ±0.6 at ω_max = 1: 0.6 s.
     let first = text.lines().nth(1).unwrap();
     assert!(

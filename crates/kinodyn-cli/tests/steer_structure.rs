@@ -254,8 +254,8 @@ G = [["cos(psi)*cos(theta)", 0], ["sin(psi)*cos(theta)", 0], ["sin(theta)/l", 0]
     let q = rk4(&j, &[0.0; 4], 400, front);
     assert!(pose_error(&q, &[3.0, 4.0, 1.0]) < 1e-6, "{q:?}");
 
-    // Named `unicycle`, with a turning rate that depends on the position: refused
-    // before any work, naming what steer supports.
+    // Named `unicycle`, with a turning rate that depends on the position: no
+    // vehicle, so steered by shooting between states, not as a unicycle.
     let file = fixture(
         "unicycle_odd",
         r#"
@@ -270,7 +270,7 @@ inputs = ["v", "omega"]
 G = [["cos(theta)", 0], ["sin(theta)", 0], [0, "1 + x^2"]]
 "#,
     );
-    let (code, err) = failure(&[
+    let j = json(&[
         "steer",
         file.to_str().unwrap(),
         "--from",
@@ -278,15 +278,24 @@ G = [["cos(theta)", 0], ["sin(theta)", 0], [0, "1 + x^2"]]
         "--to",
         "1,2,1.5",
     ]);
+    assert_eq!(j["method"], "shooting");
+    assert_eq!(j["status"], "reached", "{j}");
+    assert!(j.get("vehicle").is_none());
+    let (code, err) = failure(&[
+        "steer",
+        file.to_str().unwrap(),
+        "--from",
+        "0,0,0",
+        "--to",
+        "1,2,1.5",
+        "--method",
+        "sinusoids",
+    ]);
     assert_eq!(code, 2, "{err}");
-    for part in [
-        "none of the vehicles",
-        "unicycle (x, y, θ)",
-        "rear-wheel-drive car",
-        "front-wheel-drive car",
-    ] {
-        assert!(err.contains(part), "no `{part}` in {err}");
-    }
+    assert!(
+        err.contains("no vehicle's") && err.contains("shooting"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -322,7 +331,9 @@ pfaffian = [["cos(h)", 0, "-sin(h)"]]
 
 #[test]
 fn a_model_of_no_vehicle_structure_is_refused_naming_what_is_supported() {
-    // A point in the plane with a spin: q̇ = (v, ω, 0).
+    // A point in the plane that cannot turn: q̇ = (v, ω, 0), no vehicle and not
+    // controllable. Shooting reaches a goal of the start's heading, and reports any
+    // other as not controllable (exit 1, the report printed).
     let file = fixture(
         "point",
         r#"
@@ -337,19 +348,14 @@ inputs = ["v", "omega"]
 G = [[1, 0], [0, 1], [0, 0]]
 "#,
     );
-    let (code, err) = failure(&[
-        "steer",
-        file.to_str().unwrap(),
-        "--from",
-        "0,0,0",
-        "--to",
-        "1,2,0",
-    ]);
-    assert_eq!(code, 2);
-    assert!(
-        err.contains("steer plans for") && err.contains("G = [[cos θ, 0], [sin θ, 0], [0, 1]]"),
-        "{err}"
-    );
+    let path = file.to_str().unwrap();
+    let j = json(&["steer", path, "--from", "0,0,0", "--to", "1,2,0"]);
+    assert_eq!(j["status"], "reached");
+    assert_eq!(j["controllable"], false);
+    let out = kinodyn(&["steer", path, "--from", "0,0,0", "--to", "1,2,1", "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let j: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["status"], "not_controllable");
     // A dynamic model is refused the same way.
     let (code, err) = failure(&["steer", "boat", "--from", "0,0,0", "--to", "1,2,0"]);
     assert_eq!(code, 2);
@@ -386,9 +392,9 @@ fn a_missed_goal_is_reported_with_exit_code_1() {
     let out = kinodyn(&["steer", "car_rwd", "--from", "0,0,0", "--to", "1e9,1e9,0"]);
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8(out.stdout).unwrap();
-    let last = text.lines().last().unwrap();
     assert!(
-        last.starts_with("error:") && last.contains("missed"),
+        text.lines()
+            .any(|l| l.starts_with("error:") && l.contains("missed")),
         "{text}"
     );
     // Within the tolerance the same text says reached, exit 0.

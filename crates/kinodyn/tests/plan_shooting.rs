@@ -10,8 +10,8 @@
 
 use kinodyn::compiled::KinematicSystem;
 use kinodyn::model::Model;
-use kinodyn::plan::steer::{SteerMethod, SteerOptions, SteerStatus, steer};
 use kinodyn::plan::shooting::CoordinateBound;
+use kinodyn::plan::steer::{SteerMethod, SteerOptions, SteerStatus, steer};
 use kinodyn::plan::steer_shooting::{ModelSteerOptions, ModelSteerStatus, steer_model};
 use kinodyn::plan::{PlanSimulation, simulate_plan, wrap_angle};
 use kinodyn::sim::xoshiro::{SeedableRng, Uniform, Xoshiro256StarStar};
@@ -65,7 +65,11 @@ fn reaches_twenty_goals(
             .fold(0.0_f64, f64::max);
         assert!(error <= GOAL_TOL, "{} goal {k}: {error:e}", model.name());
         for &(i, limit) in bounds {
-            assert!(traj.x.iter().all(|q| q[i].abs() <= limit), "{} goal {k}", model.name());
+            assert!(
+                traj.x.iter().all(|q| q[i].abs() <= limit),
+                "{} goal {k}",
+                model.name()
+            );
         }
     }
 }
@@ -89,18 +93,23 @@ fn two_trailer_car_reaches_twenty_goals() {
     // Goals ahead of the car: small sideways and backward displacements of a car
     // with two trailers need brackets of length five, and the shooting does not reach
     // all of them from pseudo-random starts.
-    reaches_twenty_goals(&test_model("car_two_trailers.toml"), 2, &[(3, 1.0)], |rng| {
-        let theta = rng.uniform(-0.3, 0.3);
-        let theta1 = theta + rng.uniform(-0.2, 0.2);
-        vec![
-            rng.uniform(1.0, 2.0),
-            rng.uniform(-0.5, 0.5),
-            theta,
-            rng.uniform(-0.3, 0.3),
-            theta1,
-            theta1 + rng.uniform(-0.2, 0.2),
-        ]
-    });
+    reaches_twenty_goals(
+        &test_model("car_two_trailers.toml"),
+        2,
+        &[(3, 1.0)],
+        |rng| {
+            let theta = rng.uniform(-0.3, 0.3);
+            let theta1 = theta + rng.uniform(-0.2, 0.2);
+            vec![
+                rng.uniform(1.0, 2.0),
+                rng.uniform(-0.5, 0.5),
+                theta,
+                rng.uniform(-0.3, 0.3),
+                theta1,
+                theta1 + rng.uniform(-0.2, 0.2),
+            ]
+        },
+    );
 }
 
 #[test]
@@ -154,7 +163,12 @@ fn car_goals_within_the_steering_speed_and_rate_bounds() {
         ];
         let r = steer(&car, &[0.0; 3], &goal, &options)
             .unwrap_or_else(|e| panic!("goal {k} {goal:?}: {e}"));
-        assert_eq!(r.status, SteerStatus::Reached, "goal {k} {goal:?}: {:e}", r.error);
+        assert_eq!(
+            r.status,
+            SteerStatus::Reached,
+            "goal {k} {goal:?}: {:e}",
+            r.error
+        );
         let traj = &r.simulation.trajectory;
         for (q, u) in traj.x.iter().zip(traj.u.iter()) {
             assert!(q[3].abs() <= phi_max, "goal {k}: φ = {}", q[3]);
@@ -167,12 +181,27 @@ fn car_goals_within_the_steering_speed_and_rate_bounds() {
 #[test]
 fn a_model_failing_the_rank_condition_is_not_controllable() {
     let m = test_model("holonomic_pair.toml");
-    let r = steer_model(&m, &[0.0; 3], &[1.0, 0.5, 0.3], &ModelSteerOptions::default()).unwrap();
+    let r = steer_model(
+        &m,
+        &[0.0; 3],
+        &[1.0, 0.5, 0.3],
+        &ModelSteerOptions::default(),
+    )
+    .unwrap();
     assert_eq!(r.status, ModelSteerStatus::NotControllable);
     assert_eq!(r.controllable, Some(false));
-    assert!((r.error - 0.3).abs() < 1e-9, "z cannot move: error {}", r.error);
+    assert!(
+        (r.error - 0.3).abs() < 1e-9,
+        "z cannot move: error {}",
+        r.error
+    );
     // A goal on the start's orbit is reached all the same.
-    let r = steer_model(&m, &[0.0; 3], &[1.0, 0.5, 0.0], &ModelSteerOptions::default()).unwrap();
+    let r = steer_model(
+        &m,
+        &[0.0; 3],
+        &[1.0, 0.5, 0.0],
+        &ModelSteerOptions::default(),
+    )
+    .unwrap();
     assert_eq!(r.status, ModelSteerStatus::Reached);
 }
-

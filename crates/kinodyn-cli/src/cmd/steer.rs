@@ -12,6 +12,11 @@
 //! invertible change of inputs w = T v. The planners run in the canonical (x, y, θ, φ)
 //! and (v, ω); the plan printed is in the model's inputs, v = T⁻¹w.
 //!
+//! Any other kinematic model is steered by shooting
+//! ([`kinodyn::plan::steer_shooting`]) between states given as all its coordinates,
+//! with `--input-max` and `--coordinate-max` as its bounds; every vehicle offers
+//! shooting too (`--method shooting`).
+//!
 //! - unicycle: rotate-drive-rotate (default) or sinusoids;
 //! - rear-wheel-drive car: Reeds–Shepp (default), Dubins or sinusoids; front-wheel
 //!   drive: Reeds–Shepp (default) or Dubins. The car starts and ends with the wheel
@@ -34,11 +39,11 @@ use crate::input::BadInput;
 use crate::report::Element;
 use clap::{Args, ValueEnum};
 use kinodyn::model::Model;
+use kinodyn::plan::shooting::CoordinateBound;
 use kinodyn::plan::steer::{
     SUPPORTED, SteerError, SteerMethod, SteerOptions, SteerReport, SteerStatus, SteerVehicle,
     representable,
 };
-use kinodyn::plan::shooting::CoordinateBound;
 use kinodyn::plan::steer_shooting::{
     ModelSteerOptions, ModelSteerReport, ModelSteerStatus, ShootingSummary, steer_model,
 };
@@ -93,7 +98,11 @@ pub struct SteerArgs {
     method: Option<Method>,
     /// Bounds on the inputs of a model that is no vehicle, one per input in the
     /// file's order (`--input-max 1,0.5`); the shooting plan is time-scaled to them.
-    #[arg(long = "input-max", value_name = "U1,U2,...", allow_hyphen_values = true)]
+    #[arg(
+        long = "input-max",
+        value_name = "U1,U2,...",
+        allow_hyphen_values = true
+    )]
     input_max: Option<String>,
     /// Bounds on coordinates of a model that is no vehicle along the whole plan:
     /// `--coordinate-max phi=1` keeps |phi| ≤ 1 (a steering angle away from the
@@ -368,7 +377,11 @@ fn shooting_line(s: &ShootingSummary) -> String {
         s.iterations,
         s.attempts,
         s.harmonics,
-        if s.converged { "converged" } else { "not converged" },
+        if s.converged {
+            "converged"
+        } else {
+            "not converged"
+        },
         s.residual,
         if s.warm_start { ", warm-started" } else { "" }
     )
@@ -434,7 +447,9 @@ fn run_model(args: &SteerArgs, m: &Model) -> anyhow::Result<()> {
     let names: Vec<String> = names.iter().map(|s| s.to_string()).collect();
     let from = numbers("from", &args.from, &names)?;
     let to = numbers("to", &args.to, &names)?;
-    let inputs = m.driven_inputs();
+    let inputs: Vec<String> = kinodyn::derive::kinematics(m)
+        .map(|k| k.inputs.iter().map(|v| v.to_string()).collect())
+        .unwrap_or_default();
     let input_max = match &args.input_max {
         Some(s) => {
             let v = numbers("input-max", s, &inputs)?;

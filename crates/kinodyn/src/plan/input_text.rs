@@ -1,5 +1,6 @@
 //! Input expressions of plans as a person writes them: the expression parsed, its
-//! light rewrites applied (constants folded, 0·x = 0, 1·x = x, x + 0 = x), and printed
+//! light rewrites applied (constants folded, 0·x = 0, 1·x = x, x + 0 = x), constant
+//! subexpressions evaluated (`sqrt(2)` as `1.4142135623730951`), and printed
 //! with numbers in the shortest decimal that reads back to the same f64 (`0.5`, not
 //! `1/2`), a minus sign instead of `+ -`, and the fewest parentheses. What it prints
 //! parses back to the same function of t (up to the rounding of the folded constants
@@ -130,7 +131,10 @@ fn split_sign(e: &Expr) -> (bool, Expr) {
         Node::Mul(xs) => match xs[0].node() {
             Node::Num(r) if r.is_negative() => {
                 let rest = xs[1..].iter().cloned();
-                (true, Expr::mul_all(std::iter::once(Expr::num(-r)).chain(rest)))
+                (
+                    true,
+                    Expr::mul_all(std::iter::once(Expr::num(-r)).chain(rest)),
+                )
             }
             _ => (false, e.clone()),
         },
@@ -170,11 +174,20 @@ fn write_product(out: &mut String, xs: &[Expr]) {
     }
     for x in &denom {
         out.push('/');
-        write_paren(out, x, 5);
+        // a/b^c is a/(b^c).
+        write_paren(out, x, 4);
     }
 }
 
 fn write(out: &mut String, e: &Expr) {
+    // A constant that is not a number (sqrt(2), sin(1)): its value.
+    if !matches!(e.node(), Node::Num(_) | Node::Pi) && e.symbols().is_empty() {
+        if let Ok(v) = kinodyn_sym::eval(e, &[][..]) {
+            if v.is_finite() {
+                return out.push_str(&number(v));
+            }
+        }
+    }
     match e.node() {
         Node::Num(r) => write_number(out, r),
         Node::Pi => out.push_str("pi"),
@@ -253,7 +266,10 @@ mod tests {
                     eval(&parse(src).unwrap(), &b[..]).unwrap(),
                     eval(&parse(&tidy).unwrap(), &b[..]).unwrap(),
                 );
-                assert!((a - c).abs() <= 1e-14 * a.abs().max(1.0), "{src} → {tidy} at {t}");
+                assert!(
+                    (a - c).abs() <= 1e-14 * a.abs().max(1.0),
+                    "{src} → {tidy} at {t}"
+                );
             }
         }
     }

@@ -22,6 +22,12 @@
 //!   between the planners' canonical poses and inputs and the model's;
 //! - [`steer`](mod@steer): a model steered: its vehicle, the planner's plan, the plan
 //!   run through the model's own simulation, and whether it reaches the goal.
+//! - [`shooting`](mod@shooting): any driftless q̇ = G(q)v steered by Levenberg–Marquardt
+//!   on Fourier inputs, and [`steer_shooting`](mod@steer_shooting): a model that is no
+//!   vehicle steered between states with it, its report;
+//! - [`time_scaling`](mod@time_scaling): input bounds met by running a plan's path at
+//!   another speed; [`input_text`](mod@input_text): input expressions printed
+//!   simplified.
 //!
 //! Poses are `[x, y, θ]` (m, m, rad). Angles are compared wrapped to (−π, π]
 //! ([`wrap_angle`]).

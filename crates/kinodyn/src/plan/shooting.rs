@@ -462,7 +462,10 @@ pub fn shoot(
     options: &ShootingOptions,
 ) -> Result<Shot, PlanError> {
     let n = problem.start.len();
-    for (found, _) in [(problem.goal.len(), "goal"), (problem.angles.len(), "angles")] {
+    for (found, _) in [
+        (problem.goal.len(), "goal"),
+        (problem.angles.len(), "angles"),
+    ] {
         if found != n {
             return Err(PlanError::StateSize { expected: n, found });
         }
@@ -499,7 +502,11 @@ pub fn shoot(
     for attempt in 0..options.attempts {
         // Attempts alternate between shooting at the goal and continuation through
         // intermediate goals; every second one adds a harmonic.
-        let stages = if attempt % 2 == 0 { 1 } else { 4 << (attempt / 2) };
+        let stages = if attempt % 2 == 0 {
+            1
+        } else {
+            4 << (attempt / 2)
+        };
         let c = match (attempt, warm) {
             (0, Some(w)) => w.clone(),
             _ => {

@@ -140,7 +140,11 @@ pub fn simulate_plan<S: System + ?Sized>(
 
 /// The sim input of one segment: constants, or the expressions in the segment's own
 /// time `t` (the state is not among their symbols).
-pub(crate) fn segment_input(segment: usize, inputs: &SegmentInputs, n: usize) -> Result<Input, PlanError> {
+pub(crate) fn segment_input(
+    segment: usize,
+    inputs: &SegmentInputs,
+    n: usize,
+) -> Result<Input, PlanError> {
     match inputs {
         SegmentInputs::Constant(u) => Ok(Input::constant(u)),
         SegmentInputs::Expressions(u) => {

@@ -23,8 +23,8 @@
 //! whole plan (sampled every 0.01 s). Speeds and rates are bounded by time-scaling
 //! ([`time_scaling`](mod@super::time_scaling)).
 
-use super::chained::{car_inputs, car_to_chained, unicycle_inputs, unicycle_to_chained};
 use super::chained::chained_to_car;
+use super::chained::{car_inputs, car_to_chained, unicycle_inputs, unicycle_to_chained};
 use super::integrate::{Kinematics, sample};
 use super::segment::{Plan, Segment};
 use super::{PlanError, Pose, check_pose, check_positive, wrap_angle};

@@ -47,7 +47,8 @@ pub const SUPPORTED: &str = "steer plans for kinematic models whose q̇ = G(q)v 
 any naming and order of the coordinates and a constant invertible change of the inputs, \
 the unicycle (x, y, θ): G = [[cos θ, 0], [sin θ, 0], [0, 1]]; the rear-wheel-drive car \
 (x, y, θ, φ): G = [[cos θ, 0], [sin θ, 0], [tan φ / l, 0], [0, 1]]; or the \
-front-wheel-drive car: G = [[cos θ cos φ, 0], [sin θ cos φ, 0], [sin φ / l, 0], [0, 1]]";
+front-wheel-drive car: G = [[cos θ cos φ, 0], [sin θ cos φ, 0], [sin φ / l, 0], [0, 1]]; \
+any other kinematic model is steered by shooting between states";
 
 /// The planners.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -384,10 +384,7 @@ pub fn steer_model(
         tolerance,
     )?;
     let simulation = SimulatedPlan::run(model, &shot.plan, start)?;
-    let (_, q) = simulation
-        .trajectory
-        .last()
-        .ok_or(SteerError::NoSamples)?;
+    let (_, q) = simulation.trajectory.last().ok_or(SteerError::NoSamples)?;
     let angles = angle_coordinates(model);
     let reached: Vec<f64> = q
         .iter()
@@ -486,7 +483,10 @@ impl Serialize for ModelSteerReport {
         o.serialize_entry("goal", &self.goal)?;
         o.serialize_entry("reached", &self.reached)?;
         o.serialize_entry("error", &self.error)?;
-        o.serialize_entry("simulation", &super::steer::simulation_json(&self.simulation))?;
+        o.serialize_entry(
+            "simulation",
+            &super::steer::simulation_json(&self.simulation),
+        )?;
         o.serialize_entry("status", self.status.as_str())?;
         o.serialize_entry("tolerance", &self.tolerance)?;
         o.serialize_entry("controllable", &self.controllable)?;

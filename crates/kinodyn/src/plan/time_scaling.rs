@@ -9,10 +9,10 @@
 //! segment). Coordinate bounds (a car's steering angle) are unchanged by
 //! time-scaling: the path is the same.
 
+use super::PlanError;
 use super::input_text::time_scaled;
 use super::segment::{Plan, Segment, SegmentInputs};
 use super::simulate_plan::segment_input;
-use super::PlanError;
 
 /// Grid points per segment where the peaks are measured.
 pub const GRID: usize = 4096;
@@ -59,7 +59,9 @@ pub fn time_scale(plan: &Plan, s: f64) -> Result<Plan, PlanError> {
     let mut segments = Vec::with_capacity(plan.segments.len());
     for (k, seg) in plan.segments.iter().enumerate() {
         let inputs = match &seg.inputs {
-            SegmentInputs::Constant(u) => SegmentInputs::Constant(u.iter().map(|x| x * s).collect()),
+            SegmentInputs::Constant(u) => {
+                SegmentInputs::Constant(u.iter().map(|x| x * s).collect())
+            }
             SegmentInputs::Expressions(u) => SegmentInputs::Expressions(
                 u.iter()
                     .enumerate()
@@ -91,5 +93,9 @@ pub fn speed_factor(plan: &Plan, bounds: &InputBounds, n: usize) -> Result<f64, 
         .filter(|(p, b)| **p > 0.0 && b.is_finite())
         .map(|(p, b)| b / p)
         .fold(f64::INFINITY, f64::min);
-    Ok(if s.is_finite() { s / (1.0 + GRID_MARGIN) } else { 1.0 })
+    Ok(if s.is_finite() {
+        s / (1.0 + GRID_MARGIN)
+    } else {
+        1.0
+    })
 }
