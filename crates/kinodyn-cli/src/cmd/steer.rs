@@ -463,7 +463,7 @@ fn run_model(args: &SteerArgs, m: &Model) -> anyhow::Result<()> {
     let tolerance = match &args.tolerance {
         Some(s) => {
             let v = numbers("tolerance", s, &["tolerance".to_string()])?[0];
-            if !(v > 0.0) {
+            if v.is_nan() || v <= 0.0 {
                 return Err(BadInput(format!("--tolerance {s}: must be > 0")).into());
             }
             Some(v)
@@ -554,7 +554,7 @@ fn coordinate_bounds(s: &str, names: &[String]) -> Result<Vec<CoordinateBound>, 
             )));
         };
         let limit = numbers("coordinate-max", value, &[name.to_string()])?[0];
-        if !(limit > 0.0) {
+        if limit.is_nan() || limit <= 0.0 {
             return Err(BadInput(format!(
                 "--coordinate-max {s}: the bound of `{name}` must be > 0"
             )));

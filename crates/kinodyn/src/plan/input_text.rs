@@ -261,7 +261,7 @@ mod tests {
             let tidy = tidy(src).unwrap();
             assert!(!tidy.contains("+ -") && !tidy.contains("(0)") && !tidy.contains("1*"));
             for t in [0.0, 0.3, 1.7, 4.2] {
-                let b = [(Symbol::new("t"), t)];
+                let b = [("t", t)];
                 let (a, c) = (
                     eval(&parse(src).unwrap(), &b[..]).unwrap(),
                     eval(&parse(&tidy).unwrap(), &b[..]).unwrap(),
@@ -280,7 +280,7 @@ mod tests {
         let s = 0.37;
         let scaled = time_scaled(src, s).unwrap();
         for t in [0.0, 0.9, 3.1] {
-            let at = |e: &str, t: f64| eval(&parse(e).unwrap(), &[(Symbol::new("t"), t)][..]);
+            let at = |e: &str, t: f64| eval(&parse(e).unwrap(), &[("t", t)][..]);
             let (a, b) = (s * at(src, s * t).unwrap(), at(&scaled, t).unwrap());
             assert!((a - b).abs() < 1e-14, "{scaled} at {t}: {a} vs {b}");
         }

@@ -687,7 +687,7 @@ pub fn refine(
         let Some(end) = end_of(&next) else { break };
         r = end_error(problem, &end);
         let e = norm(&r);
-        if !(e < current.1) {
+        if e.is_nan() || e >= current.1 {
             break;
         }
         current = (next, e);

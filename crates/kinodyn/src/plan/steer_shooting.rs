@@ -93,7 +93,7 @@ pub fn angle_coordinates(model: &Model) -> Vec<bool> {
 fn projected(plan: &Plan, n: usize, harmonics: usize) -> Option<FourierInputs> {
     let duration = plan.duration();
     let m = plan.segments.first()?.inputs.len();
-    if !(duration > 0.0) {
+    if duration.is_nan() || duration <= 0.0 {
         return None;
     }
     let mut inputs = FourierInputs::zero(m, harmonics, duration);
@@ -334,7 +334,7 @@ pub fn steer_model(
                     found: b.len(),
                 });
             }
-            if let Some(&value) = b.iter().find(|x| !(**x > 0.0)) {
+            if let Some(&value) = b.iter().find(|x| x.is_nan() || **x <= 0.0) {
                 return Err(SteerError::NotPositive {
                     name: "input_max",
                     value,
@@ -357,7 +357,7 @@ pub fn steer_model(
                 found: b.coordinate + 1,
             });
         }
-        if !(b.limit > 0.0) {
+        if b.limit.is_nan() || b.limit <= 0.0 {
             return Err(SteerError::NotPositive {
                 name: "coordinate_max",
                 value: b.limit,
