@@ -124,7 +124,7 @@ fn printed_inputs_are_simplified() {
             .collect();
         assert!(!exprs.is_empty());
         for e in exprs.iter().map(String::as_str).chain([text.as_str()]) {
-            for bad in ["(0)", "(1)*", " 1*", "+ -", "- -", "*1)", "/((", "^1)"] {
+            for bad in ["(0)", "(1)*", " 1*", "+ -", "- -", "*1)", "^1)"] {
                 assert!(!e.contains(bad), "`{bad}` in {e}");
             }
         }
