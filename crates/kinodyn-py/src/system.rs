@@ -17,7 +17,7 @@ use kinodyn::compiled::{
 };
 use kinodyn::sim::System;
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyNotImplementedError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::sync::Mutex;
 
@@ -264,6 +264,7 @@ fn jacobians_at(
         }
         CompiledSystem::Reduced(r) => r.jacobians(x, u, dfdx, dfdu).map_err(singular),
         CompiledSystem::PseudoAccelerations(a) => pseudo_acceleration_jacobians(a, x, dfdx, dfdu),
+        CompiledSystem::Multipliers(s) => s.jacobians(x, u, dfdx, dfdu).map_err(|e| e.to_string()),
         _ => Err("no compiled Jacobians in this form".to_string()),
     }
 }
@@ -340,10 +341,10 @@ impl PySystem {
     }
 
     /// (∂ẋ/∂x, ∂ẋ/∂u) at one state, shapes (n, n) and (n, m), or at N, shapes
-    /// (N, n, n) and (N, n, m). Compiled for every form but `multipliers`, which
-    /// raises NotImplementedError: the reduced form's by differentiating its tape in
-    /// dual numbers (exact to rounding), the pseudo-accelerations form's from the
-    /// reduced model's rows of q̇ = G(q)v.
+    /// (N, n, n) and (N, n, m). Compiled for every form: the reduced and the
+    /// multiplier forms' by differentiating their tapes in dual numbers (exact to
+    /// rounding), the pseudo-accelerations form's from the reduced model's rows of
+    /// q̇ = G(q)v.
     #[pyo3(signature = (x, u=None))]
     fn jacobians<'py>(
         &self,
@@ -351,12 +352,6 @@ impl PySystem {
         x: &Bound<'py, PyAny>,
         u: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        if let Form::Multipliers { .. } = self.form {
-            return Err(PyNotImplementedError::new_err(
-                "the Jacobians of the multipliers form are not compiled; the reduced form \
-                 (Model.compile()) and the pseudo_accelerations form have them",
-            ));
-        }
         let call = self.call(x, u)?;
         let (n, m) = (self.state.len(), self.inputs.len());
         let (system, c) = (self.system(), &call);

@@ -109,8 +109,6 @@ def test_forms_of_a_constrained_model():
     assert reduced.state == ["x", "y", "theta", "v", "omega"]
     full = uni.compile("multipliers")
     assert full.state == ["x", "y", "theta", "x_dot", "y_dot", "theta_dot"]
-    with pytest.raises(NotImplementedError):
-        full.jacobians(np.zeros(6))
     with pytest.raises(ValueError):
         kinodyn.Model.builtin("pendulum").compile("reduced")
     with pytest.raises(ValueError):
@@ -221,11 +219,13 @@ def central_differences(f, x, u, h=1e-6):
     return A, B
 
 
-@pytest.mark.parametrize("form", [None, "pseudo_accelerations"])
+@pytest.mark.parametrize("form", [None, "pseudo_accelerations", "multipliers"])
 @pytest.mark.parametrize("which", [0, 1])
 def test_constrained_jacobians_equal_finite_differences(form, which):
-    """The reduced form's Jacobians (its tape in dual numbers) and the
-    pseudo-accelerations form's, against central differences of f itself."""
+    """The reduced and multiplier forms' Jacobians (their tapes in dual numbers,
+    the saddle-point system differentiated) and the pseudo-accelerations form's,
+    against central differences of f itself (the multiplier form at states off the
+    constraints too, where its Baumgarte terms act)."""
     model = constrained_models()[which]
     f = model.compile(form)
     rng = np.random.default_rng(5 + which)
@@ -241,6 +241,12 @@ def test_constrained_jacobians_equal_finite_differences(form, which):
         a1, b1 = f.jacobians(X[i], U[i])
         np.testing.assert_array_equal(a1, A[i])
         np.testing.assert_array_equal(b1, B[i])
+    if form == "multipliers":
+        # x_dot = (q_dot, q_ddot): the rows of q_dot are (0, I) in x and 0 in u
+        k = len(model.coordinates)
+        top = np.hstack([np.zeros((k, k)), np.eye(k)])
+        np.testing.assert_array_equal(A[:, :k, :], np.broadcast_to(top, (20, k, 2 * k)))
+        np.testing.assert_array_equal(B[:, :k, :], 0.0)
     if form == "pseudo_accelerations":
         # x_dot = (G(q) v, a): the rows of v_dot are 0 in x and the identity in a
         k = len(model.coordinates)

@@ -94,8 +94,7 @@ class System:
         self, x: ArrayLike, u: Optional[ArrayLike] = None, out: Optional[np.ndarray] = None
     ) -> np.ndarray: ...
     def jacobians(self, x: ArrayLike, u: Optional[ArrayLike] = None) -> Tuple[np.ndarray, np.ndarray]:
-        """(df/dx, df/du) at one state or N; every form but "multipliers"
-        (NotImplementedError)."""
+        """(df/dx, df/du) at one state (shapes (n, n), (n, m)) or N (a leading N)."""
     def energy(self, x: ArrayLike) -> Union[None, float, np.ndarray]: ...
 
 class Trajectory:

@@ -19,7 +19,10 @@
 //! it decays at the rate 2α (s⁻¹). The residual reported is max(|aᵢᵀq̇|, |hᵢ(q)|);
 //! the energy is E = ½ q̇ᵀKq̇ + V(q) (J). A singular saddle matrix (K not positive
 //! definite on the constraints, or dependent rows) is
-//! [`SystemError::SingularMassMatrix`].
+//! [`SystemError::SingularMassMatrix`]. The Jacobians of ẋ
+//! ([`MultiplierSystem::jacobians`]) differentiate the saddle-point system.
+
+mod jacobians;
 
 use super::backend::compile;
 use super::constants::fold;
