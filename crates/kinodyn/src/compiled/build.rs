@@ -12,6 +12,7 @@ use super::names::{coordinate_names, symbol_names};
 use super::{
     CompiledKinematics, CompiledSystem, CompiledSystemError, DynamicSystem, ExtendedSystem, Form,
     KinematicSystem, MultiplierSystem, PseudoAccelerationSystem, ReducedSystem, SystemSpec,
+    TreeSystem,
 };
 use crate::derive::kinematics;
 use crate::model::Model;
@@ -21,7 +22,8 @@ use crate::model::Model;
 ///
 /// - [`Form::Kinematic`]: q̇ = G(q)v, x = q (n), inputs v (m); G is the file's, or
 ///   spans the null space of Aᵀ ([`crate::derive::kinematics()`]).
-/// - [`Form::Unconstrained`]: ẋ = (q̇, M⁻¹(Bu − b)), x = (q, q̇) (2n), energy T + V.
+/// - [`Form::Unconstrained`]: ẋ = (q̇, M⁻¹(Bu − b)), x = (q, q̇) (2n), energy T + V;
+///   for a model with spatial bodies, a [`TreeSystem`] (the recursive algorithms).
 /// - [`Form::DynamicExtension`]: ẋ = (G(q)v, a), x = (q, v) (n + m), inputs a (m).
 /// - [`Form::Reduced`]: q̇ = Gv, v̇ = M⁻¹(Bu − b), x = (q, v), residual max |Aᵀq̇|.
 /// - [`Form::Multipliers`]: K q̈ + n = Aλ + S u, x = (q, q̇), Baumgarte gains.
@@ -52,6 +54,9 @@ pub fn system(model: &Model, spec: &SystemSpec) -> Result<CompiledSystem, Compil
 fn build(model: &Model, spec: &SystemSpec) -> Result<CompiledSystem, CompiledSystemError> {
     Ok(match applicable_form(model, spec)? {
         Form::Kinematic => CompiledSystem::Kinematic(kinematic_system(model)?),
+        Form::Unconstrained if model.is_spatial() => {
+            CompiledSystem::Tree(TreeSystem::from_model(model)?)
+        }
         Form::Unconstrained => CompiledSystem::Unconstrained(DynamicSystem::from_model(model)?),
         Form::DynamicExtension => {
             CompiledSystem::DynamicExtension(ExtendedSystem::from_model(model)?)

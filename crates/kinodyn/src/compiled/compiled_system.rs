@@ -3,7 +3,7 @@
 
 use super::{
     DynamicSystem, ExtendedSystem, KinematicSystem, MultiplierSystem, ParametricKinematicSystem,
-    PseudoAccelerationSystem, ReducedSystem,
+    PseudoAccelerationSystem, ReducedSystem, TreeSystem,
 };
 use crate::sim::{System, SystemError};
 
@@ -29,6 +29,9 @@ pub enum CompiledSystem {
     ParametricKinematic(ParametricKinematicSystem),
     /// M(q)q̈ + b(q, q̇) = B(q)u in the state (q, q̇).
     Unconstrained(DynamicSystem),
+    /// A kinematic tree of spatial bodies, M q̈ + b + D q̇ = B u evaluated by the
+    /// recursive algorithms, in the state (q, q̇).
+    Tree(TreeSystem),
     /// The dynamic extension q̇ = G(q)v, v̇ = a of a kinematic model, state (q, v).
     DynamicExtension(ExtendedSystem),
     /// The reduced model of a constrained dynamic model, state (q, v).
@@ -87,7 +90,9 @@ impl CompiledSystem {
     pub fn holds_coordinate_velocities(&self) -> bool {
         matches!(
             self,
-            CompiledSystem::Unconstrained(_) | CompiledSystem::Multipliers(_)
+            CompiledSystem::Unconstrained(_)
+                | CompiledSystem::Tree(_)
+                | CompiledSystem::Multipliers(_)
         )
     }
 
@@ -96,6 +101,7 @@ impl CompiledSystem {
             CompiledSystem::Kinematic(s) => s,
             CompiledSystem::ParametricKinematic(s) => s,
             CompiledSystem::Unconstrained(s) => s,
+            CompiledSystem::Tree(s) => s,
             CompiledSystem::DynamicExtension(s) => s,
             CompiledSystem::Reduced(s) => s,
             CompiledSystem::Multipliers(s) => s,

@@ -14,11 +14,12 @@
 //! other runs go on.
 
 use super::build::applicable_form;
+use super::compiled_system::InvalidDraw;
 use super::names::{coordinate_names, symbol_names};
 use super::{
     CompiledDynamics, CompiledSystem, CompiledSystemError, DynamicSystem, ExtendedSystem, Form,
     MultiplierSystem, ParametricKinematicSystem, PseudoAccelerationSystem, ReducedSystem,
-    SystemSpec, dynamic_state_names,
+    SystemSpec, TreeSystem, dynamic_state_names,
 };
 use crate::constrained_dynamics::ConstrainedDynamics;
 use crate::derive::kinematics;
@@ -59,6 +60,9 @@ enum Members {
     One,
     /// The parameters are tape inputs of the nominal system; a member sets them.
     TapeInputs,
+    /// A kinematic tree: a member is the model's tree at its parameter values
+    /// (evaluating the bodies' numbers, nothing derived).
+    Tree(Box<Model>),
 }
 
 impl SystemFamily {
@@ -106,6 +110,25 @@ impl SystemFamily {
             .collect();
         match &self.members {
             Members::One => self.nominal.clone(),
+            Members::Tree(model) => {
+                let pairs: Vec<(&str, f64)> = self
+                    .parameters
+                    .iter()
+                    .zip(&values)
+                    .map(|((n, _), v)| (n.as_str(), *v))
+                    .collect();
+                match model
+                    .with_params(&pairs)
+                    .and_then(|m| TreeSystem::from_model(&m))
+                {
+                    Ok(t) => CompiledSystem::Tree(t),
+                    Err(e) => CompiledSystem::InvalidDraw(InvalidDraw {
+                        reason: e.to_string(),
+                        states: self.nominal.state_names(),
+                        inputs: self.nominal.input_names(),
+                    }),
+                }
+            }
             Members::TapeInputs => {
                 let mut member = self.nominal.clone();
                 match &mut member {
@@ -119,7 +142,9 @@ impl SystemFamily {
                     CompiledSystem::Reduced(r) => r.set_parameters(&values),
                     CompiledSystem::Multipliers(k) => k.set_parameters(&values),
                     CompiledSystem::PseudoAccelerations(a) => a.set_parameters(&values),
-                    CompiledSystem::Kinematic(_) | CompiledSystem::InvalidDraw(_) => {
+                    CompiledSystem::Kinematic(_)
+                    | CompiledSystem::Tree(_)
+                    | CompiledSystem::InvalidDraw(_) => {
                         unreachable!("a family's members keep their parameters as tape inputs")
                     }
                 }
@@ -159,6 +184,10 @@ fn build(model: &Model, spec: &SystemSpec) -> Result<SystemFamily, CompiledSyste
             )?;
             (CompiledSystem::ParametricKinematic(k), Members::TapeInputs)
         }
+        Form::Unconstrained if model.is_spatial() => (
+            CompiledSystem::Tree(TreeSystem::from_model(model)?),
+            Members::Tree(Box::new(model.clone())),
+        ),
         Form::Unconstrained => {
             let eom = equations_of_motion(model)?;
             let symbols: Vec<Symbol> = model.parameters().iter().map(|p| p.symbol).collect();

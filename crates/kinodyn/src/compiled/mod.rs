@@ -12,6 +12,8 @@
 //!   spanning the null space of Aᵀ ([`crate::derive::kinematics()`]).
 //! - [`DynamicSystem`], [`KinematicSystem`], [`ParametricKinematicSystem`],
 //!   [`ExtendedSystem`]: these as [`crate::sim::System`]s.
+//! - [`TreeSystem`]: a kinematic tree of spatial bodies, M(q), b(q, q̇) and q̈ by
+//!   the recursive algorithms of [`crate::spatial`] (CRBA, RNEA, ABA), numerically.
 //! - [`ReducedSystem`], [`PseudoAccelerationSystem`], [`MultiplierSystem`]: a
 //!   nonholonomic dynamic model reduced (q̇ = Gv, M v̇ + b = B u), in
 //!   pseudo-accelerations, or in multiplier form (K q̈ + n = Aλ + S u, Baumgarte).
@@ -56,6 +58,7 @@ mod names;
 mod parametric_kinematics;
 mod reduced;
 mod system;
+mod tree_system;
 
 pub use backend::{Backend, current_backend, with_backend};
 pub use build::system;
@@ -71,3 +74,4 @@ pub use multipliers::{Baumgarte, MultiplierSystem};
 pub use parametric_kinematics::ParametricKinematicSystem;
 pub use reduced::{PseudoAccelerationSystem, ReducedSystem};
 pub use system::{DynamicSystem, KinematicSystem, dynamic_state_names};
+pub use tree_system::TreeSystem;

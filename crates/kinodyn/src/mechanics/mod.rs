@@ -55,6 +55,15 @@ pub enum MechanicsError {
     /// kinematic model or its dynamic extension.
     #[error(transparent)]
     WrongKind(#[from] WrongKind),
+    /// The model is a kinematic tree of spatial bodies: its dynamics are evaluated
+    /// numerically by the recursive algorithms ([`crate::spatial`]), not derived.
+    #[error(
+        "`{model}` is a kinematic tree of spatial bodies: its M(q), b(q, q_dot) and q_ddot are evaluated numerically (RNEA, CRBA, ABA), and there are no symbolic equations of motion to derive"
+    )]
+    SpatialTree {
+        /// The model's name.
+        model: String,
+    },
     /// An explicit symbolic inverse was asked of a matrix larger than 3 × 3.
     #[error(
         "an explicit symbolic inverse is built for n ≤ 3 only (here n = {n}); solve numerically instead"
@@ -145,6 +154,11 @@ fn derive_equations_of_motion(model: &Model) -> Result<EquationsOfMotion, Mechan
             &[ModelKind::Dynamic, ModelKind::NonholonomicDynamic],
         )
         .into());
+    }
+    if model.is_spatial() {
+        return Err(MechanicsError::SpatialTree {
+            model: model.name().to_string(),
+        });
     }
     let q = model.coordinate_symbols();
     let qdot = model.velocity_symbols();

@@ -10,21 +10,29 @@
 use super::context::Ctx;
 use super::error::{ErrorKind, ModelError};
 use super::expression::{Dim, expr, matrix, vector};
-use super::file::{RawBody, RawModel, section_span};
+use super::file::{RawBody, RawInertia, RawModel, section_span};
 use super::scope::{Allowed, Scope};
-use super::types::{Body, Dynamics};
+use super::types::{Body, Coordinate, Dynamics, Parameter};
 use kinodyn_sym::{Expr, equivalent};
 
-/// The dynamics of `raw`, for n coordinates and m inputs.
+/// The dynamics of `raw`, for its coordinates and parameters and m inputs.
 pub(crate) fn dynamics(
     ctx: &Ctx,
     scope: &Scope,
     raw: &RawModel,
-    n: usize,
+    coordinates: &[Coordinate],
+    parameters: &[Parameter],
     m: usize,
 ) -> Result<Dynamics, ModelError> {
+    let n = coordinates.len();
     let d = raw.dynamics.clone().unwrap_or_default();
-    let cfg = Allowed::Configuration;
+    let spatial = raw.bodies.iter().flatten().any(|b| b.joint.is_some());
+    // A spatial body's numbers, gravity and B are constants of the parameters.
+    let cfg = if spatial {
+        Allowed::Parameters
+    } else {
+        Allowed::Configuration
+    };
     let per_coordinate = Dim {
         n,
         sym: "n",
@@ -63,12 +71,33 @@ pub(crate) fn dynamics(
         }
         (None, true) => None,
     };
-    let bodies = raw
-        .bodies
-        .iter()
-        .flatten()
-        .map(|b| body(ctx, scope, b))
-        .collect::<Result<Vec<_>, _>>()?;
+    let spatial_bodies = if spatial {
+        let values = parameters.iter().map(|p| (p.symbol, p.value)).collect();
+        let raw_bodies = raw.bodies.as_deref().unwrap_or_default();
+        super::spatial_bodies::spatial_bodies(ctx, scope, raw_bodies, coordinates, &values)?
+    } else {
+        Vec::new()
+    };
+    if spatial {
+        for (key, span) in [
+            ("potential", d.potential.as_ref().map(|p| p.span())),
+            ("forces", d.forces.as_ref().map(|p| p.span())),
+            ("dissipation", d.dissipation.as_ref().map(|p| p.span())),
+        ] {
+            if let Some(span) = span {
+                return Err(ctx.err(ErrorKind::Structure, Some(span), format!("dynamics.{key} does not go with spatial bodies, whose dynamics are evaluated numerically: gravity is dynamics.gravity and damping each joint's joint.damping")));
+            }
+        }
+    }
+    let bodies = if spatial {
+        Vec::new()
+    } else {
+        raw.bodies
+            .iter()
+            .flatten()
+            .map(|b| body(ctx, scope, b))
+            .collect::<Result<Vec<_>, _>>()?
+    };
     if let (Some(first), Some(raw_bodies)) = (bodies.first(), &raw.bodies) {
         if let Some((b, rb)) = bodies
             .iter()
@@ -77,12 +106,20 @@ pub(crate) fn dynamics(
         {
             return Err(ctx.err(
                 ErrorKind::Shape,
-                Some(rb.position.span()),
+                rb.position.as_ref().map(|p| p.span()),
                 format!("body `{}` has a {}-D position, and body `{}` a {}-D one; all bodies share one space", b.name, b.dimension(), first.name, first.dimension()),
             ));
         }
     }
     let gravity = match &d.gravity {
+        Some(g) if spatial => {
+            let dim = Dim {
+                n: 3,
+                sym: "3",
+                what: "axis of space, for spatial bodies",
+            };
+            Some(vector(ctx, scope, g, Some(dim), cfg, "dynamics.gravity")?)
+        }
         Some(g) if bodies.is_empty() => {
             return Err(ctx.err(ErrorKind::Structure, Some(g.span()), "dynamics.gravity goes with [[bodies]]; with a mass_matrix, write gravity into dynamics.potential"));
         }
@@ -144,6 +181,7 @@ pub(crate) fn dynamics(
     Ok(Dynamics {
         mass_matrix,
         bodies,
+        spatial: spatial_bodies,
         gravity,
         potential,
         forces,
@@ -178,21 +216,55 @@ fn body(ctx: &Ctx, scope: &Scope, b: &RawBody) -> Result<Body, ModelError> {
     let name = b.name.get_ref();
     let cfg = Allowed::Configuration;
     let what = |k: &str| format!("body `{name}` {k}");
-    let dim = b.position.get_ref().len();
+    let Some(raw_position) = &b.position else {
+        return Err(ctx.err(
+            ErrorKind::Structure,
+            Some(b.name.span()),
+            format!("body `{name}` has no position: a planar body or point mass gives its centre of mass `position`, a spatial body its `joint`"),
+        ));
+    };
+    for (key, span) in [
+        ("parent", b.parent.as_ref().map(|p| p.span())),
+        ("com", b.com.as_ref().map(|p| p.span())),
+        ("inertia_rpy", b.inertia_rpy.as_ref().map(|p| p.span())),
+    ] {
+        if let Some(span) = span {
+            return Err(ctx.err(
+                ErrorKind::Structure,
+                Some(span),
+                format!(
+                    "body `{name}` has a position, not a joint: `{key}` belongs to a spatial body"
+                ),
+            ));
+        }
+    }
+    let dim = raw_position.get_ref().len();
     if dim != 2 && dim != 3 {
         return Err(ctx.err(
             ErrorKind::Shape,
-            Some(b.position.span()),
+            Some(raw_position.span()),
             format!(
                 "{} has {dim} entries; expected 2 (planar) or 3 (point mass in 3-D)",
                 what("position")
             ),
         ));
     }
-    let position = vector(ctx, scope, &b.position, None, cfg, &what("position"))?;
+    let position = vector(ctx, scope, raw_position, None, cfg, &what("position"))?;
     let mass = expr(ctx, scope, &b.mass, cfg, &what("mass"))?;
-    let inertia = b
-        .inertia
+    let raw_inertia = match &b.inertia {
+        Some(i) => match i.get_ref() {
+            RawInertia::Scalar(e) => Some(toml::Spanned::new(i.span(), e.clone())),
+            RawInertia::Tensor(_) => {
+                return Err(ctx.err(
+                    ErrorKind::Shape,
+                    Some(i.span()),
+                    format!("{}: a planar body's moment of inertia is one expression; a 3 × 3 inertia belongs to a spatial body (with `joint`)", what("inertia")),
+                ));
+            }
+        },
+        None => None,
+    };
+    let inertia = raw_inertia
         .as_ref()
         .map(|e| expr(ctx, scope, e, cfg, &what("inertia")))
         .transpose()?;
@@ -201,7 +273,7 @@ fn body(ctx: &Ctx, scope: &Scope, b: &RawBody) -> Result<Body, ModelError> {
         .as_ref()
         .map(|e| expr(ctx, scope, e, cfg, &what("angle")))
         .transpose()?;
-    let lone = b.inertia.as_ref().or(b.angle.as_ref());
+    let lone = raw_inertia.as_ref().or(b.angle.as_ref());
     if let Some(at) = lone {
         if dim == 3 {
             return Err(ctx.err(

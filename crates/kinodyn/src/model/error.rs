@@ -45,6 +45,9 @@ pub enum ErrorKind {
     Singular,
     /// A given G that does not fit the constraints (AᵀG ≠ 0, or rank G ≠ n − rank A).
     NotFeasible,
+    /// A URDF file that cannot be read as a robot (XML, a missing link, a joint type
+    /// that is not supported), at its line and column.
+    Urdf,
     /// A bound was hit: a model file longer than its size limit, or an expression
     /// whose normal form exceeds the symbolic engine's size limits.
     TooLarge,

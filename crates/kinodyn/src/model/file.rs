@@ -174,15 +174,84 @@ pub(crate) struct RawDynamics {
     pub input_matrix: Option<Matrix>,
 }
 
-/// One `[[bodies]]` entry.
+/// One `[[bodies]]` entry: a planar body or point mass (`position`, `angle`,
+/// `inertia` a number), or a spatial rigid body of a kinematic tree (`joint`,
+/// `parent`, `com`, `inertia` a 3 × 3 matrix, `inertia_rpy`).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawBody {
     pub name: Spanned<String>,
     pub mass: Spanned<RawExpr>,
-    pub inertia: Option<Spanned<RawExpr>>,
-    pub position: Row,
+    pub inertia: Option<Spanned<RawInertia>>,
+    pub position: Option<Row>,
     pub angle: Option<Spanned<RawExpr>>,
+    pub parent: Option<Spanned<String>>,
+    pub joint: Option<Spanned<RawJoint>>,
+    pub com: Option<Row>,
+    pub inertia_rpy: Option<Row>,
+    pub visual: Option<Vec<String>>,
+}
+
+/// A body's `inertia`: one expression (a planar body's moment of inertia) or the rows
+/// of a 3 × 3 tensor (a spatial body's).
+#[derive(Debug, Clone)]
+pub(crate) enum RawInertia {
+    Scalar(RawExpr),
+    Tensor(Vec<Row>),
+}
+
+impl<'de> Deserialize<'de> for RawInertia {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = RawInertia;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an expression, or a 3 × 3 matrix of expressions (rows)")
+            }
+            fn visit_str<E: de::Error>(self, s: &str) -> Result<RawInertia, E> {
+                Ok(RawInertia::Scalar(RawExpr::Text(s.to_string())))
+            }
+            fn visit_i64<E: de::Error>(self, n: i64) -> Result<RawInertia, E> {
+                Ok(RawInertia::Scalar(RawExpr::Int(n)))
+            }
+            fn visit_u64<E: de::Error>(self, n: u64) -> Result<RawInertia, E> {
+                i64::try_from(n)
+                    .map(|n| RawInertia::Scalar(RawExpr::Int(n)))
+                    .map_err(|_| E::custom("integer out of range"))
+            }
+            fn visit_f64<E: de::Error>(self, x: f64) -> Result<RawInertia, E> {
+                Ok(RawInertia::Scalar(RawExpr::Float(x)))
+            }
+            fn visit_seq<A: de::SeqAccess<'de>>(self, mut seq: A) -> Result<RawInertia, A::Error> {
+                let mut rows = Vec::new();
+                while let Some(row) = seq.next_element::<Row>()? {
+                    rows.push(row);
+                }
+                Ok(RawInertia::Tensor(rows))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// A spatial body's `joint = { type = "revolute", coordinate = "q1", axis = [0, 0, 1],
+/// xyz = [...], rpy = [...] }`, with the limits kept as metadata.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawJoint {
+    #[serde(rename = "type")]
+    pub kind: Spanned<String>,
+    pub coordinate: Option<Spanned<String>>,
+    pub axis: Option<Row>,
+    pub xyz: Option<Row>,
+    pub rpy: Option<Row>,
+    pub damping: Option<Spanned<RawExpr>>,
+    pub name: Option<String>,
+    pub lower: Option<f64>,
+    pub upper: Option<f64>,
+    pub effort: Option<f64>,
+    pub velocity: Option<f64>,
+    pub friction: Option<f64>,
 }
 
 /// `[constraints]`

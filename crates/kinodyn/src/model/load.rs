@@ -94,7 +94,14 @@ pub(crate) fn build(
 
     let has_dynamics = raw.dynamics.is_some() || raw.bodies.is_some();
     let dynamics = if has_dynamics {
-        Some(dynamics(&ctx, &scope, &raw, n, inputs.len())?)
+        Some(dynamics(
+            &ctx,
+            &scope,
+            &raw,
+            &coordinates,
+            &parameters,
+            inputs.len(),
+        )?)
     } else {
         if let Some(i) = &raw.inputs {
             return Err(ctx.err(ErrorKind::Structure, Some(i.names.span()), "[inputs] names the inputs of a dynamic model, and this model has no [dynamics]; a kinematic model's inputs are [kinematics] inputs"));
@@ -174,6 +181,11 @@ pub(crate) fn build(
     };
 
     let constrained = !pfaffian.is_empty() || !holonomic.is_empty();
+    if dynamics.as_ref().is_some_and(|d| !d.spatial.is_empty()) && (constrained || kin.g.is_some())
+    {
+        let at = section_span(&text, "constraints").or_else(|| section_span(&text, "kinematics"));
+        return Err(ctx.err(ErrorKind::Structure, at, "spatial bodies (with joints) form an unconstrained kinematic tree here: [constraints] and kinematics.G do not go with them"));
+    }
     if kinematics_inputs.is_some() && kinematics_g.is_none() && !constrained {
         return Err(ctx.err(ErrorKind::Structure, section_span(&text, "kinematics"), "kinematics.inputs names the columns of G, but there is neither kinematics.G nor a constraint to derive it from"));
     }

@@ -76,6 +76,8 @@ mod merged;
 mod read;
 mod scope;
 mod semantics;
+mod spatial_bodies;
+mod spatial_tree;
 mod types;
 mod variant;
 mod wrong_kind;
@@ -83,8 +85,12 @@ mod zero_denominator;
 
 pub use error::{ErrorKind, ModelError};
 pub use read::DEFAULT_MAX_FILE_BYTES;
+pub use spatial_tree::TreeDynamics;
 use types::Dynamics;
-pub use types::{Body, Coordinate, CoordinateKind, Extension, ModelKind, Parameter};
+pub use types::{
+    Body, Coordinate, CoordinateKind, Extension, ModelKind, Parameter, SpatialBody, SpatialJoint,
+    SpatialJointKind,
+};
 pub use wrong_kind::WrongKind;
 
 use kinodyn_sym::{Expr, Symbol};

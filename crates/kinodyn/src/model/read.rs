@@ -4,6 +4,7 @@
 
 use super::error::{ErrorKind, ModelError};
 use super::{Model, builtin, load, zero_denominator};
+use crate::urdf::{UrdfError, UrdfOptions, model_file, read_urdf};
 use std::io::Read;
 use std::sync::Arc;
 
@@ -90,7 +91,21 @@ impl Model {
                 format!("the model file is not UTF-8 text (invalid byte at offset {at})"),
             ),
         })?;
+        if path_or_name.to_ascii_lowercase().ends_with(".urdf") {
+            return Model::from_urdf(&text, path_or_name, &UrdfOptions::default());
+        }
         Model::from_str(&text, path_or_name)
+    }
+
+    /// The robot of the URDF `text` (named `origin`) as a model with spatial bodies:
+    /// the model file [`crate::urdf::model_file`] writes (its `source` the file name
+    /// of `origin`), loaded. A URDF mistake is
+    /// reported at its line and column in the URDF text.
+    pub fn from_urdf(text: &str, origin: &str, options: &UrdfOptions) -> Result<Model, ModelError> {
+        let robot = read_urdf(text, options).map_err(|e| urdf_error(text, origin, &e))?;
+        let file_name = origin.rsplit(['/', '\\']).next().unwrap_or(origin);
+        let file = model_file(&robot, file_name);
+        Model::from_str(&file, origin)
     }
 
     /// The model with the variant `[variants.NAME]` merged in, key by key; parameter
@@ -134,6 +149,30 @@ impl Model {
         zero_denominator::check(&m)?;
         Ok(m)
     }
+}
+
+/// A URDF error as a model error, placed at its line and column of `text`.
+fn urdf_error(text: &str, origin: &str, e: &UrdfError) -> ModelError {
+    let line_start: usize = text
+        .split_inclusive('\n')
+        .take(e.line.saturating_sub(1) as usize)
+        .map(str::len)
+        .sum();
+    let offset = text[line_start.min(text.len())..]
+        .char_indices()
+        .nth(e.column.saturating_sub(1) as usize)
+        .map_or(text.len(), |(i, _)| line_start + i);
+    let end = text[offset..]
+        .chars()
+        .next()
+        .map_or(offset, |c| offset + c.len_utf8());
+    ModelError::at(
+        ErrorKind::Urdf,
+        origin,
+        &Arc::from(text),
+        Some(offset..end),
+        e.message.clone(),
+    )
 }
 
 fn list_or_none(names: &[&str]) -> String {

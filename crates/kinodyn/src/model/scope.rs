@@ -46,6 +46,8 @@ pub(crate) enum Allowed {
     Configuration,
     /// Coordinates, velocities and parameters: functions of (q, q̇).
     State,
+    /// Parameters alone: the numbers of a spatial body, whose joint moves it.
+    Parameters,
 }
 
 /// The declared names, with where each was declared.
@@ -110,7 +112,11 @@ impl Scope {
             let name = s.name();
             let role = self.names.get(&*name).map(|(r, _)| *r);
             let problem = match role {
-                Some(Role::Coordinate | Role::Parameter) => continue,
+                Some(Role::Parameter) => continue,
+                Some(Role::Coordinate) if allowed != Allowed::Parameters => continue,
+                Some(Role::Coordinate) => format!(
+                    "coordinate `{name}` cannot appear here: a spatial body's numbers are constants or parameters, and its joint moves it"
+                ),
                 Some(Role::Velocity) if allowed == Allowed::State => continue,
                 Some(Role::Velocity) => format!(
                     "velocity `{name}` may appear only in dynamics.forces and dynamics.dissipation"
@@ -124,12 +130,14 @@ impl Scope {
                 ),
                 None if &*name == "t" => "time `t` cannot appear in a model file".to_string(),
                 None => {
-                    let may = if allowed == Allowed::State {
-                        "coordinate, velocity (`<coordinate>_dot`)"
-                    } else {
-                        "coordinate"
+                    let may = match allowed {
+                        Allowed::State => {
+                            "not a coordinate, velocity (`<coordinate>_dot`) or parameter"
+                        }
+                        Allowed::Configuration => "not a coordinate or parameter",
+                        Allowed::Parameters => "not a parameter",
                     };
-                    format!("unknown symbol `{name}`: not a {may} or parameter")
+                    format!("unknown symbol `{name}`: {may}")
                 }
             };
             return Err(ctx.err(

@@ -69,6 +69,89 @@ impl Body {
     }
 }
 
+/// The kind of a spatial body's joint to its parent.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpatialJointKind {
+    /// A rotation by q (rad) about the axis, with position limits.
+    Revolute,
+    /// A rotation by q (rad) about the axis, without limits (one angle coordinate).
+    Continuous,
+    /// A translation by q (m) along the axis.
+    Prismatic,
+    /// No motion: the body is welded to its parent.
+    Fixed,
+}
+
+impl SpatialJointKind {
+    /// The name in a model file and in URDF: `revolute`, `continuous`, `prismatic`,
+    /// `fixed`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SpatialJointKind::Revolute => "revolute",
+            SpatialJointKind::Continuous => "continuous",
+            SpatialJointKind::Prismatic => "prismatic",
+            SpatialJointKind::Fixed => "fixed",
+        }
+    }
+}
+
+/// The joint that joins a spatial body to its parent (or to the world).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpatialJoint {
+    /// Revolute, continuous, prismatic or fixed.
+    pub kind: SpatialJointKind,
+    /// The index (into the model's coordinates) of the joint's coordinate; `None`
+    /// for a fixed joint.
+    pub coordinate: Option<usize>,
+    /// The axis in the joint frame (any nonzero length), default (1, 0, 0).
+    pub axis: [Expr; 3],
+    /// The joint frame's origin in the parent's frame (m), URDF's `<origin xyz>`.
+    pub xyz: [Expr; 3],
+    /// The joint frame's orientation in the parent's frame, roll, pitch, yaw about
+    /// fixed axes (rad): R = R_z(yaw) R_y(pitch) R_x(roll), URDF's `<origin rpy>`.
+    pub rpy: [Expr; 3],
+    /// Viscous damping d ≥ 0 (N m s/rad or N s/m): the joint force −d q̇.
+    pub damping: Expr,
+    /// Metadata kept for the user: the joint's own name (URDF's), position limits
+    /// (rad or m), effort (N m or N), velocity (rad/s or m/s) and friction limits.
+    pub name: Option<String>,
+    /// Lower position limit.
+    pub lower: Option<f64>,
+    /// Upper position limit.
+    pub upper: Option<f64>,
+    /// Effort limit.
+    pub effort: Option<f64>,
+    /// Velocity limit.
+    pub velocity: Option<f64>,
+    /// Coulomb friction (metadata; not in the dynamics).
+    pub friction: Option<f64>,
+}
+
+/// A rigid body of a kinematic tree: its parent, its joint, and its mass, centre of
+/// mass and 3 × 3 inertia tensor in its own frame. Every number is an expression of
+/// the parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpatialBody {
+    /// The body's name.
+    pub name: String,
+    /// The index of the parent among the spatial bodies (it comes earlier), or
+    /// `None` for a body joined to the fixed world.
+    pub parent: Option<usize>,
+    /// The joint to the parent.
+    pub joint: SpatialJoint,
+    /// m (kg).
+    pub mass: Expr,
+    /// c, the centre of mass in the body frame (m).
+    pub com: [Expr; 3],
+    /// The tensor about c (kg m²), in axes rotated by `inertia_rpy` from the body's.
+    pub inertia: [[Expr; 3]; 3],
+    /// The orientation of the inertia's axes in the body frame (rad, as `rpy`).
+    pub inertia_rpy: [Expr; 3],
+    /// Meshes or other drawing references (URDF `<visual>` meshes); no part of the
+    /// dynamics.
+    pub visual: Vec<String>,
+}
+
 /// The kinds of model: the three of the model-file contract, and the dynamic
 /// extension of a kinematic model (`extension = "dynamic"`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -112,6 +195,7 @@ impl ModelKind {
 pub(crate) struct Dynamics {
     pub mass_matrix: Option<Vec<Vec<Expr>>>,
     pub bodies: Vec<Body>,
+    pub spatial: Vec<SpatialBody>,
     pub gravity: Option<Vec<Expr>>,
     pub potential: Option<Expr>,
     pub forces: Option<Vec<Expr>>,

@@ -4,7 +4,8 @@
 //!
 //! - `<link>`: its `<inertial>` (`<origin xyz rpy>`, `<mass value>`, `<inertia ixx ixy
 //!   ixz iyy iyz izz>`); a link without one has no mass. Visual and collision
-//!   geometry (meshes) play no part in the dynamics and are not read.
+//!   geometry play no part in the dynamics; the visual meshes' file names are kept
+//!   ([`UrdfRobot::visuals`]) as references for drawing.
 //! - `<joint>` elements that are children of `<robot>` (a `<joint>` inside a
 //!   `<transmission>` names an actuated joint, not a joint, and is skipped), of type
 //!   `revolute`, `continuous` (one angle coordinate, like a revolute joint without
@@ -41,8 +42,10 @@
 //! assert_eq!(robot.joints[0].name, "hinge");
 //! ```
 
+mod model_file;
 mod read;
 
+pub use model_file::model_file;
 pub use read::read_urdf;
 
 use crate::spatial::KinematicTree;
@@ -95,6 +98,12 @@ pub struct UrdfRobot {
     pub tree: KinematicTree,
     /// One entry per coordinate, in the tree's coordinate order.
     pub joints: Vec<JointInfo>,
+    /// For each body (in tree order), the `filename`s of its link's visual meshes:
+    /// references for drawing, no part of the dynamics.
+    pub visuals: Vec<Vec<String>>,
+    /// For each body, the rpy (rad) of its joint's `<origin>` as written (zero for the
+    /// root); the body's `origin` holds its rotation matrix.
+    pub origin_rpy: Vec<[f64; 3]>,
 }
 
 /// A URDF text that cannot be read, at a line and column (1-based).

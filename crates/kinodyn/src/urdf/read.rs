@@ -36,6 +36,7 @@ pub fn read_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfRobot, UrdfErr
     }
     let name = robot.attribute("name").unwrap_or("").to_string();
     let mut links: Vec<(String, RigidInertia, Node)> = Vec::new();
+    let mut meshes: Vec<Vec<String>> = Vec::new();
     let mut link_index: HashMap<String, usize> = HashMap::new();
     for link in robot.children().filter(|n| n.has_tag_name("link")) {
         let link_name = required(link, "name").map_err(|m| at(link, m))?;
@@ -50,6 +51,7 @@ pub fn read_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfRobot, UrdfErr
             inertial(link).map_err(|(n, m)| at(n, m))?,
             link,
         ));
+        meshes.push(visual_meshes(link));
     }
     if links.is_empty() {
         return Err(at(robot, "the robot has no <link>".into()));
@@ -93,6 +95,8 @@ pub fn read_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfRobot, UrdfErr
         links[root].1,
     )];
     body_of_link[root] = Some(0);
+    let mut visuals = vec![meshes[root].clone()];
+    let mut origin_rpy = vec![[0.0; 3]];
     let mut infos = Vec::new();
     let mut stack: Vec<usize> = children[root].iter().rev().copied().collect();
     while let Some(k) = stack.pop() {
@@ -106,6 +110,8 @@ pub fn read_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfRobot, UrdfErr
             infos.push(j.info.clone());
         }
         body_of_link[j.child] = Some(bodies.len());
+        visuals.push(meshes[j.child].clone());
+        origin_rpy.push(j.rpy);
         bodies.push(Body::new(
             &links[j.child].0,
             Some(parent),
@@ -129,6 +135,8 @@ pub fn read_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfRobot, UrdfErr
         name,
         tree,
         joints: infos,
+        visuals,
+        origin_rpy,
     })
 }
 
@@ -140,6 +148,7 @@ struct JointText<'a, 'input> {
     parent: usize,
     child: usize,
     origin: Pose,
+    rpy: [f64; 3],
     mimic: Option<(String, f64, f64, Node<'a, 'input>)>,
     info: JointInfo,
 }
@@ -191,7 +200,7 @@ fn joint_text<'a, 'input>(
         .and_then(|c| c.attribute("link"))
         .unwrap_or_default()
         .to_string();
-    let origin = origin(j)?;
+    let (origin, rpy) = origin(j)?;
     let limit = child(j, "limit");
     let number = |node: Option<Node<'a, 'input>>, attr: &str| -> Located<'a, 'input, Option<f64>> {
         match node.and_then(|n| n.attribute(attr).map(|v| (n, v))) {
@@ -233,6 +242,7 @@ fn joint_text<'a, 'input>(
         parent,
         child: child_link,
         origin,
+        rpy,
         mimic,
         info,
     })
@@ -315,11 +325,25 @@ fn inertial<'a, 'input>(link: Node<'a, 'input>) -> Located<'a, 'input, RigidIner
     Ok(RigidInertia::from_urdf(mass, xyz, rpy, tensor))
 }
 
-/// A joint's `<origin>` pose (identity when absent).
-fn origin<'a, 'input>(j: Node<'a, 'input>) -> Located<'a, 'input, Pose> {
+/// The `filename`s of a `<link>`'s `<visual><geometry><mesh>` elements, in order.
+fn visual_meshes(link: Node) -> Vec<String> {
+    link.children()
+        .filter(|n| n.has_tag_name("visual"))
+        .filter_map(|v| child(v, "geometry"))
+        .filter_map(|g| child(g, "mesh"))
+        .filter_map(|m| m.attribute("filename"))
+        .map(str::to_string)
+        .collect()
+}
+
+/// A joint's `<origin>` pose (identity when absent), with its rpy as written.
+fn origin<'a, 'input>(j: Node<'a, 'input>) -> Located<'a, 'input, (Pose, [f64; 3])> {
     Ok(match child(j, "origin") {
-        Some(o) => Pose::from_xyz_rpy(triple(o, "xyz", [0.0; 3])?, triple(o, "rpy", [0.0; 3])?),
-        None => Pose::identity(),
+        Some(o) => {
+            let rpy = triple(o, "rpy", [0.0; 3])?;
+            (Pose::from_xyz_rpy(triple(o, "xyz", [0.0; 3])?, rpy), rpy)
+        }
+        None => (Pose::identity(), [0.0; 3]),
     })
 }
 
