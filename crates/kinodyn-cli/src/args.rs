@@ -84,6 +84,13 @@ impl LoadedModel {
     /// with `jacobians`, ∂ẋ/∂x and ∂ẋ/∂u; with `explicit_inverse`, M⁻¹ written out.
     /// A refusal of the explicit inverse names `--explicit-inverse` (bad input).
     pub fn derive(&self, jacobians: bool, explicit_inverse: bool) -> anyhow::Result<Derivation> {
+        if self.model.is_spatial() {
+            return Err(BadInput(format!(
+                "MODEL `{}`: its bodies are spatial bodies of a kinematic tree, evaluated numerically by the recursive algorithms (RNEA, CRBA, ABA); there are no symbolic objects to derive or analyse (`kinodyn eval` and `kinodyn simulate` take it)",
+                self.model.name()
+            ))
+            .into());
+        }
         let options = DeriveOptions {
             overrides: self
                 .overrides

@@ -53,6 +53,8 @@ enum Command {
     Analyze(cmd::analyze::AnalyzeArgs),
     /// Evaluate a model's objects at a point.
     Eval(cmd::eval::EvalArgs),
+    /// Write a URDF robot as a model file with spatial bodies.
+    Import(cmd::import::ImportArgs),
     /// Work with a single expression: simplify, differentiate, print as LaTeX, evaluate.
     Expr(cmd::expr::ExprArgs),
     /// Simulate a model from an initial state under given inputs: the trajectory,
@@ -73,6 +75,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Show(args) => cmd::show::run(args),
         Command::Derive(args) => cmd::derive::run(args),
         Command::Eval(args) => cmd::eval::run(args),
+        Command::Import(args) => cmd::import::run(args),
         Command::Analyze(args) => cmd::analyze::run(args),
         Command::Expr(args) => cmd::expr::run(args),
         Command::Simulate(args) => cmd::simulate::run(*args),

@@ -37,6 +37,13 @@ pub struct AnalyzeArgs {
 pub fn run(args: AnalyzeArgs) -> anyhow::Result<()> {
     let loaded = args.model.load()?;
     let model = &loaded.model;
+    if model.is_spatial() {
+        return Err(BadInput(format!(
+            "MODEL `{}`: its bodies are spatial bodies of a kinematic tree, evaluated numerically; the analyses work on symbolic models (`kinodyn eval` and `kinodyn simulate` take it)",
+            model.name()
+        ))
+        .into());
+    }
     let at = point(&args.at)?;
     let report = report(model, at.as_deref()).map_err(|e| match e {
         ReportError::Analysis(

@@ -59,6 +59,12 @@ pub struct EvalArgs {
     /// interpreter instead of machine code compiled at run time.
     #[arg(long)]
     no_jit: bool,
+    /// The pose of every body frame in the world (models with spatial bodies).
+    #[arg(long)]
+    frames: bool,
+    /// With `--frames`, each frame's 6 × n Jacobian of (ṗ, ω) = J q̇.
+    #[arg(long, requires = "frames")]
+    frame_jacobians: bool,
     /// Print one JSON object instead of plain text.
     #[arg(long)]
     json: bool,
@@ -68,6 +74,16 @@ pub struct EvalArgs {
 pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     let loaded = args.model.load()?;
     let m = &loaded.model;
+    if m.is_spatial() {
+        return tree(m, &args);
+    }
+    if args.frames {
+        return Err(BadInput(format!(
+            "--frames: `{}` has no spatial bodies (bodies with a joint), so no body frames",
+            m.name()
+        ))
+        .into());
+    }
     let symbolic = args.jacobians && symbolic_jacobians(m.kind());
     let d = loaded.derive(symbolic, false)?;
     refuse_flags(&d, &args)?;
@@ -105,6 +121,35 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     } else {
         crate::stdout::print(&report::text(&values))
     }
+}
+
+/// `eval` of a model with spatial bodies ([`super::eval_tree`]): its state is
+/// (q, q̇); `--v` and `--jacobians` do not apply.
+fn tree(m: &kinodyn::model::Model, args: &EvalArgs) -> anyhow::Result<()> {
+    if args.v.is_some() {
+        return Err(BadInput(format!(
+            "--v: `{}` is a dynamic model of spatial bodies; its state is (q, q_dot)",
+            m.name()
+        ))
+        .into());
+    }
+    if args.jacobians {
+        return Err(BadInput(format!(
+            "--jacobians: dfdx and dfdu of `{}`, a model of spatial bodies evaluated by the recursive algorithms, are not available; --frames --frame-jacobians gives the body frames' Jacobians",
+            m.name()
+        ))
+        .into());
+    }
+    let at = super::eval_tree::TreePoint {
+        q: &args.q,
+        qdot: args.qdot.as_deref(),
+        u: args.u.as_deref(),
+        qddot: args.qddot.as_deref(),
+        frames: args.frames,
+        frame_jacobians: args.frame_jacobians,
+        json: args.json,
+    };
+    super::eval_tree::run(m, &at, parameters_note(m).into_iter().collect())
 }
 
 /// The flags that the model's state does not take, refused naming the flag: `--qdot`

@@ -3,7 +3,9 @@
 pub mod analyze;
 pub mod derive;
 pub mod eval;
+mod eval_tree;
 pub mod expr;
+pub mod import;
 pub mod models;
 pub mod plot;
 pub mod show;

@@ -62,9 +62,10 @@ pub struct SimulateArgs {
     #[command(flatten)]
     model: ModelArgs,
     /// The initial state, one value per state: q for a kinematic model, (q, q_dot)
-    /// for a dynamic one (`--x0 0.5,0`).
+    /// for a dynamic one (`--x0 0.5,0`). Required, except for a model of spatial
+    /// bodies (a URDF robot), which starts at rest at q = 0 without it.
     #[arg(long, value_name = "X0,...", allow_hyphen_values = true)]
-    x0: String,
+    x0: Option<String>,
     /// The inputs, one expression each of t, the state names and the parameters
     /// (`--u "sin(t), -0.5*q_dot"`); for a kinematic model its pseudo-velocities.
     /// Absent: u = 0.
@@ -221,14 +222,25 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     )?;
     let states = family.nominal().state_names();
     let inputs = family.nominal().input_names();
-    let x0 = numbers("x0", &args.x0, &states)?;
+    let x0 = match &args.x0 {
+        Some(x0) => numbers("x0", x0, &states)?,
+        None if model.is_spatial() => vec![0.0; states.len()],
+        None => {
+            return Err(BadInput(format!(
+                "--x0 is required: the initial state of `{}`, one value per state ({})",
+                model.name(),
+                states.join(", ")
+            ))
+            .into());
+        }
+    };
     let check = initial_state_check(&model, &args)?;
     if let Some((q, qdot)) = split_state(&model, &states, family.nominal(), &x0) {
         let none: &[(&str, f64)] = &[];
         check.check(&q, qdot, none).map_err(|e| {
             BadInput(format!(
                 "--x0 {}: {e}; {}",
-                args.x0,
+                args.x0.as_deref().unwrap_or("(zero)"),
                 match &e {
                     InitialStateError::Holonomic(_) =>
                         "start on the constraint surface, or raise --holonomic-tolerance",
