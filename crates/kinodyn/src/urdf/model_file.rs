@@ -106,11 +106,15 @@ pub fn model_file(robot: &UrdfRobot, source: &str) -> String {
         let _ = writeln!(out, "joint = {}", joint_table(robot, i, &coordinates));
         let r = &inertias[i];
         let _ = writeln!(out, "mass = {}", number(r.mass));
-        let _ = writeln!(out, "com = [{}]", numbers(r.com.iter()));
+        if r.com.iter().any(|&x| x != 0.0) {
+            let _ = writeln!(out, "com = [{}]", numbers(r.com.iter()));
+        }
         // R I Rᵀ is symmetric to rounding: its mean with its transpose exactly.
         let sym = (r.inertia_com + r.inertia_com.transpose()) * 0.5;
-        let rows = (0..3).map(|k| format!("[{}]", numbers(sym.row(k).iter())));
-        let _ = writeln!(out, "inertia = [{}]", list(rows));
+        if sym.iter().any(|&x| x != 0.0) {
+            let rows = (0..3).map(|k| format!("[{}]", numbers(sym.row(k).iter())));
+            let _ = writeln!(out, "inertia = [{}]", list(rows));
+        }
         if !robot.visuals[i].is_empty() {
             let _ = writeln!(
                 out,
