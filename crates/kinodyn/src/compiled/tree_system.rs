@@ -1,7 +1,9 @@
 //! A kinematic tree of spatial bodies as a dynamic system, evaluated numerically by
 //! the recursive algorithms of [`crate::spatial`]:
 //!
-//!     M(q)q̈ + b(q, q̇) + D q̇ = B u,   x = (q, q̇) ∈ ℝ²ⁿ,
+//! ```text
+//! M(q)q̈ + b(q, q̇) + D q̇ = B u,   x = (q, q̇) ∈ ℝ²ⁿ,
+//! ```
 //!
 //! q̈ by the articulated-body algorithm with τ = B u − D q̇ (ABA, O(n)), b by the
 //! recursive Newton-Euler algorithm (RNEA), M by the composite-rigid-body algorithm
