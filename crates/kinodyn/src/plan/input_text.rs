@@ -259,7 +259,14 @@ mod tests {
             "(-1.5)*(t)^(1/3) + 2^(-t) - (-3)",
         ] {
             let tidy = tidy(src).unwrap();
-            assert!(!tidy.contains("+ -") && !tidy.contains("(0)") && !tidy.contains("1*"));
+            // A factor 1 is `1*` not preceded by a digit or a point (0.1* is a number).
+            let unit_factor = tidy
+                .match_indices("1*")
+                .any(|(i, _)| i == 0 || !matches!(tidy.as_bytes()[i - 1], b'0'..=b'9' | b'.'));
+            assert!(
+                !tidy.contains("+ -") && !tidy.contains("(0)") && !unit_factor,
+                "{tidy}"
+            );
             for t in [0.0, 0.3, 1.7, 4.2] {
                 let b = [("t", t)];
                 let (a, c) = (
