@@ -52,7 +52,7 @@ pub fn linear_combination(terms: &[(f64, String)]) -> String {
 /// ```
 /// use kinodyn::plan::input_text::tidy;
 /// assert_eq!(tidy("((1)*sin((1)*t)) + -(0)*t").unwrap(), "sin(t)");
-/// assert_eq!(tidy("(0.5)*cos((2)*t) + (-0.25)").unwrap(), "-0.25 + 0.5*cos(2*t)");
+/// assert_eq!(tidy("(0.5)*cos((2)*t) + (-0.25)").unwrap(), "0.5*cos(2*t) - 0.25");
 /// ```
 pub fn tidy(source: &str) -> Result<String, ParseError> {
     Ok(text(&parse(source)?))
