@@ -22,7 +22,8 @@ use super::shooting::{
     BOUND_MARGIN, CoordinateBound, FourierInputs, ShootingOptions, ShootingProblem, refine, shoot,
 };
 use super::simulate_plan::segment_input;
-use super::steer::{SimulatedPlan, SteerError, SteerMethod};
+use super::simulated_plan::SimulatedPlan;
+use super::steer_error::{SteerError, SteerMethod};
 use super::time_scaling::{InputBounds, speed_factor};
 use super::{Plan, PlanSimulation, simulate_plan, wrap_angle};
 use crate::compiled::KinematicSystem;
@@ -485,7 +486,7 @@ impl Serialize for ModelSteerReport {
         o.serialize_entry("error", &self.error)?;
         o.serialize_entry(
             "simulation",
-            &super::steer::simulation_json(&self.simulation),
+            &super::simulated_plan::simulation_json(&self.simulation),
         )?;
         o.serialize_entry("status", self.status.as_str())?;
         o.serialize_entry("tolerance", &self.tolerance)?;
