@@ -1,11 +1,10 @@
 //! Quotients N/D of Fourier polynomials, the normal form of a rational expression.
 //!
-//! In lowest terms: the common monomial content of N and D is removed, D is divided
-//! out of N when it divides exactly (tested by Laurent division, see
-//! [`super::laurent`]), otherwise their greatest common divisor ([`super::gcd`]) is,
-//! and D is scaled so that its first term has coefficient 1. Both are tried only
-//! while the quotient is small (the gcd's bounds are in [`super::gcd`]); past them the
-//! quotient may keep a common factor.
+//! Canonical up to what cancellation finds: the common monomial content of N and D is
+//! removed, D is divided out of N when it divides exactly (tested by Laurent division,
+//! see [`super::laurent`]), and D is scaled so that its first term has coefficient 1.
+//! [`Frac::lowest_terms`] also divides out the greatest common divisor
+//! ([`super::gcd`]); [`super::normal`] takes it on its result.
 //! Identity of two quotients is decided exactly by cross-multiplication,
 //! N₁D₂ − N₂D₁ = 0, whatever cancellation found.
 
@@ -94,10 +93,6 @@ impl Frac {
                 num = q;
                 // N/D = (N/P)/content exactly: D = content · P, P divided out whole.
                 den = Poly::term(Rational::ONE, content, TrigId::ONE);
-            } else if let Some((n, p)) = gcd::cancel(&num, &primitive) {
-                // N/D = (N/g)/(content · P/g), g the gcd of N and P.
-                num = n;
-                den = p.mul_monomial(&Rational::ONE, content);
             }
         }
         if let Some(c) = den.as_constant() {
@@ -109,6 +104,21 @@ impl Frac {
         Frac {
             num: num.scale(&lead),
             den: den.scale(&lead),
+        }
+    }
+
+    /// N/D in lowest terms: the greatest common divisor of N and D ([`super::gcd`])
+    /// divided out, then normalised as [`Frac::new`] does. Taken once on a result (by
+    /// [`super::normal`]), not in the arithmetic: cancelling in every intermediate
+    /// quotient of an elimination costs more than it saves, and would change which of
+    /// the equal forms the elimination arrives at.
+    pub fn lowest_terms(self) -> Frac {
+        if self.is_poly() {
+            return self;
+        }
+        match gcd::cancel(&self.num, &self.den) {
+            Some((n, d)) => Frac::new(n, d),
+            None => self,
         }
     }
 

@@ -30,9 +30,10 @@
 //! may miss a factor that only a relation between generators reveals.
 //!
 //! **Bounded work.** Only small quotients are tried ([`worth_trying`]), every
-//! multiplication and division is charged to a budget of term operations
-//! ([`WORK`]), exponents are bounded, and past any bound the answer is "no common
-//! factor found": the quotient keeps the form it had, still exact.
+//! multiplication and division is charged to a budget of term operations weighted by
+//! the size of their coefficients ([`WORK`]), coefficients are bounded
+//! ([`MAX_WORDS`]), exponents are bounded, and past any bound the answer is "no
+//! common factor found": the quotient keeps the form it had, still exact.
 
 use super::laurent::{self, Gauss};
 use super::monomial::{Mono, MonoId};
@@ -88,6 +89,24 @@ impl Budget {
         self.0 = self.0.checked_sub(u64::try_from(n).ok()?)?;
         Some(())
     }
+
+    /// Charges n operations on coefficients of `words` 64-bit words each, and refuses
+    /// coefficients past [`MAX_WORDS`]: exact rationals grow along a remainder
+    /// sequence, and their gcds, not the count of terms, are then the cost.
+    fn spend_on(&mut self, n: usize, words: u64) -> Option<()> {
+        if words > MAX_WORDS {
+            return None;
+        }
+        self.spend(n.checked_mul(usize::try_from(words).ok()?)?)
+    }
+}
+
+/// The largest coefficient, in 64-bit words of numerator and denominator, that a gcd
+/// computes with.
+pub const MAX_WORDS: u64 = 32;
+
+fn gauss_words(c: &Gauss) -> u64 {
+    c.0.words().max(c.1.words())
 }
 
 /// Exponents, one per variable; the lexicographic order (variable 0 first) orders terms.
@@ -167,8 +186,13 @@ impl MPoly {
         )
     }
 
+    /// The size of the largest coefficient, in words.
+    fn words(&self) -> u64 {
+        self.0.values().map(gauss_words).max().unwrap_or(1)
+    }
+
     fn mul(&self, o: &MPoly, budget: &mut Budget) -> Option<MPoly> {
-        budget.spend(self.0.len() * o.0.len())?;
+        budget.spend_on(self.0.len() * o.0.len(), self.words() * o.words())?;
         let mut out = BTreeMap::new();
         for (ka, ca) in &self.0 {
             for (kb, cb) in &o.0 {
@@ -220,7 +244,7 @@ impl MPoly {
             }
             let t: Exps = rk.iter().zip(dk).map(|(a, b)| a - b).collect();
             let c = rc.div(dc)?;
-            budget.spend(d.0.len())?;
+            budget.spend_on(d.0.len(), gauss_words(&c) * d.words())?;
             for (k, v) in &d.0 {
                 let key: Exps = k.iter().zip(&t).map(|(a, b)| a + b).collect();
                 add_into(
@@ -278,6 +302,7 @@ fn image(p: &MPoly, v: usize, point: &[Rational], budget: &mut Budget) -> Option
                 x = &x * &point[j].powi(i64::from(e))?;
             }
         }
+        budget.spend_on(1, x.words())?;
         let i = k[v] as usize;
         out[i] = out[i].add(&Gauss(&c.0 * &x, &c.1 * &x));
     }
@@ -303,7 +328,7 @@ fn univariate_gcd_degree(
         while a.len() >= b.len() {
             let c = a.last()?.div(&lead)?;
             let shift = a.len() - b.len();
-            budget.spend(b.len())?;
+            budget.spend_on(b.len(), gauss_words(&c) * gauss_words(&lead))?;
             for (i, x) in b.iter().enumerate() {
                 a[i + shift] = a[i + shift].sub(&c.mul(x));
             }

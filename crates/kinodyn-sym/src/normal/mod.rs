@@ -38,8 +38,10 @@ pub use frac::Frac;
 
 /// The normal form of `e`, as an expression (deterministic: the same value in normal
 /// form always gives the same expression).
+///
+/// A quotient is in lowest terms ([`Frac::lowest_terms`]), within the gcd's bounds.
 pub fn normal(e: &Expr) -> Expr {
-    convert::to_expr(&convert::from_expr(e))
+    convert::to_expr(&convert::from_expr(e).lowest_terms())
 }
 
 /// `normal(e)` under the limits `l`: the normal form, or the limit it hits.

@@ -60,7 +60,7 @@ pub fn readable_expr(e: &Expr) -> Expr {
 
 /// The readable form of `e`, its terms grouped by the monomials in `group`.
 pub fn readable_with(e: &Expr, group: &[Symbol]) -> Expr {
-    let f = convert::from_expr(e);
+    let f = convert::from_expr(e).lowest_terms();
     let normal = convert::to_expr(&f);
     if f.num.terms.len() > MAX_TERMS || f.den.terms.len() > MAX_TERMS {
         return normal;
