@@ -122,11 +122,10 @@ fn the_car_from_its_constraints_alone_keeps_them_and_runs_as_the_library_does() 
 
 #[test]
 fn the_car_with_a_trailer_from_its_constraints_drives_off_from_heading_zero() {
-    // The derived G has no factor sin θ left, nor a common numeric factor: from θ = 0
-    // with the steering held at φ = 0.2 and v = (1, 0), G's first column
-    // (dℓ cos φ cos θ, dℓ cos φ sin θ, d sin φ, 0, ℓ cos φ sin(θ − θ₁)) drives the car
-    // on a circle of radius ℓ cot φ: θ(t) = d sin φ t, x = ℓ cot φ sin θ,
-    // y = ℓ cot φ (1 − cos θ).
+    // The derived G has no factor sin θ left: from θ = 0 with the steering held at
+    // φ = 0.2 and v = (1, 0), G's first column (2dℓ cos φ cos θ, 2dℓ cos φ sin θ,
+    // 2d sin φ, 0, 2ℓ cos φ sin(θ − θ₁)) drives the car on a circle of radius
+    // ℓ cot φ: θ(t) = 2d sin φ t, x = ℓ cot φ sin θ, y = ℓ cot φ (1 − cos θ).
     let file = format!(
         "{}/../kinodyn/tests/data/models/car_trailer.toml",
         env!("CARGO_MANIFEST_DIR")
@@ -149,7 +148,7 @@ fn the_car_with_a_trailer_from_its_constraints_drives_off_from_heading_zero() {
     let x = matrix(&j["x"]);
     let end = x.last().unwrap();
     let (l, d, phi) = (2.5f64, 1.5f64, 0.2f64);
-    let theta = d * phi.sin();
+    let theta = 2.0 * d * phi.sin();
     let r = l / phi.tan();
     let want = [r * theta.sin(), r * (1.0 - theta.cos()), theta, phi];
     for (i, w) in want.iter().enumerate() {
