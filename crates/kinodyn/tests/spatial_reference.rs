@@ -10,104 +10,11 @@ use kinodyn::spatial::{
     bias_forces, forward_dynamics, forward_kinematics, frame_jacobian, gravity_forces,
     inverse_dynamics, mass_matrix,
 };
-use kinodyn::urdf::{UrdfOptions, UrdfRobot, read_urdf};
-use nalgebra::{DMatrix, DVector, Vector3};
-use serde_json::Value;
+use nalgebra::{DMatrix, DVector};
 
-fn load(robot: &str) -> Value {
-    let path = format!(
-        "{}/tests/data/spatial/{robot}.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
-
-fn triple(v: &Value) -> String {
-    let n = numbers(v);
-    format!("{:?} {:?} {:?}", n[0], n[1], n[2])
-}
-
-/// The URDF text of the tree in the reference file.
-fn urdf_text(data: &Value) -> String {
-    let mut out = format!("<robot name='{}'>\n", data["robot"].as_str().unwrap());
-    for link in data["links"].as_array().unwrap() {
-        out += &format!("<link name='{}'>", link["name"].as_str().unwrap());
-        if let Some(mass) = link.get("mass") {
-            let i = numbers(&link["inertia"]);
-            out += &format!(
-                "<inertial><origin xyz='{}' rpy='{}'/><mass value='{:?}'/>\
-                 <inertia ixx='{:?}' ixy='{:?}' ixz='{:?}' iyy='{:?}' iyz='{:?}' izz='{:?}'/></inertial>",
-                triple(&link["com_xyz"]),
-                triple(&link["com_rpy"]),
-                mass.as_f64().unwrap(),
-                i[0],
-                i[1],
-                i[2],
-                i[3],
-                i[4],
-                i[5]
-            );
-        }
-        out += "</link>\n";
-    }
-    for joint in data["joints"].as_array().unwrap() {
-        out += &format!(
-            "<joint name='{}' type='{}'><parent link='{}'/><child link='{}'/><origin xyz='{}' rpy='{}'/>",
-            joint["name"].as_str().unwrap(),
-            joint["type"].as_str().unwrap(),
-            joint["parent"].as_str().unwrap(),
-            joint["child"].as_str().unwrap(),
-            triple(&joint["origin_xyz"]),
-            triple(&joint["origin_rpy"]),
-        );
-        if let Some(axis) = joint.get("axis") {
-            out += &format!("<axis xyz='{}'/>", triple(axis));
-        }
-        if let Some(m) = joint.get("mimic") {
-            out += &format!(
-                "<mimic joint='{}' multiplier='{:?}' offset='{:?}'/>",
-                m["joint"].as_str().unwrap(),
-                m["multiplier"].as_f64().unwrap(),
-                m["offset"].as_f64().unwrap()
-            );
-        }
-        out += "</joint>\n";
-    }
-    out + "</robot>\n"
-}
-
-fn robot(data: &Value) -> UrdfRobot {
-    let locked = data["locked"]
-        .as_object()
-        .map(|m| {
-            m.iter()
-                .map(|(k, v)| (k.clone(), v.as_f64().unwrap()))
-                .collect()
-        })
-        .unwrap_or_default();
-    let options = UrdfOptions {
-        locked,
-        gravity: Vector3::from_vec(numbers(&data["gravity"])),
-    };
-    read_urdf(&urdf_text(data), &options).unwrap()
-}
-
-fn vector(v: &Value) -> DVector<f64> {
-    DVector::from_vec(numbers(v))
-}
-
-fn matrix(v: &Value) -> DMatrix<f64> {
-    let rows: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(numbers).collect();
-    DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
-}
+#[path = "unrolled_support/robots.rs"]
+mod robots;
+use robots::{load, matrix, robot, vector};
 
 /// |a − b| ≤ 1e-10 (1 + |b|), entry by entry in the max norm.
 fn assert_close(what: &str, a: &DMatrix<f64>, b: &DMatrix<f64>) {

@@ -1,12 +1,13 @@
 //! The UR5 and Panda trees of `tests/data/spatial/*.json` (written by
 //! `tools/spatial_reference.py` from example-robot-data's URDFs, with Pinocchio's
 //! values at 20 states): the tree's numbers are written back as URDF text and read
-//! with [`kinodyn::urdf::read_urdf`], as `spatial_reference.rs` does.
+//! with [`kinodyn::urdf::read_urdf`]; shared by `spatial_reference.rs` and the
+//! unrolled dynamics' tests.
 
 #![allow(dead_code)]
 
 use kinodyn::spatial::KinematicTree;
-use kinodyn::urdf::{UrdfOptions, read_urdf};
+use kinodyn::urdf::{UrdfOptions, UrdfRobot, read_urdf};
 use nalgebra::{DMatrix, DVector, Vector3};
 use serde_json::Value;
 
@@ -83,6 +84,12 @@ fn urdf_text(data: &Value) -> String {
 
 /// The kinematic tree of the reference file (locked joints fixed at their values).
 pub fn tree(data: &Value) -> KinematicTree {
+    robot(data).tree
+}
+
+/// The robot of the reference file, read from its numbers written back as URDF text
+/// (locked joints fixed at their values).
+pub fn robot(data: &Value) -> UrdfRobot {
     let locked = data["locked"]
         .as_object()
         .map(|m| {
@@ -95,7 +102,7 @@ pub fn tree(data: &Value) -> KinematicTree {
         locked,
         gravity: Vector3::from_vec(numbers(&data["gravity"])),
     };
-    read_urdf(&urdf_text(data), &options).unwrap().tree
+    read_urdf(&urdf_text(data), &options).unwrap()
 }
 
 pub fn vector(v: &Value) -> DVector<f64> {
